@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.22)
+project(pagc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(PAGC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PAGC_SANITIZE "Build host code with ASan+UBSan" OFF)
+
+if(PAGC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Vulkan REQUIRED)
+find_package(volk CONFIG REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_program(SPIRV_VAL spirv-val REQUIRED)
+
+# Shaders: every shaders/*.comp is compiled, validated and embedded (no hand-kept list).
+include(cmake/EmbedShaders.cmake)
+pagc_embed_shaders(PAGC_SHADER_SOURCES ${CMAKE_SOURCE_DIR}/shaders)
+
+# Build hash for the pipeline cache header: changes whenever any shader changes.
+file(GLOB_RECURSE PAGC_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
+file(GLOB_RECURSE PAGC_OPS_SOURCES CONFIGURE_DEPENDS ops/*.cpp)
+file(GLOB_RECURSE PAGC_PIPELINE_SOURCES CONFIGURE_DEPENDS pipeline/*.cpp)
+
+add_library(pagc STATIC ${PAGC_ENGINE_SOURCES} ${PAGC_OPS_SOURCES} ${PAGC_PIPELINE_SOURCES}
+            ${PAGC_SHADER_SOURCES})
+add_library(pagc::pagc ALIAS pagc)
+target_include_directories(pagc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:include/pagc>)
+target_link_libraries(pagc PUBLIC volk::volk_headers Eigen3::Eigen nlohmann_json::nlohmann_json
+                      ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
+target_compile_definitions(pagc PUBLIC VK_NO_PROTOTYPES)
+target_compile_options(pagc PRIVATE -Wall -Wextra -Wno-unused-parameter)
+set_target_properties(pagc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_subdirectory(tools)
+
+if(PAGC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
