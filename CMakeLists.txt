@@ -17,7 +17,7 @@ if(PAGC_SANITIZE)
 endif()
 
 find_package(Vulkan REQUIRED)
-find_package(volk CONFIG REQUIRED)
+find_path(VOLK_INCLUDE_DIR volk.h REQUIRED)  # Debian libvulkan-volk-dev ships volk.h/volk.c only
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
@@ -29,7 +29,6 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 include(cmake/EmbedShaders.cmake)
 pagc_embed_shaders(PAGC_SHADER_SOURCES ${CMAKE_SOURCE_DIR}/shaders)
 
-# Build hash for the pipeline cache header: changes whenever any shader changes.
 file(GLOB_RECURSE PAGC_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 file(GLOB_RECURSE PAGC_OPS_SOURCES CONFIGURE_DEPENDS ops/*.cpp)
 file(GLOB_RECURSE PAGC_PIPELINE_SOURCES CONFIGURE_DEPENDS pipeline/*.cpp)
@@ -41,7 +40,8 @@ target_include_directories(pagc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:include/pagc>)
-target_link_libraries(pagc PUBLIC volk::volk_headers Eigen3::Eigen nlohmann_json::nlohmann_json
+target_include_directories(pagc SYSTEM PUBLIC ${VOLK_INCLUDE_DIR})
+target_link_libraries(pagc PUBLIC Vulkan::Headers Eigen3::Eigen nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
 target_compile_definitions(pagc PUBLIC VK_NO_PROTOTYPES)
 target_compile_options(pagc PRIVATE -Wall -Wextra -Wno-unused-parameter)

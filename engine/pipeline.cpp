@@ -1,0 +1,23 @@
+#include "engine/pipeline.h"
+
+#include <cstring>
+#include <sstream>
+
+namespace pagc {
+
+PipelineDesc& PipelineDesc::constant_f(uint32_t id, float value) {
+  uint32_t bits;
+  std::memcpy(&bits, &value, 4);
+  return constant(id, bits);
+}
+
+std::string PipelineDesc::key() const {
+  std::ostringstream s;
+  s << shader << "|b";
+  for (BindKind k : bindings) s << static_cast<int>(k);
+  s << "|p" << push_size << "|s";
+  for (const auto& [id, v] : spec) s << id << "=" << v << ",";
+  return s.str();
+}
+
+}  // namespace pagc

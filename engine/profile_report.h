@@ -1,0 +1,29 @@
+#pragma once
+// Turns per-dispatch records into a Chrome trace-event JSON (opens in Perfetto and
+// chrome://tracing) and into totals grouped by op or by stage.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/recording.h"
+
+namespace pagc {
+
+struct ProfileGroup {
+  std::string name;
+  int dispatches = 0;
+  double gpu_ms = 0;
+  uint64_t flops = 0, bytes = 0;
+  double gflops() const { return gpu_ms > 0 ? flops / (gpu_ms * 1e6) : 0; }
+  double gbps() const { return gpu_ms > 0 ? bytes / (gpu_ms * 1e6) : 0; }
+};
+
+enum class GroupBy { Op, Stage, TopStage };  // TopStage: the stage name up to its first '.'
+
+std::vector<ProfileGroup> group_records(const std::vector<DispatchRecord>& records, GroupBy by);
+std::string chrome_trace_json(const std::vector<DispatchRecord>& records, const std::string& device);
+// Writes atomically; throws pagc::Error (BadFile) naming the path on failure.
+void write_chrome_trace(const std::string& path, const std::vector<DispatchRecord>& records,
+                        const std::string& device);
+
+}  // namespace pagc

@@ -1,0 +1,272 @@
+#include "engine/recording.h"
+
+#include <cmath>
+
+#include "engine/context.h"
+#include "engine/error.h"
+#include "engine/vk_check.h"
+
+namespace pagc {
+namespace {
+constexpr uint32_t kSetsPerPool = 64;
+constexpr uint32_t kDescriptorsPerSet = 8;
+constexpr uint32_t kQueriesPerPool = 1024;
+}  // namespace
+
+Recording::Recording(Context& ctx, RecordingOptions options) : ctx_(ctx), options_(options) {
+  if (options_.profile && !ctx_.caps().timestamps)
+    throw Error(ErrorKind::MissingFeature,
+                "profiling needs GPU timestamps, which device '" + ctx_.caps().name + "' lacks");
+  std::lock_guard<std::mutex> lock(ctx_.pool_mutex());
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx_.command_pool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  vk_check(vkAllocateCommandBuffers(ctx_.device(), &ai, &cmd_), "vkAllocateCommandBuffers");
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  vk_check(vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
+}
+
+Recording::~Recording() {
+  VkDevice dev = ctx_.device();
+  for (VkQueryPool q : query_pools_) vkDestroyQueryPool(dev, q, nullptr);
+  for (VkBufferView v : views_) vkDestroyBufferView(dev, v, nullptr);
+  for (VkDescriptorPool p : pools_) vkDestroyDescriptorPool(dev, p, nullptr);
+  if (cmd_) {
+    std::lock_guard<std::mutex> lock(ctx_.pool_mutex());
+    if (!finished_) vkEndCommandBuffer(cmd_);
+    vkFreeCommandBuffers(dev, ctx_.command_pool(), 1, &cmd_);
+  }
+}
+
+bool Recording::hazard(const BufferRange& r, bool reads, bool writes) const {
+  auto overlaps = [&](const std::vector<PendingRange>& list) {
+    for (const auto& p : list)
+      if (p.buffer == r.buffer && r.offset < p.end && p.begin < r.offset + r.size) return true;
+    return false;
+  };
+  if (reads && overlaps(pending_writes_)) return true;                                 // RAW
+  if (writes && (overlaps(pending_reads_) || overlaps(pending_writes_))) return true;  // WAR, WAW
+  return false;
+}
+
+void Recording::note(const BufferRange& r, bool reads, bool writes) {
+  const PendingRange p{r.buffer, r.offset, r.offset + r.size};
+  if (reads) pending_reads_.push_back(p);
+  if (writes) pending_writes_.push_back(p);
+}
+
+void Recording::barrier() {
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
+                     VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+  vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  pending_reads_.clear();
+  pending_writes_.clear();
+  ++barriers_;
+}
+
+VkDescriptorSet Recording::allocate_set(const Pipeline& p) {
+  if (pools_.empty() || sets_in_pool_ == kSetsPerPool) {
+    VkDescriptorPoolSize sizes[2] = {
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * kDescriptorsPerSet},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kSetsPerPool * kDescriptorsPerSet}};
+    VkDescriptorPoolCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    ci.maxSets = kSetsPerPool;
+    ci.poolSizeCount = 2;
+    ci.pPoolSizes = sizes;
+    VkDescriptorPool pool;
+    vk_check(vkCreateDescriptorPool(ctx_.device(), &ci, nullptr, &pool), "vkCreateDescriptorPool");
+    pools_.push_back(pool);
+    sets_in_pool_ = 0;
+  }
+  VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  ai.descriptorPool = pools_.back();
+  ai.descriptorSetCount = 1;
+  ai.pSetLayouts = &p.set_layout;
+  VkDescriptorSet set;
+  vk_check(vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
+  ++sets_in_pool_;
+  return set;
+}
+
+VkBufferView Recording::texel_view(const BufferRange& r) {
+  const auto& caps = ctx_.caps();
+  if (r.offset % caps.min_texel_buffer_offset_alignment != 0 || r.size % 16 != 0)
+    throw Error(ErrorKind::Internal, "texel-buffer binding at offset " + std::to_string(r.offset) +
+                                         " size " + std::to_string(r.size) +
+                                         " is not 16-byte sized or not offset-aligned");
+  if (r.size / 16 > caps.max_texel_buffer_elements)
+    throw Error(ErrorKind::Unsupported, "texel-buffer binding of " + std::to_string(r.size / 16) +
+                                            " texels exceeds maxTexelBufferElements " +
+                                            std::to_string(caps.max_texel_buffer_elements));
+  VkBufferViewCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  ci.buffer = r.buffer;
+  ci.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  ci.offset = r.offset;
+  ci.range = r.size;
+  VkBufferView view;
+  vk_check(vkCreateBufferView(ctx_.device(), &ci, nullptr, &view), "vkCreateBufferView");
+  views_.push_back(view);
+  return view;
+}
+
+void Recording::write_timestamp(VkPipelineStageFlagBits stage) {
+  if (queries_ % kQueriesPerPool == 0) {
+    VkQueryPoolCreateInfo ci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    ci.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    ci.queryCount = kQueriesPerPool;
+    VkQueryPool pool;
+    vk_check(vkCreateQueryPool(ctx_.device(), &ci, nullptr, &pool), "vkCreateQueryPool");
+    query_pools_.push_back(pool);
+    // Reset in-stream so every re-submission starts from clean queries.
+    vkCmdResetQueryPool(cmd_, pool, 0, kQueriesPerPool);
+  }
+  vkCmdWriteTimestamp(cmd_, stage, query_pools_.back(), queries_ % kQueriesPerPool);
+  ++queries_;
+}
+
+void Recording::dispatch(const Dispatch& d) {
+  if (finished_) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "' after the recording finished");
+  if (!d.pipeline) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "' without a pipeline");
+  const Pipeline& p = *d.pipeline;
+  if (d.bindings.size() != p.desc.bindings.size())
+    throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': " + std::to_string(d.bindings.size()) +
+                                         " bindings given, pipeline " + p.desc.shader + " has " +
+                                         std::to_string(p.desc.bindings.size()));
+  if (d.push.size() != p.desc.push_size)
+    throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': push constants size mismatch");
+  const auto& caps = ctx_.caps();
+  for (int i = 0; i < 3; ++i)
+    if (d.groups[i] == 0 || d.groups[i] > caps.max_workgroup_count[i])
+      throw Error(ErrorKind::Unsupported, "dispatch '" + d.op + "': workgroup count " +
+                                              std::to_string(d.groups[i]) + " on axis " +
+                                              std::to_string(i) + " is outside the device limit " +
+                                              std::to_string(caps.max_workgroup_count[i]));
+
+  // Hazards first: one barrier covers every binding of this dispatch.
+  bool need = false;
+  for (const Binding& b : d.bindings) {
+    if (!b.range.valid()) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': empty binding");
+    need = need || hazard(b.range, b.access != Access::Write, b.access != Access::Read);
+  }
+  DispatchRecord rec;
+  rec.op = d.op;
+  rec.stage = d.stage;
+  for (int i = 0; i < 3; ++i) rec.groups[i] = d.groups[i];
+  rec.flops = d.flops;
+  rec.bytes = d.bytes;
+  rec.barrier_before = need;
+  if (need) barrier();
+
+  VkDescriptorSet set = allocate_set(p);
+  std::vector<VkWriteDescriptorSet> writes(d.bindings.size());
+  std::vector<VkDescriptorBufferInfo> infos(d.bindings.size());
+  std::vector<VkBufferView> views(d.bindings.size());
+  for (size_t i = 0; i < d.bindings.size(); ++i) {
+    const BufferRange& r = d.bindings[i].range;
+    VkWriteDescriptorSet& w = writes[i];
+    w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set;
+    w.dstBinding = static_cast<uint32_t>(i);
+    w.descriptorCount = 1;
+    if (p.desc.bindings[i] == BindKind::Storage) {
+      if (r.size > caps.max_storage_buffer_range)
+        throw Error(ErrorKind::Unsupported,
+                    "dispatch '" + d.op + "': a " + std::to_string(r.size >> 20) +
+                        " MiB binding exceeds maxStorageBufferRange (" +
+                        std::to_string(caps.max_storage_buffer_range >> 20) + " MiB)");
+      if (r.offset % caps.min_storage_buffer_offset_alignment != 0)
+        throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': storage binding offset " +
+                                             std::to_string(r.offset) + " is not aligned");
+      infos[i] = {r.buffer, r.offset, r.size};
+      w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      w.pBufferInfo = &infos[i];
+    } else {
+      if (d.bindings[i].access != Access::Read)
+        throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': texel bindings are read-only");
+      views[i] = texel_view(r);
+      w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+      w.pTexelBufferView = &views[i];
+    }
+  }
+  vkUpdateDescriptorSets(ctx_.device(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+
+  const bool labels = options_.profile && ctx_.debug_utils() && vkCmdBeginDebugUtilsLabelEXT;
+  if (labels) {
+    const std::string name = d.stage.empty() ? d.op : d.op + " @ " + d.stage;
+    VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
+    label.pLabelName = name.c_str();
+    vkCmdBeginDebugUtilsLabelEXT(cmd_, &label);
+  }
+  if (options_.profile) write_timestamp(VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
+  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+  vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
+  if (!d.push.empty())
+    vkCmdPushConstants(cmd_, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                       static_cast<uint32_t>(d.push.size()), d.push.data());
+  vkCmdDispatch(cmd_, d.groups[0], d.groups[1], d.groups[2]);
+  if (options_.profile) write_timestamp(VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
+  if (labels) vkCmdEndDebugUtilsLabelEXT(cmd_);
+
+  for (const Binding& b : d.bindings) note(b.range, b.access != Access::Write, b.access != Access::Read);
+  records_.push_back(std::move(rec));
+}
+
+void Recording::fill(const BufferRange& range, uint32_t pattern) {
+  if (finished_) throw Error(ErrorKind::Internal, "fill after the recording finished");
+  if (range.offset % 4 || range.size % 4)
+    throw Error(ErrorKind::Internal, "fill range must be 4-byte aligned");
+  if (hazard(range, false, true)) barrier();
+  vkCmdFillBuffer(cmd_, range.buffer, range.offset, range.size, pattern);
+  note(range, false, true);
+}
+
+void Recording::finish() {
+  if (finished_) return;
+  // Make every shader/transfer write visible to the host that reads results after the fence.
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  vk_check(vkEndCommandBuffer(cmd_), "vkEndCommandBuffer");
+  finished_ = true;
+}
+
+void Recording::submit() {
+  finish();
+  ctx_.submit_and_wait(cmd_);
+  if (options_.profile) read_timestamps();
+}
+
+void Recording::read_timestamps() {
+  std::vector<uint64_t> ts(queries_);
+  for (size_t p = 0; p < query_pools_.size(); ++p) {
+    const uint32_t first = static_cast<uint32_t>(p) * kQueriesPerPool;
+    const uint32_t count = std::min(kQueriesPerPool, queries_ - first);
+    vk_check(vkGetQueryPoolResults(ctx_.device(), query_pools_[p], 0, count, count * sizeof(uint64_t),
+                                   ts.data() + first, sizeof(uint64_t),
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+             "vkGetQueryPoolResults");
+  }
+  const auto& caps = ctx_.caps();
+  const uint64_t mask = caps.timestamp_valid_bits >= 64 ? ~0ull : ((1ull << caps.timestamp_valid_bits) - 1);
+  const double period_ms = caps.timestamp_period_ns * 1e-6;
+  const uint64_t t0 = ts.empty() ? 0 : ts[0] & mask;
+  for (size_t i = 0; i < records_.size(); ++i) {
+    const uint64_t a = ts[2 * i] & mask, b = ts[2 * i + 1] & mask;
+    records_[i].gpu_ms = static_cast<double>((b - a) & mask) * period_ms;
+    records_[i].start_ms = static_cast<double>((a - t0) & mask) * period_ms;
+  }
+}
+
+uint64_t Recording::total_flops() const {
+  uint64_t f = 0;
+  for (const auto& r : records_) f += r.flops;
+  return f;
+}
+
+}  // namespace pagc

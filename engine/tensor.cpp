@@ -1,0 +1,36 @@
+#include "engine/tensor.h"
+
+#include "engine/context.h"
+#include "engine/error.h"
+
+namespace pagc {
+
+std::string shape_str(const std::vector<int64_t>& shape) {
+  std::string s = "[";
+  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
+  return s + "]";
+}
+
+std::string Tensor::shape_str() const { return pagc::shape_str(shape); }
+
+Tensor Tensor::reshaped(std::vector<int64_t> new_shape) const {
+  Tensor t{range, std::move(new_shape)};
+  if (t.numel() != numel())
+    throw Error(ErrorKind::Internal, "reshape " + shape_str() + " -> " + t.shape_str() + " changes size");
+  return t;
+}
+
+void upload(Context& ctx, const Tensor& t, const std::vector<float>& data) {
+  if (data.size() != static_cast<size_t>(t.numel()))
+    throw Error(ErrorKind::Internal, "upload of " + std::to_string(data.size()) + " floats into tensor " +
+                                         t.shape_str());
+  ctx.upload(t.range, data.data(), t.bytes());
+}
+
+std::vector<float> download(Context& ctx, const Tensor& t) {
+  std::vector<float> out(static_cast<size_t>(t.numel()));
+  ctx.download(t.range, out.data(), t.bytes());
+  return out;
+}
+
+}  // namespace pagc

@@ -1,0 +1,85 @@
+#include "test_support.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <random>
+
+namespace pagc::test {
+
+Context& context() {
+  static std::unique_ptr<Context> ctx = [] {
+    ContextOptions o;
+    o.quiet = true;
+    return std::make_unique<Context>(o);
+  }();
+  return *ctx;
+}
+
+Arena& arena() {
+  static Arena a(context(), "test", VkDeviceSize(64) << 20);
+  return a;
+}
+
+Tensor nan_tensor(std::vector<int64_t> shape) {
+  Tensor t{{}, std::move(shape)};
+  t.range = arena().allocate(t.bytes());
+  upload(context(), t, std::vector<float>(t.numel(), std::numeric_limits<float>::quiet_NaN()));
+  return t;
+}
+
+Tensor tensor_from(std::vector<int64_t> shape, const std::vector<float>& data) {
+  Tensor t{{}, std::move(shape)};
+  t.range = arena().allocate(t.bytes());
+  upload(context(), t, data);
+  return t;
+}
+
+void release(const Tensor& t) { arena().release(t.range); }
+
+std::vector<float> random_vector(size_t n, uint32_t seed, float lo, float hi) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> dist(lo, hi);
+  std::vector<float> v(n);
+  for (float& x : v) x = dist(rng);
+  return v;
+}
+
+double rel_l2(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
+  double num = 0, den = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i])) return std::numeric_limits<double>::infinity();
+    const double d = static_cast<double>(a[i]) - b[i];
+    num += d * d;
+    den += static_cast<double>(b[i]) * b[i];
+  }
+  if (den == 0) return std::sqrt(num);
+  return std::sqrt(num / den);
+}
+
+double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
+  double m = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i]) && !(std::isnan(a[i]) && std::isnan(b[i])))
+      return std::numeric_limits<double>::infinity();
+    m = std::max(m, std::abs(static_cast<double>(a[i]) - b[i]));
+  }
+  return m;
+}
+
+std::string shared_dir() {
+  const char* d = std::getenv("PAGC_SHARED_DIR");
+  std::string dir = d && *d ? d : "../shared";
+  return std::filesystem::is_directory(dir) ? dir : "";
+}
+
+std::string source_dir() {
+  const char* d = std::getenv("PAGC_SOURCE_DIR");
+  return d && *d ? d : ".";
+}
+
+}  // namespace pagc::test

@@ -1,0 +1,36 @@
+#pragma once
+// Helpers for every test: one shared Vulkan context per test process (validation layer on when
+// installed), random data, NaN-filled outputs and the relative L2 error.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/arena.h"
+#include "engine/context.h"
+#include "engine/error.h"
+#include "engine/tensor.h"
+
+namespace pagc::test {
+
+// The process-wide context (created on first use).
+Context& context();
+// An arena on that context for test tensors.
+Arena& arena();
+
+// A tensor from the test arena, filled with NaN so a kernel that skips an element is caught.
+Tensor nan_tensor(std::vector<int64_t> shape);
+// A tensor from the test arena holding `data`.
+Tensor tensor_from(std::vector<int64_t> shape, const std::vector<float>& data);
+void release(const Tensor& t);
+
+std::vector<float> random_vector(size_t n, uint32_t seed, float lo = -1.0f, float hi = 1.0f);
+
+// ||a - b||₂ / ||b||₂ (b is the reference); infinity when sizes differ or a has a NaN.
+double rel_l2(const std::vector<float>& a, const std::vector<float>& b);
+double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b);
+
+// $PAGC_SHARED_DIR (the shared/ folder beside the project), or "" when it does not exist.
+std::string shared_dir();
+std::string source_dir();
+
+}  // namespace pagc::test

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "ops/elementwise.h"
+#include "test_support.h"
+
+using namespace pagc;
+using ops::Activation;
+using ops::Elementwise;
+
+class ElementwiseTest : public testing::TestWithParam<std::tuple<Elementwise::Kind, Activation, int>> {};
+
+TEST_P(ElementwiseTest, MatchesCpu) {
+  auto [kind, act, n] = GetParam();
+  auto& ctx = test::context();
+  auto av = test::random_vector(n, 11, -4, 4), bv = test::random_vector(n, 12, -4, 4);
+  Tensor a = test::tensor_from({n}, av), b = test::tensor_from({n}, bv), o = test::nan_tensor({n});
+  Elementwise::Params p{kind, act, 1.5f, -0.5f};
+  Elementwise op(ctx, p);
+  Recording rec(ctx);
+  op.record(rec, a, b, o);
+  rec.submit();
+  std::vector<float> ref;
+  Elementwise::reference(p, av, bv, ref);
+  // Tolerance: fp32 exact except GELU's erf fit (|err| ≤ 1.2e-7) and exp in sigmoid.
+  EXPECT_LE(test::max_abs_diff(download(ctx, o), ref), 1e-6);
+  for (auto t : {a, b, o}) test::release(t);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, ElementwiseTest,
+    testing::Combine(testing::Values(Elementwise::Kind::Unary, Elementwise::Kind::Add, Elementwise::Kind::Mul,
+                                     Elementwise::Kind::Affine),
+                     testing::Values(Activation::None, Activation::Relu, Activation::Gelu, Activation::Sigmoid),
+                     testing::Values(1, 63, 4097)));
+
+TEST(Elementwise, LargeCountUsesTwoDimensionalGrid) {
+  // 65535·64 < n: needs the y dimension of the grid.
+  const int n = 65535 * 64 + 1000;
+  auto& ctx = test::context();
+  auto av = test::random_vector(n, 13);
+  Tensor a = test::tensor_from({n}, av), o = test::nan_tensor({n});
+  Elementwise op(ctx, {Elementwise::Kind::Affine, Activation::None, 2.0f, 1.0f});
+  Recording rec(ctx);
+  op.record(rec, a, a, o);
+  rec.submit();
+  auto ov = download(ctx, o);
+  for (int i = 0; i < n; i += 997) ASSERT_FLOAT_EQ(ov[i], 2 * av[i] + 1) << i;
+  ASSERT_FLOAT_EQ(ov[n - 1], 2 * av[n - 1] + 1);
+  test::release(a);
+  test::release(o);
+}
+
+TEST(Elementwise, MismatchedShapesAreAClearError) {
+  auto& ctx = test::context();
+  Tensor a = test::nan_tensor({10}), b = test::nan_tensor({11});
+  Elementwise op(ctx, {Elementwise::Kind::Add, Activation::None});
+  Recording rec(ctx);
+  try {
+    op.record(rec, a, b, a);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("second input [11] differs from [10]"), std::string::npos) << e.what();
+  }
+  test::release(a);
+  test::release(b);
+}
