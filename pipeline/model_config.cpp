@@ -1,5 +1,6 @@
 #include "pipeline/model_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -523,6 +524,7 @@ void check_tensors(const ModelConfig& c, const SafeTensors& st) {
   }
   for (const auto& n : st.names())
     if (!by_name.count(n) && !ignored.count(n)) unexpected.push_back(quoted(n));
+  std::sort(unexpected.begin(), unexpected.end());
 
   const std::string file = "safetensors '" + st.path() + "': ";
   if (!missing.empty() || !unexpected.empty() || !wrong_shape.empty()) {
