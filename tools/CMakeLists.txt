@@ -1,11 +1,11 @@
 file(GLOB PAGC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pagc/*.cpp)
 add_executable(pagc_cli ${PAGC_CLI_SOURCES})
-set_target_properties(pagc_cli PROPERTIES OUTPUT_NAME pagc)
+set_target_properties(pagc_cli PROPERTIES OUTPUT_NAME pagc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(pagc_cli PRIVATE pagc CLI11::CLI11)
 
 file(GLOB PAGC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(PAGC_BENCH_SOURCES)
   add_executable(pagc_bench ${PAGC_BENCH_SOURCES})
-  set_target_properties(pagc_bench PROPERTIES OUTPUT_NAME pagc-bench)
+  set_target_properties(pagc_bench PROPERTIES OUTPUT_NAME pagc-bench RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   target_link_libraries(pagc_bench PRIVATE pagc CLI11::CLI11)
 endif()
