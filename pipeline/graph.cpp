@@ -1,0 +1,65 @@
+#include "pipeline/graph.h"
+
+#include "engine/error.h"
+
+namespace pagc {
+
+Graph::TensorId Graph::add_tensor(const std::string& name, std::vector<int64_t> shape) {
+  if (by_name_.count(name)) throw Error(ErrorKind::Internal, "graph: tensor '" + name + "' declared twice");
+  TensorInfo t;
+  t.name = name;
+  t.shape = std::move(shape);
+  t.tensor.shape = t.shape;
+  tensors_.push_back(std::move(t));
+  const TensorId id = static_cast<TensorId>(tensors_.size() - 1);
+  by_name_[name] = id;
+  return id;
+}
+
+void Graph::keep(TensorId id) { tensors_.at(id).kept = true; }
+void Graph::mark_input(TensorId id) { tensors_.at(id).input = true; }
+
+void Graph::add_node(const std::string& name, std::vector<TensorId> uses, RecordFn record) {
+  for (TensorId id : uses)
+    if (id < 0 || static_cast<size_t>(id) >= tensors_.size())
+      throw Error(ErrorKind::Internal, "graph: node '" + name + "' uses an undeclared tensor");
+  nodes_.push_back({name, std::move(uses), std::move(record)});
+}
+
+Graph::TensorId Graph::find(const std::string& name) const {
+  auto it = by_name_.find(name);
+  return it == by_name_.end() ? -1 : it->second;
+}
+
+void Graph::allocate(Arena& arena) {
+  const int last_node = static_cast<int>(nodes_.size()) - 1;
+  std::vector<LiveRange> ranges(tensors_.size());
+  std::vector<bool> used(tensors_.size(), false);
+  for (size_t n = 0; n < nodes_.size(); ++n)
+    for (TensorId id : nodes_[n].uses) {
+      LiveRange& r = ranges[id];
+      if (!used[id]) r.first = static_cast<int>(n);
+      r.last = static_cast<int>(n);
+      used[id] = true;
+    }
+  for (size_t i = 0; i < tensors_.size(); ++i) {
+    ranges[i].bytes = static_cast<uint64_t>(tensors_[i].tensor.numel()) * 4;
+    if (!used[i] || tensors_[i].input) ranges[i].first = 0;
+    if (tensors_[i].kept || !used[i]) ranges[i].last = std::max(last_node, 0);
+  }
+  plan_ = plan_memory(ranges, 256);
+  block_ = arena.allocate(std::max<uint64_t>(plan_.total_bytes, 256));
+  for (size_t i = 0; i < tensors_.size(); ++i)
+    tensors_[i].tensor.range = block_.sub(plan_.offsets[i], std::max<uint64_t>(ranges[i].bytes, 16));
+}
+
+void Graph::release(Arena& arena) {
+  if (block_.valid()) arena.release(block_);
+  block_ = {};
+}
+
+void Graph::record(Recording& rec) const {
+  for (const Node& n : nodes_) n.record(rec);
+}
+
+}  // namespace pagc
