@@ -1,6 +1,7 @@
 #include "engine/recording.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "engine/context.h"
 #include "engine/error.h"
@@ -14,6 +15,9 @@ constexpr uint32_t kQueriesPerPool = 1024;
 }  // namespace
 
 Recording::Recording(Context& ctx, RecordingOptions options) : ctx_(ctx), options_(options) {
+  // Debug switch: PAGC_DISABLE_BARRIERS=1 records no hazard barriers (to show that validation or a
+  // wrong result catches it; never for real use).
+  if (const char* e = std::getenv("PAGC_DISABLE_BARRIERS"); e && e[0] == '1') barriers_disabled_ = true;
   if (options_.profile && !ctx_.caps().timestamps)
     throw Error(ErrorKind::MissingFeature,
                 "profiling needs GPU timestamps, which device '" + ctx_.caps().name + "' lacks");
@@ -159,7 +163,7 @@ void Recording::dispatch(const Dispatch& d) {
   rec.flops = d.flops;
   rec.bytes = d.bytes;
   rec.barrier_before = need;
-  if (need) barrier();
+  if (need && !barriers_disabled_) barrier();
 
   VkDescriptorSet set = allocate_set(p);
   std::vector<VkWriteDescriptorSet> writes(d.bindings.size());

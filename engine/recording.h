@@ -98,6 +98,7 @@ class Recording {
   bool finished_ = false;
   std::vector<PendingRange> pending_reads_, pending_writes_;
   uint32_t barriers_ = 0;
+  bool barriers_disabled_ = false;
   std::vector<VkDescriptorPool> pools_;
   uint32_t sets_in_pool_ = 0;
   std::vector<VkBufferView> views_;

@@ -132,3 +132,26 @@ TEST(Recording, RejectsDispatchAfterFinish) {
   EXPECT_THROW(op.record(rec, x, x, x), Error);
   test::release(x);
 }
+
+TEST(Recording, ValidationCatchesAMissingBarrier) {
+  // Proves the harness would see a hazard the recorder failed to cover: with barriers switched
+  // off, synchronization validation reports the read-after-write.
+  auto& ctx = test::context();
+  if (!ctx.validation_enabled()) GTEST_SKIP() << "validation layer not installed";
+  test::absorb_validation_messages();
+  setenv("PAGC_DISABLE_BARRIERS", "1", 1);
+  {
+    Tensor x = test::tensor_from({4096}, test::random_vector(4096, 8));
+    Tensor y = test::nan_tensor({4096});
+    Elementwise op(ctx, affine(2, 0));
+    Recording rec(ctx);
+    op.record(rec, x, x, y);
+    op.record(rec, y, y, x);
+    EXPECT_EQ(rec.barrier_count(), 0u);
+    rec.submit();
+    test::release(x);
+    test::release(y);
+  }
+  unsetenv("PAGC_DISABLE_BARRIERS");
+  EXPECT_GE(test::absorb_validation_messages(), 1u) << "sync validation did not report the hazard";
+}

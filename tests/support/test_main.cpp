@@ -8,17 +8,27 @@
 
 #include "engine/validation.h"
 
+namespace pagc::test {
+extern uint64_t g_absorbed_errors, g_absorbed_warnings;
+}
+
 namespace {
 
 class ValidationListener : public testing::EmptyTestEventListener {
  public:
   void OnTestStart(const testing::TestInfo&) override {
     before_ = pagc::validation::counts();
+    pagc::test::g_absorbed_errors = before_.errors;
+    pagc::test::g_absorbed_warnings = before_.warnings;
     pagc::validation::clear_recent_messages();
   }
   void OnTestEnd(const testing::TestInfo& info) override {
     const auto now = pagc::validation::counts();
-    const auto errors = now.errors - before_.errors, warnings = now.warnings - before_.warnings;
+    total_absorbed_ += (pagc::test::g_absorbed_errors - before_.errors) +
+                       (pagc::test::g_absorbed_warnings - before_.warnings);
+    // Messages a test provoked on purpose and absorbed do not count.
+    const auto errors = now.errors - pagc::test::g_absorbed_errors;
+    const auto warnings = now.warnings - pagc::test::g_absorbed_warnings;
     if (errors || warnings) {
       std::string msgs;
       for (const auto& m : pagc::validation::recent_messages()) msgs += "\n  " + m;
@@ -28,13 +38,16 @@ class ValidationListener : public testing::EmptyTestEventListener {
   }
   void OnTestProgramEnd(const testing::UnitTest&) override {
     const auto c = pagc::validation::counts();
-    std::printf("[validation] layer %s: %llu errors, %llu warnings\n", enabled_ ? "on" : "not installed",
-                static_cast<unsigned long long>(c.errors), static_cast<unsigned long long>(c.warnings));
+    std::printf("[validation] layer %s: %llu errors, %llu warnings (%llu provoked on purpose)\n",
+                enabled_ ? "on" : "not installed", static_cast<unsigned long long>(c.errors),
+                static_cast<unsigned long long>(c.warnings), static_cast<unsigned long long>(absorbed_total()));
   }
   bool enabled_ = false;
 
  private:
   pagc::validation::Counts before_;
+  uint64_t total_absorbed_ = 0;
+  uint64_t absorbed_total() const { return total_absorbed_; }
 };
 
 }  // namespace

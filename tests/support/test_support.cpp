@@ -7,6 +7,8 @@
 #include <memory>
 #include <random>
 
+#include "engine/validation.h"
+
 namespace pagc::test {
 
 Context& context() {
@@ -75,6 +77,16 @@ std::string shared_dir() {
   const char* d = std::getenv("PAGC_SHARED_DIR");
   std::string dir = d && *d ? d : "../shared";
   return std::filesystem::is_directory(dir) ? dir : "";
+}
+
+uint64_t g_absorbed_errors = 0, g_absorbed_warnings = 0;  // read by the listener in test_main
+
+uint64_t absorb_validation_messages() {
+  const auto c = validation::counts();
+  const uint64_t n = (c.errors - g_absorbed_errors) + (c.warnings - g_absorbed_warnings);
+  g_absorbed_errors = c.errors;
+  g_absorbed_warnings = c.warnings;
+  return n;
 }
 
 std::string source_dir() {

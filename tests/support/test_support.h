@@ -33,4 +33,8 @@ double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b);
 std::string shared_dir();
 std::string source_dir();
 
+// Validation messages raised so far in this test are expected (a test that provokes them on
+// purpose); the harness then does not fail the test for them. Returns how many there were.
+uint64_t absorb_validation_messages();
+
 }  // namespace pagc::test
