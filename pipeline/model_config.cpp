@@ -336,9 +336,11 @@ void validate(const ModelConfig& c) {
               std::to_string(c.depths[s]));
     if (c.heads[s] < 1 || c.stage_channels(s) % c.heads[s] != 0)
       invalid("heads" + stage + " must be a positive divisor of the channels, found " + std::to_string(c.heads[s]));
-    if (c.mlp_hidden(s) < 1)
-      invalid("mlp_ratio " + fmt_double(c.mlp_ratio) + " gives a LeFF hidden width of 0 at " + kStageNames[s] +
-              " (" + std::to_string(c.stage_channels(s)) + " channels)");
+    const double hidden = c.stage_channels(s) * c.mlp_ratio;
+    if (hidden < 1 || hidden > kMaxWidth)
+      invalid("mlp_ratio " + fmt_double(c.mlp_ratio) + " gives a LeFF hidden width of " +
+              std::to_string(static_cast<long long>(hidden)) + " at " + kStageNames[s] + " (" +
+              std::to_string(c.stage_channels(s)) + " channels), expected 1 to " + std::to_string(kMaxWidth));
   }
   if (c.decoders.layout || c.decoders.pose) {
     if (c.embed_dim % 2 != 0)
@@ -529,6 +531,8 @@ void check_tensors(const ModelConfig& c, const SafeTensors& st) {
   const std::string file = "safetensors '" + st.path() + "': ";
   if (!missing.empty() || !unexpected.empty() || !wrong_shape.empty()) {
     std::string msg = file + "tensors do not match the model (" + describe(c) + "):";
+    if (!st.has("input_proj.proj.0.weight") && !st.has("output_proj.proj.0.weight"))
+      msg = file + "not a PanoFormer/PAGCNet checkpoint (no input_proj or output_proj tensors); against " + describe(c) + ":";
     auto part = [&](const std::vector<std::string>& v, const std::string& what) {
       if (v.empty()) return;
       if (msg.back() != ':') msg += ";";

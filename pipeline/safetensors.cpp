@@ -77,28 +77,61 @@ const char* json_type(const json& j) {
   }
 }
 
-// Deeply nested JSON is the one input that could exhaust the stack while a json value is built
-// or destroyed; a valid header nests 3 deep, so refuse anything past the limit before parsing.
-bool nesting_within(const char* s, std::size_t n, int limit) {
-  int depth = 0;
-  bool in_string = false, escaped = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    const char c = s[i];
-    if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    else if (c == '{' || c == '[') {
-      if (++depth > limit) return false;
-    } else if (c == '}' || c == ']') {
-      --depth;
-    }
+// A first, DOM-free pass over the header with nlohmann's SAX parser (which is iterative): it
+// refuses syntax errors, nesting past the limit (before a DOM could be built and destroyed
+// recursively) and duplicate keys in any object (which the DOM parser silently merges, making a
+// file with two entries of one name ambiguous).
+class HeaderCheck final : public nlohmann::json_sax<json> {
+ public:
+  explicit HeaderCheck(int max_depth) : max_depth_(max_depth) {}
+  std::string error;  // set when the pass fails
+
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override {
+    keys_.emplace_back();
+    return deeper();
   }
-  return true;
-}
+  bool key(string_t& k) override {
+    if (!keys_.empty() && !keys_.back().insert(k).second) {
+      error = "header has the key '" + printable(k) + "' twice";
+      return false;
+    }
+    return true;
+  }
+  bool end_object() override {
+    keys_.pop_back();
+    --depth_;
+    return true;
+  }
+  bool start_array(std::size_t) override { return deeper(); }
+  bool end_array() override {
+    --depth_;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    std::string what = e.what();
+    const auto close = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && close != std::string::npos) what = what.substr(close + 2);
+    error = "header is not valid JSON: " + printable(what);
+    return false;
+  }
+
+ private:
+  bool deeper() {
+    if (++depth_ <= max_depth_) return true;
+    error = "header JSON nests deeper than " + std::to_string(max_depth_) + " levels (a safetensors header nests 3)";
+    return false;
+  }
+  int max_depth_;
+  int depth_ = 0;
+  std::vector<std::set<std::string>> keys_;
+};
 
 // Non-negative integer from a header number, or false.
 bool as_u64(const json& j, std::uint64_t* out) {
@@ -314,39 +347,22 @@ void SafeTensors::parse(const std::uint8_t* bytes, std::uint64_t size) {
 
   const char* hdr = reinterpret_cast<const char*>(bytes + 8);
   const auto hlen = static_cast<std::size_t>(header_len);
-  if (!nesting_within(hdr, hlen, kMaxJsonDepth))
-    fail(bad, "header JSON nests deeper than " + std::to_string(kMaxJsonDepth) +
-                  " levels (a safetensors header nests 3)");
-
-  // Duplicate keys are silently merged by the parser; a file with two entries of one name is
-  // ambiguous, so record the first duplicate per object and refuse it below.
-  std::vector<std::set<std::string>> open_objects;
-  std::string duplicate;
+  HeaderCheck check(kMaxJsonDepth);
+  bool ok = false;
+  try {
+    ok = json::sax_parse(hdr, hdr + hlen, &check);
+  } catch (const json::exception& e) {  // number overflow and the like
+    check.error = std::string("header is not valid JSON: ") + printable(e.what());
+  }
+  if (!ok) fail(bad, check.error.empty() ? "header is not valid JSON" : check.error);
   json header;
   try {
-    header = json::parse(
-        hdr, hdr + hlen,
-        [&](int /*depth*/, json::parse_event_t event, json& parsed) {
-          if (event == json::parse_event_t::object_start) {
-            open_objects.emplace_back();
-          } else if (event == json::parse_event_t::object_end) {
-            if (!open_objects.empty()) open_objects.pop_back();
-          } else if (event == json::parse_event_t::key && !open_objects.empty() &&
-                     duplicate.empty() && parsed.is_string()) {
-            const auto& k = parsed.get_ref<const std::string&>();
-            if (!open_objects.back().insert(k).second) duplicate = k;
-          }
-          return true;
-        });
-  } catch (const json::exception& e) {
-    std::string what = e.what();
-    const auto close = what.find("] ");
-    if (what.rfind("[json.exception", 0) == 0 && close != std::string::npos) what = what.substr(close + 2);
-    fail(bad, "header is not valid JSON: " + printable(what));
+    header = json::parse(hdr, hdr + hlen);
+  } catch (const json::exception& e) {  // not expected after the SAX pass
+    fail(bad, std::string("header is not valid JSON: ") + printable(e.what()));
   }
   if (!header.is_object())
     fail(bad, std::string("header is JSON but ") + json_type(header) + ", expected an object");
-  if (!duplicate.empty()) fail(bad, "header has the key '" + printable(duplicate) + "' twice");
 
   const std::uint64_t data_size = size - 8 - header_len;
   data_ = bytes + 8 + header_len;
