@@ -1,0 +1,235 @@
+// GEOMETRY.md §2.4: Manhattan layout decoding (T6), peaks, votes, fallbacks, corner formats.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/geometry/analytic_scenes.h"
+#include "pipeline/geometry/background_depth_ref.h"
+#include "pipeline/geometry/layout_corners.h"
+#include "pipeline/geometry/layout_decode.h"
+
+using namespace pagc::geometry;
+
+namespace {
+
+constexpr int W = 1024, H = 512;
+
+// HorizonNet's corner target 0.96^dist (wrap-aware distance to the nearest listed corner column),
+// as logits.
+std::vector<double> corner_logits(const std::vector<double>& corner_x, double scale = 1.0) {
+  std::vector<double> z(W);
+  for (int x = 0; x < W; ++x) {
+    double d = 1e9;
+    for (double c : corner_x) {
+      const double a = std::abs(x - c);
+      d = std::min({d, a, W - a});
+    }
+    const double p = std::min(scale * std::pow(0.96, d), 1.0 - 1e-9);
+    z[x] = std::log(p / (1.0 - p));
+  }
+  return z;
+}
+
+std::vector<double> xs_of(const CornerLayout& c) {
+  std::vector<double> v;
+  for (const auto& k : c.corners) v.push_back(k.x);
+  return v;
+}
+
+// Distance from each expected vertex to the nearest decoded vertex.
+double max_vertex_error(const FloorPlan& got, const FloorPlan& want) {
+  double m = 0;
+  for (const auto& w : want) {
+    double d = 1e9;
+    for (const auto& g : got) d = std::min(d, (g - w).norm());
+    m = std::max(m, d);
+  }
+  return m;
+}
+
+}  // namespace
+
+// T6: exact BOX boundaries + exact peak columns → corners within 0.01 px, walls within 1 mm.
+TEST(LayoutDecode, T6_ManhattanBox) {
+  const AnalyticRoom box = box_room();
+  const ColumnBoundaries b = render_boundaries(box.plan, box.h_c, box.h_u, W);
+  const CornerLayout gt = corners_from_floor_plan(box.plan, box.h_c, box.h_u, W, H);
+  const std::vector<double> z = corner_logits(xs_of(gt));
+  for (LayoutDecodeMode mode : {LayoutDecodeMode::General, LayoutDecodeMode::Cuboid}) {
+    LayoutDecodeOptions opt;
+    opt.mode = mode;
+    const LayoutDecodeResult r =
+        decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H, opt);
+    ASSERT_TRUE(r.valid) << r.note;
+    EXPECT_EQ(r.cuboid, mode == LayoutDecodeMode::Cuboid);
+    EXPECT_EQ(r.peaks, (std::vector<int>{91, 451, 631, 865}));
+    EXPECT_NEAR(r.ratio.kappa, 1.3 / 1.5, 1e-12);
+    ASSERT_EQ(r.corners.corners.size(), 4u);
+    for (size_t k = 0; k < 4; ++k) {
+      EXPECT_NEAR(r.corners.corners[k].x, gt.corners[k].x, 0.01) << k;
+      EXPECT_NEAR(r.corners.corners[k].y_ceil, gt.corners[k].y_ceil, 0.01) << k;
+      EXPECT_NEAR(r.corners.corners[k].y_floor, gt.corners[k].y_floor, 0.01) << k;
+    }
+    EXPECT_LT(max_vertex_error(r.metric_plan(box.h_c), box.plan), 1e-3);
+    // walls: x = 2.8 / −1.2 (x_pp), z = 3.1 / −1.9 (y_pp = −z), in metres
+    const double s = box.h_c / std::abs(r.ratio.z1);
+    for (const auto& w : r.walls) {
+      const double v = s * w.value;
+      const double want = w.type == 0 ? (v > 0 ? 2.8 : -1.2) : (v > 0 ? 1.9 : -3.1);
+      EXPECT_NEAR(v, want, 1e-3);
+      EXPECT_NEAR(w.score, 1.0, 0.01);
+    }
+  }
+}
+
+// The manhattan path of the reference: decode, ray-cast the polygon, render D_b.
+TEST(LayoutDecode, ManhattanBackgroundDepthBox) {
+  const AnalyticRoom box = box_room();
+  const ColumnBoundaries b = render_boundaries(box.plan, box.h_c, box.h_u, W);
+  const PrismDepth truth = render_room_depth(box.plan, box.h_c, box.h_u, W, H);
+  const std::vector<double> z =
+      corner_logits(xs_of(corners_from_floor_plan(box.plan, box.h_c, box.h_u, W, H)));
+  BackgroundDepthInputs<double> in;
+  in.width = W;
+  in.height = H;
+  in.phi_ceil = b.phi_ceil.data();
+  in.phi_floor = b.phi_floor.data();
+  in.corner_logit = z.data();
+  in.depth = truth.depth.data();
+  const auto m = compute_background_depth_manhattan(in);
+  ASSERT_TRUE(m.used_polygon) << m.layout.note;
+  EXPECT_TRUE(m.result.polygon_mode);
+  EXPECT_NEAR(m.result.h_c, 1.5, 1e-9);
+  double e = 0;
+  for (size_t i = 0; i < truth.depth.size(); ++i)
+    e = std::max(e, std::abs(m.result.background_depth[i] - truth.depth[i]));
+  EXPECT_LT(e, 2e-3);  // walls within 1 mm, magnified at grazing angles
+}
+
+// L room. With HorizonNet's window (26 columns) the peaks of v5 (388.9) and v3 (399.2) merge and
+// the decoder returns the camera's arm, [−4.4, 1.6] × [−1.3, 1.7], as HorizonNet does. With a
+// small window the step wall is inferred through the occluding corner and all 6 vertices,
+// the occluded v4 included, come back.
+TEST(LayoutDecode, LRoomGeneral) {
+  const AnalyticRoom l = l_room();
+  const ColumnBoundaries b = render_boundaries(l.plan, l.h_c, l.h_u, W);
+  // non-occluded corners only (v4 at 464.3 is hidden), as in the training target
+  const std::vector<double> z = corner_logits({208.680402, 388.870846, 399.222781, 634.562885,
+                                               878.700310});
+  const LayoutDecodeResult arm =
+      decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H);
+  ASSERT_TRUE(arm.valid) << arm.note;
+  EXPECT_EQ(arm.peaks.size(), 4u);
+  EXPECT_LT(max_vertex_error(arm.metric_plan(l.h_c), {{-4.4, -1.3}, {-4.4, 1.7}, {1.6, 1.7}, {1.6, -1.3}}),
+            1e-3);
+
+  LayoutDecodeOptions opt;
+  opt.peak_window_fraction = 0.01;  // r = 5 columns
+  const LayoutDecodeResult r =
+      decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H, opt);
+  ASSERT_TRUE(r.valid) << r.note;
+  EXPECT_FALSE(r.cuboid);
+  EXPECT_EQ(r.peaks, (std::vector<int>{209, 389, 399, 635, 879}));
+  ASSERT_EQ(r.walls.size(), 6u);
+  int inferred = 0;
+  for (const auto& w : r.walls) inferred += w.group < 0;
+  EXPECT_EQ(inferred, 1);
+  // The step is placed on column 399's ray, 0.22 column before the true corner: ≈ 4 mm.
+  EXPECT_LT(max_vertex_error(r.metric_plan(l.h_c), l.plan), 0.01);
+  const CornerLayout gt = corners_from_floor_plan(l.plan, l.h_c, l.h_u, W, H);
+  ASSERT_EQ(r.corners.corners.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(r.corners.corners[k].x, gt.corners[k].x, 0.5) << k;
+    EXPECT_NEAR(r.corners.corners[k].y_floor, gt.corners[k].y_floor, 0.5) << k;
+  }
+}
+
+TEST(LayoutDecode, PeaksWrapAndAsymmetricWindow) {
+  std::vector<double> p(W, 0.01);
+  // window 26 covers offsets −13 … +12
+  p[100] = 0.9;
+  p[113] = 0.95;  // +13 from 100: outside 100's window, so both are peaks
+  p[300] = 0.9;
+  p[287] = 0.95;  // −13 from 300: inside 300's window, 300 is suppressed
+  p[1020] = 0.8;
+  p[5] = 0.85;  // across the seam: 1020's window reaches column 8
+  const auto peaks = find_corner_peaks(p, 26, 0.05);
+  EXPECT_EQ(peaks, (std::vector<int>{5, 100, 113, 287}));
+  EXPECT_EQ(find_corner_peaks(p, 26, 0.05, 2), (std::vector<int>{113, 287}));  // top 2, by x
+  EXPECT_EQ(find_corner_peaks(p, 26, 0.88), (std::vector<int>{100, 113, 287}));
+}
+
+TEST(LayoutDecode, WallVote) {
+  const std::vector<double> v = {5.1, 0.0, 5.0, 9.0, 0.1, 5.12, 0.2, 5.05};
+  const WallVote a = vote_wall(v, 0.5, false);
+  EXPECT_NEAR(a.value, (5.0 + 5.05 + 5.1 + 5.12) / 4, 1e-12);
+  EXPECT_NEAR(a.score, 0.5, 1e-12);
+  // no run of ≥ 40 %: median, score 0
+  const WallVote b = vote_wall(v, 0.05, false);
+  EXPECT_EQ(b.score, 0.0);
+  EXPECT_NEAR(b.value, 0.5 * (5.0 + 5.05), 1e-12);
+  // HorizonNet's quirk: a group with fewer values than tol votes the median
+  const WallVote c = vote_wall(v, 10.0, true);
+  EXPECT_EQ(c.score, 0.0);
+  EXPECT_NEAR(c.value, 0.5 * (5.0 + 5.05), 1e-12);
+}
+
+// General mode with a single confident peak falls back to the cuboid (top-4 local maxima).
+TEST(LayoutDecode, CuboidFallback) {
+  const AnalyticRoom box = box_room();
+  const ColumnBoundaries b = render_boundaries(box.plan, box.h_c, box.h_u, W);
+  const CornerLayout gt = corners_from_floor_plan(box.plan, box.h_c, box.h_u, W, H);
+  std::vector<double> z = corner_logits(xs_of(gt), 0.04);  // every bump below min_v = 0.05
+  z[91] = 3.0;
+  const LayoutDecodeResult r =
+      decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H);
+  ASSERT_TRUE(r.valid) << r.note;
+  EXPECT_TRUE(r.cuboid);
+  EXPECT_FALSE(r.note.empty());
+  EXPECT_LT(max_vertex_error(r.metric_plan(box.h_c), box.plan), 1e-3);
+}
+
+TEST(LayoutDecode, UvJsonRoundTrip) {
+  const AnalyticRoom l = l_room();
+  const CornerLayout c = corners_from_floor_plan(l.plan, l.h_c, l.h_u, W, H);
+  const nlohmann::json j = to_uv_json(c, 50.0, -50.0 * l.h_c / l.h_u);
+  ASSERT_EQ(j["uv"].size(), 12u);
+  EXPECT_NEAR(j["uv"][0][0].get<double>(), c.corners[0].x / W, 1e-15);
+  EXPECT_LT(j["uv"][0][1].get<double>(), 0.5);  // ceiling point first
+  EXPECT_GT(j["uv"][1][1].get<double>(), 0.5);
+  const CornerLayout back = from_uv_json(nlohmann::json::parse(j.dump()), W, H);
+  ASSERT_EQ(back.corners.size(), c.corners.size());
+  for (size_t k = 0; k < c.corners.size(); ++k) {
+    EXPECT_NEAR(back.corners[k].x, c.corners[k].x, 1e-9);
+    EXPECT_NEAR(back.corners[k].y_floor, c.corners[k].y_floor, 1e-9);
+  }
+  const auto cor = to_cor_id(c);
+  EXPECT_EQ(cor.size(), 12u);
+  EXPECT_EQ(cor[2].x(), cor[3].x());
+}
+
+// A real HorizonNet output (its inference JSON, z0 = 50): every floor point must be the
+// ceiling point's column pushed down to z1 with our row/latitude conventions.
+TEST(LayoutDecode, HorizonNetDemoJsonConventions) {
+  const char* shared = std::getenv("PAGC_SHARED_DIR");
+  if (!shared) GTEST_SKIP() << "PAGC_SHARED_DIR not set: real-data check skipped";
+  const std::filesystem::path p = std::filesystem::path(shared) / "data" /
+                                  "panocontext_horizonnet_demo" /
+                                  "demo_aligned_rgb.layout_pred_horizonnet.json";
+  if (!std::filesystem::exists(p)) GTEST_SKIP() << p << " absent: real-data check skipped";
+  std::ifstream f(p);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const CornerLayout c = from_uv_json(j, W, H);
+  const double z0 = j["z0"].get<double>(), z1 = j["z1"].get<double>();
+  ASSERT_EQ(c.corners.size(), 8u);
+  for (const auto& k : c.corners) {
+    const double rho = z0 / std::tan(-latitude(k.y_ceil, H));
+    EXPECT_NEAR(row_of(std::atan(-z1 / rho), H), k.y_floor, 2e-3);  // float32 file
+  }
+  // Its floor plan is a simple polygon around the camera.
+  const FloorPlan fp = floor_plan_from_corners(c, 1.6);
+  EXPECT_TRUE(contains_origin(fp));
+}
