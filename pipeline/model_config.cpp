@@ -361,6 +361,7 @@ void validate(const ModelConfig& c) {
 }
 
 void validate_input_size(const ModelConfig& c, int h, int w) {
+  validate(c);
   if (h < 32 || h % 32 != 0 || h > kMaxImgH)
     throw Error(ErrorKind::InvalidArgument, "input height " + std::to_string(h) +
                                                 " must be a multiple of 32 in [32, " + std::to_string(kMaxImgH) + "]");
@@ -574,7 +575,7 @@ ModelConfig load_model_config(const SafeTensors& st, std::vector<std::string>* w
 std::string describe(const ModelConfig& c) {
   std::string s = "PAGCNet input ";
   if (c.fixed_input_size())
-    s += std::to_string(c.img_h) + "x" + std::to_string(2 * c.img_h);
+    s += std::to_string(c.img_h) + "x" + std::to_string(2LL * c.img_h);
   else
     s += "any Hx2H, H a multiple of 32 (default " + std::to_string(c.img_h) + ")";
   s += ", embed_dim " + std::to_string(c.embed_dim) + ", depths " + int_list(c.depths) + ", heads " + int_list(c.heads) +

@@ -287,7 +287,8 @@ void SafeTensors::fail(ErrorKind kind, const std::string& msg) const {
 SafeTensors SafeTensors::open(const std::string& path) {
   SafeTensors st;
   st.path_ = path;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO given as the path must not hang the open; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) st.fail(ErrorKind::BadFile, std::string("cannot open: ") + std::strerror(errno));
   struct stat sb {};
   if (fstat(fd, &sb) != 0) {

@@ -1,6 +1,7 @@
 // The safetensors reader and writer: round trips, the golden files, every malformed-file error,
 // and exact F16/BF16 conversion.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -354,6 +355,16 @@ TEST(SafeTensors, OpenReportsThePath) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
   }
+  // A FIFO is refused at once rather than blocking the open.
+  const std::string fifo = temp_dir() + "/fifo.safetensors";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    SafeTensors::open(fifo);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  unlink(fifo.c_str());
 }
 
 TEST(SafeTensors, Float16ConversionIsExact) {
