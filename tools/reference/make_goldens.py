@@ -68,6 +68,14 @@ def synthetic_panorama(h):
     return np.stack([r, g, b], axis=-1).astype(np.uint8)
 
 
+def fnv1a64_bytes(data):
+    """FNV-1a 64 of a byte string (numpy-free loop; used for the 1.5 MB synthetic image)."""
+    h = seeded_init.FNV_OFFSET
+    for byte in data:
+        h = ((h ^ byte) * seeded_init.FNV_PRIME) & seeded_init.MASK64
+    return h
+
+
 def load_png(path):
     return np.array(Image.open(path).convert("RGB"), dtype=np.uint8)
 
@@ -180,8 +188,10 @@ def make_full(runs=3):
     }
     meta = meta_for(cfg, SEEDS["full"], "make_goldens.synthetic_panorama(512), "
                     "tests/data/README.md")
-    meta["pagc.torch_forward_s_median"] = "%.3f" % statistics.median(times)
-    meta["pagc.torch_peak_rss_gib"] = "%.3f" % rss_gib
+    meta["pagc.image_fnv1a64"] = "0x%016x" % fnv1a64_bytes(img.tobytes())
+    meta["pagc.layout"] = ("depth_f16 HxW float16 (D_p); depth_pool4, seg_bg_pool4, seg_ir_pool4: "
+                           "4x4 average pools (H/4 x W/4) of D_p, z_bg, z_ir in float32; layout 3xW "
+                           "[corner, phi_c, phi_f]; pose [h_c, h_u]")
     safetensors_io.save(os.path.join(d, "fingerprint.safetensors"), t, meta)
     print(f"full 512x1024, 2 threads: forward runs {', '.join('%.2f' % s for s in times)} s, "
           f"median {statistics.median(times):.2f} s, peak RSS {rss_gib:.2f} GiB")
