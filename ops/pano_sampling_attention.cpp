@@ -1,0 +1,162 @@
+#include "ops/pano_sampling_attention.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pagc::ops {
+namespace {
+
+const char* kOp = "pano_sampling_attention";
+
+PanoSamplingAttention::Params normalised(PanoSamplingAttention::Params p) {
+  if (p.v_ld == 0) p.v_ld = p.C;
+  if (p.off_ld == 0) p.off_ld = 18 * p.heads;
+  if (p.logit_ld == 0) p.logit_ld = 9 * p.heads;
+  if (p.out_ld == 0) p.out_ld = p.C;
+  return p;
+}
+
+std::string s(int64_t v) { return std::to_string(v); }
+
+// Sampler scale n/(n−1) of the official (n−1)-normalised grid with align_corners=False.
+double axis_scale(int64_t n) { return static_cast<double>(n) / static_cast<double>(std::max<int64_t>(n - 1, 1)); }
+
+// Floats a strided {H·W rows} operand spans: last row's start + its slice.
+int64_t span(int64_t rows, int64_t ld, int64_t offset, int64_t width) { return (rows - 1) * ld + offset + width; }
+
+}  // namespace
+
+PanoSamplingAttention::Params PanoSamplingAttention::Params::concatenated(int64_t H, int64_t W, int64_t C,
+                                                                          int64_t heads) {
+  Params p;
+  p.H = H;
+  p.W = W;
+  p.C = C;
+  p.heads = heads;
+  p.off_ld = p.logit_ld = 27 * heads;
+  p.off_offset = 0;
+  p.logit_offset = 18 * heads;
+  return p;
+}
+
+PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params) : params_(normalised(params)) {
+  const Params& p = params_;
+  require(p.H > 0 && p.W > 0, kOp, "level " + s(p.H) + "x" + s(p.W) + " must be positive");
+  require(p.heads > 0 && p.C > 0 && p.C % p.heads == 0, kOp,
+          "C " + s(p.C) + " must be a positive multiple of heads " + s(p.heads));
+  const int64_t ch = p.C / p.heads;
+  require(ch % 4 == 0, kOp, "head width C/heads = " + s(ch) + " must be a multiple of 4 (vec4 texel reads)");
+  require(p.v_ld % 4 == 0 && p.v_offset % 4 == 0 && p.v_offset >= 0 && p.v_offset + p.C <= p.v_ld, kOp,
+          "value slice [" + s(p.v_offset) + ", +" + s(p.C) + ") of row stride " + s(p.v_ld) +
+              " must fit and be 4-aligned");
+  require(p.out_ld % 4 == 0 && p.out_offset % 4 == 0 && p.out_offset >= 0 && p.out_offset + p.C <= p.out_ld,
+          kOp, "output slice [" + s(p.out_offset) + ", +" + s(p.C) + ") of row stride " + s(p.out_ld) +
+                   " must fit and be 4-aligned");
+  require(p.off_offset >= 0 && p.off_offset + 18 * p.heads <= p.off_ld, kOp,
+          "offset slice [" + s(p.off_offset) + ", +" + s(18 * p.heads) + ") exceeds row stride " + s(p.off_ld));
+  require(p.logit_offset >= 0 && p.logit_offset + 9 * p.heads <= p.logit_ld, kOp,
+          "logit slice [" + s(p.logit_offset) + ", +" + s(9 * p.heads) + ") exceeds row stride " + s(p.logit_ld));
+  // Indices are 32-bit in the shader.
+  const int64_t tokens = p.H * p.W;
+  const int64_t largest = std::max({span(tokens, p.v_ld, p.v_offset, p.C), span(tokens, p.off_ld, p.off_offset, 18 * p.heads),
+                                    span(tokens, p.logit_ld, p.logit_offset, 9 * p.heads),
+                                    span(tokens, p.out_ld, p.out_offset, p.C), tokens * 18});
+  require(largest < (int64_t(1) << 31), kOp, "operands of " + s(largest) + " floats exceed 32-bit indexing");
+  require(static_cast<uint64_t>(span(tokens, p.v_ld, p.v_offset, p.C) / 4) <= ctx.caps().max_texel_buffer_elements,
+          kOp, "value map of " + s(span(tokens, p.v_ld, p.v_offset, p.C) / 4) +
+                   " texels exceeds the device's maxTexelBufferElements " +
+                   std::to_string(ctx.caps().max_texel_buffer_elements));
+
+  // Widest chunk that divides the head: 8 vec4 accumulators keep register pressure modest.
+  for (int64_t c : {32, 16, 8, 4})
+    if (ch % c == 0) {
+      chunk_ = c;
+      break;
+    }
+
+  texel_alignment_ = std::max<uint64_t>(ctx.caps().min_texel_buffer_offset_alignment, 1);
+
+  PipelineDesc desc;
+  desc.shader = "pano_sampling_attention";
+  desc.bindings = {BindKind::UniformTexel, BindKind::Storage, BindKind::Storage, BindKind::Storage,
+                   BindKind::Storage};
+  auto u = [](int64_t v) { return static_cast<uint32_t>(v); };
+  desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, u(p.heads)).constant(3, u(ch)).constant(4, u(chunk_));
+  desc.constant(5, u(p.v_ld)).constant(6, u(p.v_offset)).constant(7, u(p.off_ld)).constant(8, u(p.off_offset));
+  desc.constant(9, u(p.logit_ld)).constant(10, u(p.logit_offset)).constant(11, u(p.out_ld)).constant(12, u(p.out_offset));
+  desc.constant_f(13, static_cast<float>(axis_scale(p.H))).constant_f(14, static_cast<float>(axis_scale(p.W)));
+  pipeline_ = &ctx.pipeline(desc);
+}
+
+void PanoSamplingAttention::record(Recording& rec, const Tensor& v, const Tensor& offsets, const Tensor& logits,
+                                   const Tensor& ref, const Tensor& out, const std::string& stage) const {
+  const Params& p = params_;
+  const int64_t tokens = p.H * p.W;
+  const int64_t v_span = span(tokens, p.v_ld, p.v_offset, p.C);
+  require_size(v, v_span, kOp, "value map");
+  require_size(offsets, span(tokens, p.off_ld, p.off_offset, 18 * p.heads), kOp, "offsets");
+  require_size(logits, span(tokens, p.logit_ld, p.logit_offset, 9 * p.heads), kOp, "logits");
+  require(ref.numel() == tokens * 18, kOp,
+          "reference points " + ref.shape_str() + " are not [" + s(p.H) + "," + s(p.W) + ",9,2]");
+  require_size(ref, tokens * 18, kOp, "reference points");
+  require_size(out, span(tokens, p.out_ld, p.out_offset, p.C), kOp, "output");
+  require(v.range.offset % texel_alignment_ == 0, kOp,
+          "value map at byte offset " + std::to_string(v.range.offset) + " is not aligned to the device's " +
+              std::to_string(texel_alignment_) + "-byte texel-buffer offset alignment");
+  const BufferRange v_r = v.range.sub(0, static_cast<VkDeviceSize>(v_span) * 4);
+  const BufferRange o_r = out.range.sub(0, static_cast<VkDeviceSize>(span(tokens, p.out_ld, p.out_offset, p.C)) * 4);
+  for (const BufferRange* in : {&v_r, &offsets.range, &logits.range, &ref.range})
+    require(!o_r.overlaps(*in), kOp, "output overlaps an input (the kernel reads and writes in one pass)");
+
+  Dispatch d;
+  d.pipeline = pipeline_;
+  d.bindings = {{v_r, Access::Read},
+                {offsets.range, Access::Read},
+                {logits.range, Access::Read},
+                {ref.range.sub(0, static_cast<VkDeviceSize>(tokens) * 18 * 4), Access::Read},
+                {o_r, Access::Write}};
+  set_groups_1d(d, div_up(static_cast<uint64_t>(tokens) * p.C / chunk_, 64));
+  d.op = kOp;
+  d.stage = stage;
+  // Per sample·channel: 4 taps × (mul + add).
+  d.flops = 8 * sample_channels();
+  d.bytes = 4ull * (4 * sample_channels() + tokens * (27 * p.heads + 18 + p.C));
+  rec.dispatch(d);
+}
+
+void PanoSamplingAttention::reference(const Params& params, const std::vector<float>& v,
+                                      const std::vector<float>& offsets, const std::vector<float>& logits,
+                                      const std::vector<float>& ref, std::vector<float>& out) {
+  const Params p = normalised(params);
+  const int64_t tokens = p.H * p.W, ch = p.C / p.heads;
+  const size_t need = static_cast<size_t>(span(tokens, p.out_ld, p.out_offset, p.C));
+  if (out.size() < need) out.resize(need, 0.0f);
+  const double sy = axis_scale(p.H), sx = axis_scale(p.W);
+  std::vector<double> acc(ch);
+  for (int64_t q = 0; q < tokens; ++q)
+    for (int64_t m = 0; m < p.heads; ++m) {
+      const float* l = &logits[q * p.logit_ld + p.logit_offset + m * 9];
+      const float* o = &offsets[q * p.off_ld + p.off_offset + m * 18];
+      double mx = l[0], e[9], sum = 0;
+      for (int k = 1; k < 9; ++k) mx = std::max(mx, static_cast<double>(l[k]));
+      for (int k = 0; k < 9; ++k) sum += e[k] = std::exp(l[k] - mx);
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (int k = 0; k < 9; ++k) {
+        const double py = static_cast<double>(ref[q * 18 + 2 * k]) + o[2 * k];
+        const double px = static_cast<double>(ref[q * 18 + 2 * k + 1]) + o[2 * k + 1];
+        const double ys = py * sy - 0.5, xs = px * sx - 0.5;
+        const double y0 = std::floor(ys), x0 = std::floor(xs);
+        const double fy = ys - y0, fx = xs - x0, a = e[k] / sum;
+        for (int t = 0; t < 4; ++t) {
+          const double yy = y0 + (t >> 1), xx = x0 + (t & 1);
+          if (!(yy >= 0 && yy <= p.H - 1 && xx >= 0 && xx <= p.W - 1)) continue;  // zero padding
+          const double w = a * ((t >> 1) ? fy : 1 - fy) * ((t & 1) ? fx : 1 - fx);
+          const float* src = &v[(static_cast<int64_t>(yy) * p.W + static_cast<int64_t>(xx)) * p.v_ld + p.v_offset + m * ch];
+          for (int64_t c = 0; c < ch; ++c) acc[c] += w * src[c];
+        }
+      }
+      for (int64_t c = 0; c < ch; ++c) out[q * p.out_ld + p.out_offset + m * ch + c] = static_cast<float>(acc[c]);
+    }
+}
+
+}  // namespace pagc::ops

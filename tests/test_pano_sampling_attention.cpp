@@ -1,0 +1,452 @@
+// Fused PanoFormer sampling attention against the double CPU reference on random inputs (all five
+// levels of a 128×256 input, the spec's channel/head combinations, strided layouts), and bit for
+// bit on constructed cases: one-hot attention over value maps whose channel j is 1 only on pixels
+// of one (row, col) parity, so every output channel is exactly one bilinear tap weight (or 0 when
+// that tap is outside the map) — at zero offsets on the official reference points (equator, poles,
+// the col = W seam), ±50 px offsets, and offsets that leave the map.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <random>
+
+#include "ops/pano_sampling_attention.h"
+#include "ops/reference_points.h"
+#include "test_support.h"
+
+// The expected values below are fp32 expressions that must round exactly as the shader's
+// `precise` math does: no contraction into FMA here either.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
+using namespace pagc;
+using ops::PanoSamplingAttention;
+using Params = PanoSamplingAttention::Params;
+
+namespace {
+
+struct Inputs {
+  std::vector<float> v, off, logit, ref;
+};
+
+// Runs the op once with NaN-filled output (and with the given initial contents when `init` is
+// non-empty, to check a strided output leaves other columns alone). `concatenated` passes the
+// same tensor as offsets and logits.
+std::vector<float> run_gpu(const Params& p, const Inputs& in, bool same_tensor,
+                           const std::vector<float>& init = {}) {
+  auto& ctx = test::context();
+  const int64_t tokens = p.H * p.W;
+  PanoSamplingAttention op(ctx, p);
+  const Params& n = op.params();
+  Tensor v = test::tensor_from({static_cast<int64_t>(in.v.size())}, in.v);
+  Tensor off = test::tensor_from({static_cast<int64_t>(in.off.size())}, in.off);
+  Tensor logit = same_tensor ? off : test::tensor_from({static_cast<int64_t>(in.logit.size())}, in.logit);
+  Tensor ref = test::tensor_from({p.H, p.W, 9, 2}, in.ref);
+  Tensor out = test::nan_tensor({tokens, n.out_ld});
+  if (!init.empty()) upload(ctx, out, init);
+  Recording rec(ctx);
+  op.record(rec, v, off, logit, ref, out, "test");
+  rec.submit();
+  auto result = download(ctx, out);
+  for (const Tensor& t : {v, off, ref, out}) test::release(t);
+  if (!same_tensor) test::release(logit);
+  return result;
+}
+
+std::vector<float> official_ref(int64_t H, int64_t W) { return ops::reference_points(H, W); }
+
+// Random inputs in the op's layouts; offsets mostly within ±2 px, one in ten up to ±50 px.
+Inputs random_inputs(const Params& pp, uint32_t seed, bool same_tensor) {
+  const Params p = PanoSamplingAttention(test::context(), pp).params();
+  const int64_t tokens = p.H * p.W;
+  Inputs in;
+  in.v = test::random_vector(static_cast<size_t>((tokens - 1) * p.v_ld + p.v_offset + p.C), seed);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<float> small(-2.0f, 2.0f), large(-50.0f, 50.0f), lg(-3.0f, 3.0f),
+      u01(0.0f, 1.0f);
+  in.off.assign(static_cast<size_t>((tokens - 1) * p.off_ld + p.off_offset + 18 * p.heads), 0.25f);
+  for (int64_t q = 0; q < tokens; ++q)
+    for (int64_t i = 0; i < 18 * p.heads; ++i)
+      in.off[q * p.off_ld + p.off_offset + i] = u01(rng) < 0.1f ? large(rng) : small(rng);
+  std::vector<float>& lbuf = same_tensor ? in.off : in.logit;
+  const size_t lneed = static_cast<size_t>((tokens - 1) * p.logit_ld + p.logit_offset + 9 * p.heads);
+  if (lbuf.size() < lneed) lbuf.resize(lneed, 0.5f);
+  for (int64_t q = 0; q < tokens; ++q)
+    for (int64_t i = 0; i < 9 * p.heads; ++i) lbuf[q * p.logit_ld + p.logit_offset + i] = lg(rng);
+  in.ref = official_ref(p.H, p.W);
+  return in;
+}
+
+void check_random(const Params& p, uint32_t seed, bool same_tensor, double tol = 1e-5) {
+  Inputs in = random_inputs(p, seed, same_tensor);
+  const Params n = PanoSamplingAttention(test::context(), p).params();
+  const int64_t tokens = p.H * p.W;
+  // Strided output: the columns outside the slice must come back as they were.
+  std::vector<float> init;
+  std::vector<float> want(static_cast<size_t>(tokens * n.out_ld), std::numeric_limits<float>::quiet_NaN());
+  if (n.out_ld != n.C) {
+    init = test::random_vector(want.size(), seed + 7);
+    want = init;
+  }
+  auto got = run_gpu(p, in, same_tensor, init);
+  PanoSamplingAttention::reference(p, in.v, in.off, same_tensor ? in.off : in.logit, in.ref, want);
+  EXPECT_LE(test::rel_l2(got, want), tol) << p.H << "x" << p.W << " C=" << p.C << " M=" << p.heads;
+}
+
+// ---- exact cases -------------------------------------------------------------------------------
+
+int parity(int64_t y, int64_t x) { return static_cast<int>(((y % 2 + 2) % 2) * 2 + (x % 2 + 2) % 2); }
+float channel_scale(int64_t j) { return static_cast<float>(1 << ((j / 4) % 4)); }
+
+// Channel j of every head is channel_scale(j) on pixels of parity j % 4 and 0 elsewhere. Any 2×2
+// bilinear footprint holds one pixel of each parity, so with one-hot attention output channel j is
+// exactly that tap's weight times the scale (a power of two), independent of summation order.
+std::vector<float> parity_map(const Params& p) {
+  std::vector<float> v(static_cast<size_t>(p.H * p.W * p.C));
+  const int64_t ch = p.C / p.heads;
+  for (int64_t y = 0; y < p.H; ++y)
+    for (int64_t x = 0; x < p.W; ++x)
+      for (int64_t c = 0; c < p.C; ++c)
+        v[(y * p.W + x) * p.C + c] = parity(y, x) == (c % ch) % 4 ? channel_scale(c % ch) : 0.0f;
+  return v;
+}
+
+// The op's documented fp32 sampling arithmetic for one point with attention weight 1.
+struct Taps {
+  int64_t y0, x0;
+  float w[4];  // (y0,x0) (y0,x1) (y1,x0) (y1,x1), 0 when outside
+};
+
+Taps expected_taps(const Params& p, float ref_row, float ref_col, float off_row, float off_col) {
+  const float sy = static_cast<float>(double(p.H) / double(std::max<int64_t>(p.H - 1, 1)));
+  const float sx = static_cast<float>(double(p.W) / double(std::max<int64_t>(p.W - 1, 1)));
+  const float py = ref_row + off_row, px = ref_col + off_col;
+  const float ys = py * sy - 0.5f, xs = px * sx - 0.5f;
+  const float y0 = std::floor(ys), x0 = std::floor(xs);
+  const float fy = ys - y0, fx = xs - x0;
+  const float ay0 = 1.0f * (1.0f - fy), ay1 = 1.0f * fy;
+  Taps t;
+  t.y0 = static_cast<int64_t>(y0);
+  t.x0 = static_cast<int64_t>(x0);
+  const float w[4] = {ay0 * (1.0f - fx), ay0 * fx, ay1 * (1.0f - fx), ay1 * fx};
+  for (int i = 0; i < 4; ++i) {
+    const int64_t y = t.y0 + i / 2, x = t.x0 + i % 2;
+    t.w[i] = (y >= 0 && y < p.H && x >= 0 && x < p.W) ? w[i] : 0.0f;
+  }
+  return t;
+}
+
+// One-hot case: head m of query q attends only to point hot[q·M + m] (logit `big`, the others
+// `-big`). Offsets in the separate {tokens, 18·M} layout. Returns expected outputs.
+std::vector<float> expected_one_hot(const Params& p, const Inputs& in, const std::vector<int>& hot) {
+  const int64_t tokens = p.H * p.W, ch = p.C / p.heads;
+  std::vector<float> out(static_cast<size_t>(tokens * p.C), 0.0f);
+  for (int64_t q = 0; q < tokens; ++q)
+    for (int64_t m = 0; m < p.heads; ++m) {
+      const int k = hot[q * p.heads + m];
+      const float* o = &in.off[(q * p.heads + m) * 18 + 2 * k];
+      const Taps t = expected_taps(p, in.ref[q * 18 + 2 * k], in.ref[q * 18 + 2 * k + 1], o[0], o[1]);
+      for (int i = 0; i < 4; ++i) {
+        const int cls = parity(t.y0 + i / 2, t.x0 + i % 2);
+        for (int64_t j = 0; j < ch; ++j)
+          if (j % 4 == cls) out[q * p.C + m * ch + j] = t.w[i] * channel_scale(j);
+      }
+    }
+  return out;
+}
+
+Inputs one_hot_inputs(const Params& p, const std::vector<float>& off, const std::vector<int>& hot, float big) {
+  Inputs in;
+  in.v = parity_map(p);
+  in.off = off;
+  in.logit.assign(static_cast<size_t>(p.H * p.W * p.heads * 9), -big);
+  for (size_t i = 0; i < hot.size(); ++i) in.logit[i * 9 + hot[i]] = big;
+  in.ref = official_ref(p.H, p.W);
+  return in;
+}
+
+struct BitCompare {
+  size_t mismatches = 0;
+  std::string first;
+};
+
+BitCompare compare_bits(const std::vector<float>& got, const std::vector<float>& want, const Params& p) {
+  BitCompare b;
+  for (size_t i = 0; i < want.size(); ++i)
+    if (std::memcmp(&got[i], &want[i], 4) != 0 && b.mismatches++ == 0) {
+      const int64_t q = static_cast<int64_t>(i) / p.C, c = static_cast<int64_t>(i) % p.C;
+      b.first = "h=" + std::to_string(q / p.W) + " w=" + std::to_string(q % p.W) + " c=" + std::to_string(c) +
+                ": " + std::to_string(got[i]) + " vs " + std::to_string(want[i]);
+    }
+  return b;
+}
+
+Params level(int64_t H, int64_t W, int64_t C, int64_t heads) {
+  Params p;
+  p.H = H;
+  p.W = W;
+  p.C = C;
+  p.heads = heads;
+  return p;
+}
+
+}  // namespace
+
+// ---- random inputs vs the double reference -----------------------------------------------------
+
+struct Combo {
+  int64_t C, heads;
+};
+
+class PsaRandom : public testing::TestWithParam<std::tuple<int, Combo>> {};
+
+TEST_P(PsaRandom, MatchesDoubleReference) {
+  const int H = std::get<0>(GetParam());
+  const Combo c = std::get<1>(GetParam());
+  const Params p = level(H, 2 * H, c.C, c.heads);
+  // Alternate the two offset/logit layouts: the concatenated GEMM output and separate tensors.
+  const bool concatenated = (H / 4 + c.heads) % 2 == 0;
+  check_random(concatenated ? Params::concatenated(H, 2 * H, c.C, c.heads) : p,
+               static_cast<uint32_t>(H * 131 + c.C * 7 + c.heads), concatenated);
+}
+
+// The five levels of a 128×256 input; head widths 8 (golden configs) and 32 (PanoFormer).
+INSTANTIATE_TEST_SUITE_P(Levels, PsaRandom,
+                         testing::Combine(testing::Values(64, 32, 16, 8, 4),
+                                          testing::Values(Combo{8, 1}, Combo{16, 2}, Combo{64, 2}, Combo{128, 4},
+                                                          Combo{512, 16})));
+
+TEST(Psa, OddHeadWidthsAndChunks) {
+  check_random(level(16, 32, 512, 1), 11, false);  // Ch 512: 16 invocations of 32 channels
+  check_random(level(16, 32, 48, 2), 12, false);   // Ch 24: chunks of 8
+  check_random(level(8, 16, 72, 2), 13, false);    // Ch 36: chunks of 4
+  check_random(level(8, 16, 12, 3), 14, false);    // Ch 4
+}
+
+TEST(Psa, StridedValueOffsetsLogitsAndOutput) {
+  Params p = level(16, 32, 64, 2);
+  p.v_ld = 96;  // v is columns [32, 96) of a [q | v] projection
+  p.v_offset = 32;
+  p.off_ld = 50;  // odd strides and offsets: offsets and logits are read as scalars
+  p.off_offset = 3;
+  p.logit_ld = 23;
+  p.logit_offset = 5;
+  p.out_ld = 136;  // written into channels [68, 132) of a wider concatenation
+  p.out_offset = 68;
+  check_random(p, 21, false);
+}
+
+TEST(Psa, DegenerateLevelsUseMaxNMinus1) {
+  // n = 1 along an axis: the sampler scale is 1 (max(n−1, 1)); random reference points here.
+  for (auto [H, W] : {std::pair<int, int>{1, 8}, {3, 1}, {1, 1}, {2, 4}}) {
+    Params p = level(H, W, 8, 2);
+    Inputs in = random_inputs(p, 31 + H * 10 + W, false);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.0f, 4.0f);
+    for (float& r : in.ref) r = u(rng);
+    auto got = run_gpu(p, in, false);
+    std::vector<float> want;
+    PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
+    EXPECT_LE(test::rel_l2(got, want), 1e-5) << H << "x" << W;
+  }
+}
+
+// ---- softmax stability ------------------------------------------------------------------------
+
+TEST(Psa, HugeLogitsStayFinite) {
+  const Params p = level(16, 32, 64, 2);
+  for (float scale : {1e30f, 3e38f}) {
+    Inputs in = random_inputs(p, 41, false);
+    for (float& l : in.logit) l *= scale / 3.0f;  // differences of ±1e30 and more overflow without max-subtraction
+    auto got = run_gpu(p, in, false);
+    std::vector<float> want;
+    PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
+    EXPECT_LE(test::rel_l2(got, want), 1e-5) << scale;  // rel_l2 is infinite on any NaN/Inf
+    // All nine logits equal and huge: uniform weights, not 0/0.
+    for (float& l : in.logit) l = scale;
+    got = run_gpu(p, in, false);
+    PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
+    EXPECT_LE(test::rel_l2(got, want), 1e-5) << "uniform " << scale;
+  }
+}
+
+// ---- bit-exact cases --------------------------------------------------------------------------
+
+class PsaZeroOffsets : public testing::TestWithParam<int> {};
+
+// Zero offsets on the official reference points, head m attending to point m only (9 heads):
+// every point of every pixel, including the equator, both pole rows and the col = W seam.
+TEST_P(PsaZeroOffsets, OneHotIsExactTapWeight) {
+  const int H = GetParam(), W = 2 * H;
+  const Params p = level(H, W, 72, 9);  // Ch 8: two vec4s per tap, scales 1 and 2
+  const int64_t tokens = H * W;
+  std::vector<int> hot(static_cast<size_t>(tokens * 9));
+  for (size_t i = 0; i < hot.size(); ++i) hot[i] = static_cast<int>(i % 9);
+  const Inputs in = one_hot_inputs(p, std::vector<float>(static_cast<size_t>(tokens * 9 * 18), 0.0f), hot, 80.0f);
+  const auto got = run_gpu(p, in, false);
+  const auto want = expected_one_hot(p, in, hot);
+  const BitCompare b = compare_bits(got, want, p);
+  EXPECT_EQ(b.mismatches, 0u) << H << "x" << W << " first " << b.first;
+}
+
+INSTANTIATE_TEST_SUITE_P(Levels, PsaZeroOffsets, testing::Values(256, 128, 32, 16, 2));
+
+TEST(PsaExact, HandComputedEquatorPoleAndSeam) {
+  // 16×32, zero offsets, head k attends to point k. Sampler scales: 16/15 and 32/31 in fp32.
+  const int H = 16, W = 32;
+  const Params p = level(H, W, 72, 9);
+  std::vector<int> hot(static_cast<size_t>(H * W * 9));
+  for (size_t i = 0; i < hot.size(); ++i) hot[i] = static_cast<int>(i % 9);
+  const Inputs in = one_hot_inputs(p, std::vector<float>(hot.size() * 18, 0.0f), hot, 1e30f);
+  const auto got = run_gpu(p, in, false);
+  auto out = [&](int h, int w, int head, int j) { return got[(h * W + w) * 72 + head * 8 + j]; };
+
+  const float sy = static_cast<float>(16.0 / 15.0), sx = static_cast<float>(32.0 / 31.0);
+
+  // Equator pixel (8, 0), centre point p = (8, 0): x_s = 0·sx − 0.5 = −0.5, so the taps are x = −1
+  // (outside: 0) and x = 0 with fx = 0.5; y_s = 8·sy − 0.5 = 8.0333338, fy = y_s − 8.
+  const float fy = (8.0f * sy - 0.5f) - 8.0f;
+  EXPECT_NEAR(fy, 0.0333338f, 1e-7);
+  EXPECT_EQ(out(8, 0, 4, 0), (1.0f - fy) * 0.5f);         // tap (8, 0): parity class 0
+  EXPECT_EQ(out(8, 0, 4, 1), 0.0f);                       // tap (8, −1): outside
+  EXPECT_EQ(out(8, 0, 4, 2), fy * 0.5f);                  // tap (9, 0): class 2
+  EXPECT_EQ(out(8, 0, 4, 3), 0.0f);                       // tap (9, −1): outside
+  EXPECT_EQ(out(8, 0, 4, 4), 2.0f * ((1.0f - fy) * 0.5f));  // second vec4: scale 2
+  EXPECT_NEAR(out(8, 0, 4, 0), 0.4833331f, 1e-7);
+
+  // Pole row, pixel (0, 5), centre point: its row is ~8e-8 px in the official table, so
+  // y_s ≈ −0.5: row −1 is outside and row 0 gets fy ≈ 0.5. x_s = 5·sx − 0.5 = 4.66129: x0 = 4.
+  const float r0 = in.ref[(0 * W + 5) * 18 + 8];
+  EXPECT_GT(r0, 0.0f);
+  EXPECT_LT(r0, 1e-6f);
+  const float ys = r0 * sy - 0.5f, fyp = ys - std::floor(ys);
+  const float xs = 5.0f * sx - 0.5f, fxp = xs - std::floor(xs);
+  EXPECT_EQ(std::floor(ys), -1.0f);
+  EXPECT_EQ(std::floor(xs), 4.0f);
+  EXPECT_EQ(out(0, 5, 4, 0), fyp * (1.0f - fxp));  // tap (0, 4): class 0
+  EXPECT_EQ(out(0, 5, 4, 1), fyp * fxp);           // tap (0, 5): class 1
+  EXPECT_EQ(out(0, 5, 4, 2), 0.0f);                // tap (−1, 4): outside
+  EXPECT_EQ(out(0, 5, 4, 3), 0.0f);                // tap (−1, 5): outside
+  EXPECT_NEAR(out(0, 5, 4, 0) + out(0, 5, 4, 1), 0.5f, 1e-6);
+
+  // South pole row, pixel (15, 0), centre point (15, 0): y_s = 15·sy − 0.5 = 15.5, so row 16 is
+  // outside; x as at the equator.
+  const float ysS = 15.0f * sy - 0.5f, fyS = ysS - std::floor(ysS);
+  EXPECT_EQ(std::floor(ysS), 15.0f);
+  EXPECT_EQ(out(15, 0, 4, 2), (1.0f - fyS) * 0.5f);  // tap (15, 0): class 2
+  EXPECT_EQ(out(15, 0, 4, 0), 0.0f);                 // tap (16, 0): outside
+  EXPECT_EQ(out(15, 0, 4, 3), 0.0f);                 // tap (15, −1): outside
+  EXPECT_EQ(out(15, 0, 4, 1), 0.0f);                 // tap (16, −1): outside
+}
+
+TEST(PsaExact, SeamColumnEqualToWIsOutside) {
+  // At 256×512 the official table has col = 512 exactly at (0, 384, k = 5), (126, 511, 8) and
+  // (130, 511, 2): x_s = 512·(512/511) − 0.5 > 511, so both column taps are outside and the point
+  // contributes nothing. Covered for all pixels by PsaZeroOffsets/256; here pinned by hand.
+  const int H = 256, W = 512;
+  const Params p = level(H, W, 36, 9);  // Ch 4
+  std::vector<int> hot(static_cast<size_t>(H * W * 9));
+  for (size_t i = 0; i < hot.size(); ++i) hot[i] = static_cast<int>(i % 9);
+  const Inputs in = one_hot_inputs(p, std::vector<float>(hot.size() * 18, 0.0f), hot, 80.0f);
+  ASSERT_EQ(in.ref[(0 * W + 384) * 18 + 2 * 5 + 1], 512.0f);
+  const auto got = run_gpu(p, in, false);
+  auto out = [&](int h, int w, int head, int j) { return got[(static_cast<size_t>(h) * W + w) * 36 + head * 4 + j]; };
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(out(0, 384, 5, j), 0.0f) << j;
+    EXPECT_EQ(out(126, 511, 8, j), 0.0f) << j;
+    EXPECT_EQ(out(130, 511, 2, j), 0.0f) << j;
+  }
+  // The neighbouring point of the same pixel (k = 4, col 384) is inside and nonzero.
+  float sum = 0;
+  for (int j = 0; j < 4; ++j) sum += out(0, 384, 4, j);
+  EXPECT_GT(sum, 0.4f);
+}
+
+TEST(PsaExact, LargeOffsetsAndOffsetsLeavingTheMap) {
+  const int H = 32, W = 64;
+  const Params p = level(H, W, 64, 2);  // Ch 32: the PanoFormer head width
+  const int64_t tokens = H * W;
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> fifty(-50.0f, 50.0f);
+  std::uniform_int_distribution<int> point(0, 8);
+  std::vector<int> hot(static_cast<size_t>(tokens * 2));
+  for (int& k : hot) k = point(rng);
+  std::vector<float> off(hot.size() * 18);
+  for (float& o : off) o = fifty(rng);
+  {
+    const Inputs in = one_hot_inputs(p, off, hot, 1e30f);
+    const auto got = run_gpu(p, in, false);
+    const auto want = expected_one_hot(p, in, hot);
+    const BitCompare b = compare_bits(got, want, p);
+    EXPECT_EQ(b.mismatches, 0u) << "±50 px: first " << b.first;
+    size_t zeros = 0;
+    for (float w : want) zeros += w == 0.0f;
+    EXPECT_LT(zeros, want.size());  // not trivially zero
+  }
+  // Every point pushed off the map (each direction, and far away): the output is exactly 0.
+  const float away[][2] = {{-1000, 0}, {1000, 0}, {0, -1000}, {0, 1000}, {-1.5f * H, 0}, {0, 2.0f * W},
+                           {1e30f, -1e30f}};
+  for (const auto& a : away) {
+    for (size_t i = 0; i < off.size(); i += 2) {
+      off[i] = a[0];
+      off[i + 1] = a[1];
+    }
+    // Attention over all nine points (not one-hot): nothing may leak in.
+    Inputs in = one_hot_inputs(p, off, hot, 2.0f);
+    const auto got = run_gpu(p, in, false);
+    const auto want = std::vector<float>(got.size(), 0.0f);
+    const BitCompare b = compare_bits(got, want, p);
+    EXPECT_EQ(b.mismatches, 0u) << "offset (" << a[0] << ", " << a[1] << "): first " << b.first;
+  }
+}
+
+// ---- errors -----------------------------------------------------------------------------------
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(Psa, BadParamsAreClearErrors) {
+  auto& ctx = test::context();
+  EXPECT_NE(error_of([&] { PanoSamplingAttention(ctx, level(8, 16, 24, 4)); }).find("C/heads = 6 must be a multiple of 4"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { PanoSamplingAttention(ctx, level(8, 16, 30, 4)); }).find("multiple of heads 4"),
+            std::string::npos);
+  Params p = level(8, 16, 32, 1);
+  p.v_ld = 34;
+  EXPECT_NE(error_of([&] { PanoSamplingAttention(ctx, p); }).find("value slice"), std::string::npos);
+  p = level(8, 16, 32, 1);
+  p.logit_ld = 9;
+  p.logit_offset = 1;
+  EXPECT_NE(error_of([&] { PanoSamplingAttention(ctx, p); }).find("logit slice [1, +9) exceeds row stride 9"),
+            std::string::npos);
+}
+
+TEST(Psa, BadTensorsAreClearErrors) {
+  auto& ctx = test::context();
+  const Params p = Params::concatenated(8, 16, 32, 1);
+  PanoSamplingAttention op(ctx, p);
+  Tensor v = test::nan_tensor({8, 16, 32}), q = test::nan_tensor({8, 16, 27}), ref = test::nan_tensor({8, 16, 9, 2}),
+         out = test::nan_tensor({8, 16, 32}), small_ref = test::nan_tensor({8, 8, 9, 2});
+  Recording rec(ctx);
+  EXPECT_NE(error_of([&] { op.record(rec, v, q, q, small_ref, out); }).find("reference points [8,8,9,2] are not [8,16,9,2]"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { op.record(rec, v, q, q, ref, v); }).find("output overlaps an input"), std::string::npos);
+  Tensor short_q = q;
+  short_q.range.size -= 4;
+  EXPECT_NE(error_of([&] { op.record(rec, v, short_q, short_q, ref, out); }).find("logits holds 3455 floats, needs 3456"),
+            std::string::npos);
+  for (const Tensor& t : {v, q, ref, out, small_ref}) test::release(t);
+}
