@@ -1,0 +1,91 @@
+#include "ops/layer_norm.h"
+
+#include <cmath>
+
+namespace pagc::ops {
+namespace {
+constexpr int64_t kMaxC = 4096;  // γ/β of RowPerLane live in 32 KiB of shared memory
+}
+
+LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
+  const Params& p = params_;
+  require(p.N > 0, "layer_norm", "N must be positive, got " + std::to_string(p.N));
+  require(p.C >= 1 && p.C <= kMaxC, "layer_norm",
+          "C = " + std::to_string(p.C) + " is outside the supported range [1, " + std::to_string(kMaxC) + "]");
+  require(p.eps > 0 && std::isfinite(p.eps), "layer_norm", "eps must be positive and finite");
+  require(p.N <= 0xFFFFFFFFll / p.C, "layer_norm", "N·C exceeds 2^32 elements");
+  variant_ = p.variant;
+  if (variant_ == Variant::Auto)
+    variant_ = ctx.caps().is_cpu_driver() ? Variant::RowPerLane : Variant::Cooperative;
+
+  PipelineDesc desc;
+  desc.push_size = 4;
+  desc.constant(0, static_cast<uint32_t>(p.C)).constant_f(1, p.eps);
+  if (variant_ == Variant::RowPerLane) {
+    texel_ = p.C % 4 == 0;
+    desc.shader = texel_ ? "layer_norm" : "layer_norm_scalar";
+    desc.bindings = {texel_ ? BindKind::UniformTexel : BindKind::Storage, BindKind::Storage, BindKind::Storage,
+                     BindKind::Storage};
+  } else {
+    // About 8 channels per invocation: enough work per thread, enough threads per row.
+    uint32_t tpr = 1;
+    while (tpr < 128 && tpr * 8 < p.C) tpr *= 2;
+    rows_per_wg_ = 128 / tpr;
+    desc.shader = "layer_norm_coop";
+    desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage, BindKind::Storage};
+    desc.constant(2, tpr);
+  }
+  pipeline_ = &ctx.pipeline(desc);
+}
+
+void LayerNorm::record(Recording& rec, const Tensor& x, const Tensor& gamma, const Tensor& beta, const Tensor& y,
+                       const std::string& stage) const {
+  const Params& p = params_;
+  const int64_t n = p.N * p.C;
+  const std::string dims = "[" + std::to_string(p.N) + "," + std::to_string(p.C) + "]";
+  require(x.numel() == n, "layer_norm", "input " + x.shape_str() + " does not hold " + dims);
+  require(y.numel() == n, "layer_norm", "output " + y.shape_str() + " does not hold " + dims);
+  require(gamma.numel() == p.C, "layer_norm", "gamma " + gamma.shape_str() + " is not [" + std::to_string(p.C) + "]");
+  require(beta.numel() == p.C, "layer_norm", "beta " + beta.shape_str() + " is not [" + std::to_string(p.C) + "]");
+  require_size(x, n, "layer_norm", "input");
+  require_size(y, n, "layer_norm", "output");
+  const BufferRange x_r = x.range.sub(0, x.bytes()), y_r = y.range.sub(0, y.bytes());
+  require(!x_r.overlaps(y_r), "layer_norm", "input and output overlap (in-place is not supported)");
+
+  Dispatch d;
+  d.pipeline = pipeline_;
+  d.bindings = {{x_r, Access::Read},
+                {gamma.range.sub(0, gamma.bytes()), Access::Read},
+                {beta.range.sub(0, beta.bytes()), Access::Read},
+                {y_r, Access::Write}};
+  if (variant_ == Variant::RowPerLane)
+    set_groups_1d(d, div_up(p.N, 64));
+  else
+    set_groups_1d(d, div_up(p.N, rows_per_wg_));
+  const uint32_t rows = static_cast<uint32_t>(p.N);
+  d.push_constants(rows);
+  d.op = "layer_norm";
+  d.stage = stage;
+  d.flops = flops();
+  d.bytes = 4ull * (2 * n + 2 * p.C);
+  rec.dispatch(d);
+}
+
+void LayerNorm::reference(const Params& p, const std::vector<float>& x, const std::vector<float>& gamma,
+                          const std::vector<float>& beta, std::vector<float>& y) {
+  y.resize(static_cast<size_t>(p.N * p.C));
+  for (int64_t r = 0; r < p.N; ++r) {
+    const float* row = &x[r * p.C];
+    double mean = 0;
+    for (int64_t c = 0; c < p.C; ++c) mean += row[c];
+    mean /= static_cast<double>(p.C);
+    double var = 0;
+    for (int64_t c = 0; c < p.C; ++c) var += (row[c] - mean) * (row[c] - mean);
+    var /= static_cast<double>(p.C);
+    const double rstd = 1.0 / std::sqrt(var + static_cast<double>(p.eps));
+    for (int64_t c = 0; c < p.C; ++c)
+      y[r * p.C + c] = static_cast<float>((row[c] - mean) * rstd * gamma[c] + beta[c]);
+  }
+}
+
+}  // namespace pagc::ops

@@ -1,0 +1,64 @@
+#version 450
+#extension GL_EXT_control_flow_attributes : require
+// LayerNorm, one invocation per token, C % 4 == 0 (the lavapipe path). x is read through an
+// RGBA32F texel buffer; rows up to 128 channels are read once and kept in registers (loops fully
+// unrolled, so every array index and shared address is a compile-time constant and lavapipe turns
+// the γ/β reads into broadcasts). Statistics are taken on x − x[0] so a large common offset does
+// not cost fp32 precision: mean = x[0] + m, and the centred value (x − x[0]) − m comes from the
+// exactly representable shifted value.
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint C = 4;
+layout(constant_id = 1) const float EPS = 1e-5;
+const uint C4 = C / 4u;
+const uint UNROLL_C4 = 32u;  // rows up to 128 channels stay in registers
+
+layout(binding = 0) uniform samplerBuffer X;
+layout(std430, binding = 1) readonly buffer G_ { vec4 gamma[]; };
+layout(std430, binding = 2) readonly buffer B_ { vec4 beta[]; };
+layout(std430, binding = 3) writeonly buffer Y_ { vec4 Y[]; };
+layout(push_constant) uniform P { uint N; } p;
+
+shared vec4 gs[C4];
+shared vec4 bs[C4];
+
+void main() {
+  for (uint i = gl_LocalInvocationID.x; i < C4; i += 64u) {
+    gs[i] = gamma[i];
+    bs[i] = beta[i];
+  }
+  barrier();
+  const uint row = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
+  if (row >= p.N) return;
+  const int base = int(row * C4);
+  const float x0 = texelFetch(X, base).x;
+  if (C4 <= UNROLL_C4) {
+    vec4 v[C4];
+    vec4 s = vec4(0.0);
+    [[unroll]] for (uint i = 0u; i < C4; ++i) {
+      v[i] = texelFetch(X, base + int(i)) - x0;
+      s += v[i];
+    }
+    const float m = (s.x + s.y + s.z + s.w) / float(C);
+    vec4 q = vec4(0.0);
+    [[unroll]] for (uint i = 0u; i < C4; ++i) {
+      v[i] -= m;
+      q += v[i] * v[i];
+    }
+    const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
+    [[unroll]] for (uint i = 0u; i < C4; ++i) Y[row * C4 + i] = v[i] * rstd * gs[i] + bs[i];
+  } else {
+    // Long rows: three rolled passes re-reading x (the unrolled form's JIT time grows
+    // super-linearly: about 6 s at C = 512, 2 min at C = 1024).
+    vec4 s = vec4(0.0);
+    [[dont_unroll]] for (uint i = 0u; i < C4; ++i) s += texelFetch(X, base + int(i)) - x0;
+    const float m = (s.x + s.y + s.z + s.w) / float(C);
+    vec4 q = vec4(0.0);
+    [[dont_unroll]] for (uint i = 0u; i < C4; ++i) {
+      const vec4 d = (texelFetch(X, base + int(i)) - x0) - m;
+      q += d * d;
+    }
+    const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
+    [[dont_unroll]] for (uint i = 0u; i < C4; ++i)
+      Y[row * C4 + i] = ((texelFetch(X, base + int(i)) - x0) - m) * rstd * gs[i] + bs[i];
+  }
+}

@@ -1,0 +1,57 @@
+#version 450
+#extension GL_EXT_control_flow_attributes : require
+// LayerNorm, one invocation per token, any C (the lavapipe path when C % 4 != 0): the same
+// algorithm as layer_norm.comp with scalar SSBO reads and stores.
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint C = 1;
+layout(constant_id = 1) const float EPS = 1e-5;
+const uint UNROLL_C = 128u;  // rows up to 128 channels stay in registers
+
+layout(std430, binding = 0) readonly buffer X_ { float X[]; };
+layout(std430, binding = 1) readonly buffer G_ { float gamma[]; };
+layout(std430, binding = 2) readonly buffer B_ { float beta[]; };
+layout(std430, binding = 3) writeonly buffer Y_ { float Y[]; };
+layout(push_constant) uniform P { uint N; } p;
+
+shared float gs[C];
+shared float bs[C];
+
+void main() {
+  for (uint i = gl_LocalInvocationID.x; i < C; i += 64u) {
+    gs[i] = gamma[i];
+    bs[i] = beta[i];
+  }
+  barrier();
+  const uint row = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
+  if (row >= p.N) return;
+  const uint base = row * C;
+  const float x0 = X[base];
+  if (C <= UNROLL_C) {
+    float v[C];
+    float s = 0.0;
+    [[unroll]] for (uint i = 0u; i < C; ++i) {
+      v[i] = X[base + i] - x0;
+      s += v[i];
+    }
+    const float m = s / float(C);
+    float q = 0.0;
+    [[unroll]] for (uint i = 0u; i < C; ++i) {
+      v[i] -= m;
+      q += v[i] * v[i];
+    }
+    const float rstd = 1.0 / sqrt(q / float(C) + EPS);
+    [[unroll]] for (uint i = 0u; i < C; ++i) Y[base + i] = v[i] * rstd * gs[i] + bs[i];
+  } else {
+    // Long rows: rolled passes re-reading x (see layer_norm.comp).
+    float s = 0.0;
+    [[dont_unroll]] for (uint i = 0u; i < C; ++i) s += X[base + i] - x0;
+    const float m = s / float(C);
+    float q = 0.0;
+    [[dont_unroll]] for (uint i = 0u; i < C; ++i) {
+      const float d = (X[base + i] - x0) - m;
+      q += d * d;
+    }
+    const float rstd = 1.0 / sqrt(q / float(C) + EPS);
+    [[dont_unroll]] for (uint i = 0u; i < C; ++i) Y[base + i] = ((X[base + i] - x0) - m) * rstd * gs[i] + bs[i];
+  }
+}

@@ -1,0 +1,119 @@
+// LayerNorm against the double-precision reference, both kernels, awkward shapes (PanoFormer's
+// five levels of a 64×128 image, C from 1 to 1024, token counts that fill no workgroup), outputs
+// NaN-filled before each run.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "ops/layer_norm.h"
+#include "test_support.h"
+
+using namespace pagc;
+using ops::LayerNorm;
+
+namespace {
+
+struct Case {
+  int64_t N, C;
+};
+
+// Runs one LayerNorm and returns the relative L2 error against the reference.
+double run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t seed, float offset = 0.0f) {
+  auto& ctx = test::context();
+  auto xv = test::random_vector(N * C, seed);
+  for (float& v : xv) v += offset;
+  auto gv = test::random_vector(C, seed + 1, 0.5f, 1.5f), bv = test::random_vector(C, seed + 2);
+  Tensor x = test::tensor_from({N, C}, xv), g = test::tensor_from({C}, gv), b = test::tensor_from({C}, bv);
+  Tensor y = test::nan_tensor({N, C});
+  LayerNorm::Params p;
+  p.N = N;
+  p.C = C;
+  p.variant = variant;
+  LayerNorm op(ctx, p);
+  EXPECT_EQ(op.variant(), variant);
+  Recording rec(ctx);
+  op.record(rec, x, g, b, y);
+  rec.submit();
+  std::vector<float> ref;
+  LayerNorm::reference(p, xv, gv, bv, ref);
+  const double err = test::rel_l2(download(ctx, y), ref);
+  for (auto t : {x, g, b, y}) test::release(t);
+  return err;
+}
+
+}  // namespace
+
+class LayerNormShapes : public testing::TestWithParam<std::tuple<Case, LayerNorm::Variant>> {};
+
+TEST_P(LayerNormShapes, MatchesReference) {
+  const auto [k, variant] = GetParam();
+  // fp32 statistics against double: relative L2 ≤ 1e-5.
+  EXPECT_LE(run(k.N, k.C, variant, static_cast<uint32_t>(k.N * 13 + k.C)), 1e-5) << "N=" << k.N << " C=" << k.C;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Awkward, LayerNormShapes,
+    testing::Combine(testing::Values(
+                         // PanoFormer levels of a 64×128 input: 32×64×32 … 2×4×512
+                         Case{2048, 32}, Case{512, 64}, Case{128, 128}, Case{32, 256}, Case{8, 512},
+                         // C not a power of two, not a multiple of 4, tiny and large
+                         Case{1, 8}, Case{7, 24}, Case{129, 96}, Case{65, 1024}, Case{100, 10}, Case{67, 33},
+                         Case{3, 1}, Case{5, 2}, Case{200, 3}, Case{31, 1000}),
+                     testing::Values(LayerNorm::Variant::RowPerLane, LayerNorm::Variant::Cooperative)));
+
+TEST(LayerNorm, LargeCommonOffsetKeepsPrecision) {
+  // x = 1000 + U(-1, 1): a one-pass E[x²] − E[x]² in fp32 would lose everything here.
+  for (auto v : {LayerNorm::Variant::RowPerLane, LayerNorm::Variant::Cooperative}) {
+    EXPECT_LE(run(300, 64, v, 5, 1000.0f), 1e-5);
+    EXPECT_LE(run(40, 37, v, 6, 1000.0f), 1e-5);
+  }
+}
+
+TEST(LayerNorm, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
+  // 4.2 M tokens of 2 channels: 65,538 workgroups of 64 rows, so the grid needs y > 1.
+  EXPECT_LE(run(65535ll * 64 + 130, 2, LayerNorm::Variant::RowPerLane, 7), 1e-5);
+}
+
+TEST(LayerNorm, AutoPicksRowPerLaneOnCpuDrivers) {
+  auto& ctx = test::context();
+  LayerNorm::Params p;
+  p.N = 4;
+  p.C = 8;
+  LayerNorm op(ctx, p);
+  EXPECT_EQ(op.variant(), ctx.caps().is_cpu_driver() ? LayerNorm::Variant::RowPerLane
+                                                     : LayerNorm::Variant::Cooperative);
+}
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(LayerNorm, BadShapesAreClearErrors) {
+  auto& ctx = test::context();
+  LayerNorm::Params p;
+  p.N = 4;
+  p.C = 0;
+  EXPECT_EQ(error_of([&] { LayerNorm(ctx, p); }), "layer_norm: C = 0 is outside the supported range [1, 4096]");
+  p.C = 5000;
+  EXPECT_EQ(error_of([&] { LayerNorm(ctx, p); }), "layer_norm: C = 5000 is outside the supported range [1, 4096]");
+  p.C = 8;
+  p.eps = 0;
+  EXPECT_EQ(error_of([&] { LayerNorm(ctx, p); }), "layer_norm: eps must be positive and finite");
+  p.eps = 1e-5f;
+  LayerNorm op(ctx, p);
+  Tensor x = test::nan_tensor({4, 8}), g = test::nan_tensor({8}), b = test::nan_tensor({7}), y = test::nan_tensor({4, 8});
+  Tensor x2 = test::nan_tensor({3, 8});
+  Recording rec(ctx);
+  EXPECT_EQ(error_of([&] { op.record(rec, x, g, b, y); }), "layer_norm: beta [7] is not [8]");
+  EXPECT_EQ(error_of([&] { op.record(rec, x2, g, g, y); }), "layer_norm: input [3,8] does not hold [4,8]");
+  EXPECT_EQ(error_of([&] { op.record(rec, x, g, g, x); }),
+            "layer_norm: input and output overlap (in-place is not supported)");
+  for (auto t : {x, g, b, y, x2}) test::release(t);
+}
