@@ -25,8 +25,17 @@ import seeded_init  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(HERE, "..", ".."))
 DATA = os.path.join(REPO, "tests", "data")
-# The seamless synthetic panoramas that came with the official goldens (generated data).
-GOLDEN_IMAGES = os.path.join(REPO, "tests", "data", "images")
+# The seamless synthetic panoramas of shared/golden/{tiny64,small128} (generated data), kept
+# as golden_tiny/image.png and golden_small/image.png; taken from shared/ when absent.
+SHARED_GOLDEN = os.environ.get("PAGC_SHARED_DIR", os.path.join(REPO, "..", "shared")) + "/golden"
+
+
+def golden_image(folder, shared_name):
+    """Path of folder/image.png, copied there from shared/golden/<name>/image.png if absent."""
+    dst = os.path.join(folder, "image.png")
+    if not os.path.exists(dst):
+        shutil.copyfile(os.path.join(SHARED_GOLDEN, shared_name, "image.png"), dst)
+    return dst
 
 SMALL_DECODERS = {"layout_dim": 64, "transen": {"layers": 1, "heads": 8, "ffn": 128},
                   "pose_hidden": 32}
@@ -41,7 +50,7 @@ SEEDS = {"tiny": 1, "small": 2, "full": 3}
 # (≤ 65,536 elements each), plus the 1-D decoder intermediates; the larger stages are stored
 # only as 8×8 average-pooled float32 fingerprints (`<name>_pool8`), to stay within the
 # tests/data size budget (tests/data/README.md).
-SMALL_FULL = (["image", "depth", "seg_bg", "seg_ir", "layout", "pose"]
+SMALL_FULL = (["depth", "seg_bg", "seg_ir", "layout", "pose"]
               + [f"dowsample_{i}" for i in range(4)] + [f"encoderlayer_{i}" for i in (1, 2, 3)]
               + ["conv"] + [f"upsample_{i}" for i in range(3)]
               + [f"decoderlayer_{i}" for i in (0, 1)]
@@ -109,7 +118,7 @@ def meta_for(cfg, seed, image_desc):
 
 
 def stage_dict(out, img, names=None, pooled=()):
-    d = {"image": img}
+    d = {"image": img} if img is not None else {}
     for k, v in out.items():
         if names is None or k in names:
             d[k] = v.numpy().astype(np.float32)
@@ -137,9 +146,7 @@ def make_tiny():
     d = os.path.join(DATA, "golden_tiny")
     os.makedirs(d, exist_ok=True)
     cfg = cfg_for("tiny")
-    src = os.path.join(GOLDEN_IMAGES, "seamless_64x128.png")
-    shutil.copyfile(src, os.path.join(d, "image.png"))
-    img = load_png(src)
+    img = load_png(golden_image(d, "tiny64"))
     _, out, _ = run_model(cfg, SEEDS["tiny"], img)
     check_sane(out)
     sd = seeded_init.seeded_numpy_state_dict(cfg, SEEDS["tiny"])
@@ -155,13 +162,11 @@ def make_small():
     d = os.path.join(DATA, "golden_small")
     os.makedirs(d, exist_ok=True)
     cfg = cfg_for("small")
-    src = os.path.join(GOLDEN_IMAGES, "seamless_128x256.png")
-    img = load_png(src)
+    img = load_png(golden_image(d, "small128"))
     _, out, _ = run_model(cfg, SEEDS["small"], img)
     check_sane(out)
-    safetensors_io.save(os.path.join(d, "stages.safetensors"), stage_dict(out, img, SMALL_FULL, SMALL_POOLED),
-                        meta_for(cfg, SEEDS["small"], "tests/data/images/seamless_128x256.png "
-                                 "(also the uint8 'image' tensor)"))
+    safetensors_io.save(os.path.join(d, "stages.safetensors"), stage_dict(out, None, SMALL_FULL, SMALL_POOLED),
+                        meta_for(cfg, SEEDS["small"], "image.png"))
 
 
 def avg_pool4(a):
@@ -210,7 +215,7 @@ def main():
         make_small()
     if "full" in parts:
         make_full(a.runs)
-    for sub in ("golden_tiny", "golden_small", "full_fingerprint", "images"):
+    for sub in ("golden_tiny", "golden_small", "full_fingerprint"):
         p = os.path.join(DATA, sub)
         if os.path.isdir(p):
             n = sum(os.path.getsize(os.path.join(p, f)) for f in os.listdir(p))
