@@ -1,0 +1,79 @@
+#include "ops/depthwise_conv3x3.h"
+
+#include "ops/elementwise.h"
+
+namespace pagc::ops {
+
+DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params) : params_(params) {
+  const Params& p = params_;
+  const std::string op = "depthwise_conv3x3";
+  require(p.H > 0 && p.W > 0 && p.C > 0, op,
+          "H, W, C must be positive, got " + shape_str({p.H, p.W, p.C}));
+  require(p.C % 4 == 0, op,
+          "C = " + std::to_string(p.C) + " is not a multiple of 4 (use Conv2d with groups = C)");
+  require(p.H * p.W * p.C < (int64_t(1) << 32), op, "H·W·C exceeds 2^32 elements");
+  // 4 rows per invocation: (4 + 2)·3 = 18 fetches per 36 vec4 multiply-adds (vs 9 per 9).
+  rows_per_lane_ = static_cast<uint32_t>(p.H < 4 ? p.H : 4);
+  channels_per_group_ = p.C % 8 == 0 ? 8 : 4;
+  PipelineDesc desc;
+  desc.shader = "depthwise_conv3x3";
+  desc.bindings = {BindKind::UniformTexel, BindKind::Storage, BindKind::Storage, BindKind::Storage};
+  desc.constant(0, static_cast<uint32_t>(p.H)).constant(1, static_cast<uint32_t>(p.W));
+  desc.constant(2, static_cast<uint32_t>(p.C)).constant(3, static_cast<uint32_t>(p.act));
+  desc.constant(4, p.bias ? 1 : 0).constant(5, rows_per_lane_).constant(6, channels_per_group_);
+  pipeline_ = &ctx.pipeline(desc);
+}
+
+void DepthwiseConv3x3::record(Recording& rec, const Tensor& x, const Tensor& w, const Tensor* bias,
+                              const Tensor& y, const std::string& stage) const {
+  const Params& p = params_;
+  const std::string op = "depthwise_conv3x3";
+  const int64_t n = p.H * p.W * p.C;
+  const std::string dims = shape_str({p.H, p.W, p.C});
+  require(x.numel() == n, op, "input " + x.shape_str() + " does not hold " + dims);
+  require(y.numel() == n, op, "output " + y.shape_str() + " does not hold " + dims);
+  require(w.numel() == 9 * p.C, op, "weight " + w.shape_str() + " is not [" + std::to_string(p.C) + ",1,3,3]");
+  require(!p.bias || (bias && bias->numel() == p.C), op,
+          "bias must be a tensor of C = " + std::to_string(p.C) + " elements");
+  require_size(x, n, op, "input");
+  require_size(y, n, op, "output");
+  const BufferRange x_r = x.range.sub(0, x.bytes()), y_r = y.range.sub(0, y.bytes());
+  require(!x_r.overlaps(y_r), op, "input and output overlap (in-place is not supported)");
+  const BufferRange w_r = w.range.sub(0, w.bytes());
+
+  Dispatch d;
+  d.pipeline = pipeline_;
+  d.bindings = {{x_r, Access::Read},
+                {w_r, Access::Read},
+                {p.bias ? bias->range.sub(0, bias->bytes()) : w_r, Access::Read},
+                {y_r, Access::Write}};
+  const uint64_t lanes = static_cast<uint64_t>(p.W) * div_up(p.H, rows_per_lane_);
+  set_groups_1d(d, div_up(lanes, 64));
+  d.groups[2] = static_cast<uint32_t>(p.C / channels_per_group_);
+  d.op = op;
+  d.stage = stage;
+  d.flops = flops();
+  d.bytes = 4ull * (2 * n + 10 * p.C);
+  rec.dispatch(d);
+}
+
+void DepthwiseConv3x3::reference(const Params& p, const std::vector<float>& x, const std::vector<float>& w,
+                                 const std::vector<float>* bias, std::vector<float>& y) {
+  y.assign(static_cast<size_t>(p.H * p.W * p.C), 0.0f);
+  for (int64_t h = 0; h < p.H; ++h)
+    for (int64_t col = 0; col < p.W; ++col)
+      for (int64_t c = 0; c < p.C; ++c) {
+        double s = p.bias ? (*bias)[c] : 0.0;
+        for (int64_t ky = 0; ky < 3; ++ky) {
+          const int64_t ih = h + ky - 1;
+          if (ih < 0 || ih >= p.H) continue;
+          for (int64_t kx = 0; kx < 3; ++kx) {
+            const int64_t iw = (col + kx - 1 + p.W) % p.W;
+            s += static_cast<double>(x[(ih * p.W + iw) * p.C + c]) * w[c * 9 + ky * 3 + kx];
+          }
+        }
+        y[(h * p.W + col) * p.C + c] = reference_activation(static_cast<float>(s), p.act);
+      }
+}
+
+}  // namespace pagc::ops
