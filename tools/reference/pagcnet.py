@@ -484,11 +484,8 @@ class PAGCNet(nn.Module):
             setattr(self, f"upsample_{i}", Upsample(ups_in[i], ups_out[i]))
             setattr(self, f"decoderlayer_{i}",
                     BasicPanoformerLayer(dims[5 + i], depths[5 + i], heads[5 + i], r))
-        # Reference points per level (plain attributes, not state).
+        # Reference points per level (plain attributes, not state), made on first use.
         self._refs = {}
-        for k in range(5):
-            h, w = (H // 2) >> k, H >> k
-            self._refs[(h, w)] = torch.from_numpy(reference_points(h, w))
         cs = [2 * C, 4 * C, 8 * C, 16 * C]
         hs = [H // 4, H // 8, H // 16, H // 32]
         if "seg" in self.decoders:
@@ -509,6 +506,11 @@ class PAGCNet(nn.Module):
             if name.endswith("horizon_refine.pos") and name not in sd:
                 sd[name] = buf.clone()
         return self.load_state_dict(sd, strict=strict)
+
+    def ref(self, h, w):
+        if (h, w) not in self._refs:
+            self._refs[(h, w)] = torch.from_numpy(reference_points(h, w))
+        return self._refs[(h, w)]
 
     def normalise(self, rgb):
         if self.cfg["input_norm"] == "imagenet":
@@ -538,7 +540,7 @@ class PAGCNet(nn.Module):
         for i in range(4):
             hw = (h, w)
             taps = {} if (i == 0 and stages) else None
-            y = getattr(self, f"encoderlayer_{i}")(y, h, w, self._refs[(h, w)], taps)
+            y = getattr(self, f"encoderlayer_{i}")(y, h, w, self.ref(h, w), taps)
             if taps:
                 for k, t in taps.items():
                     keep(f"enc0_blk0_{k}", t)
@@ -549,7 +551,7 @@ class PAGCNet(nn.Module):
             hw = (h, w)
             keep(f"dowsample_{i}", y)
             pools.append(tokens_to_chw(y, h, w))
-        y = self.conv(y, h, w, self._refs[(h, w)])
+        y = self.conv(y, h, w, self.ref(h, w))
         keep("conv", y)
         for i in range(4):
             y = getattr(self, f"upsample_{i}")(y, h, w)
@@ -557,7 +559,7 @@ class PAGCNet(nn.Module):
             hw = (h, w)
             keep(f"upsample_{i}", y)
             y = torch.cat([y, skips[3 - i]], dim=-1)
-            y = getattr(self, f"decoderlayer_{i}")(y, h, w, self._refs[(h, w)])
+            y = getattr(self, f"decoderlayer_{i}")(y, h, w, self.ref(h, w))
             keep(f"decoderlayer_{i}", y)
         fhat = y
         d = self.output_proj(fhat, h, w)                    # (1, 1, H, W)
