@@ -16,9 +16,10 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${PAGC_FUZZ_BUILD_DIR:-$root/build-fuzz}
 
+mkdir -p "$build"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_COMPILER=clang++-14 >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; echo "fuzz: configure failed" >&2; exit 1; }
+  -DCMAKE_CXX_COMPILER=clang++-14 >"$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log" >&2; echo "fuzz: configure failed" >&2; exit 1; }
 cmake --build "$build" -j"$(nproc)" || { echo "fuzz: build failed" >&2; exit 1; }
 
 failed=()
