@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "pipeline/geometry/analytic_scenes.h"
 #include "pipeline/geometry/background_depth_ref.h"
@@ -85,6 +86,29 @@ TEST(LayoutDecode, T6_ManhattanBox) {
   }
 }
 
+// Boundary noise of up to ±1 row per column (uniform): the votes average it out — walls within
+// 2 cm (per-column ranges are off by up to ~4 cm), corners within 0.5 px.
+TEST(LayoutDecode, ManhattanBoxNoisyBoundaries) {
+  const AnalyticRoom box = box_room();
+  ColumnBoundaries b = render_boundaries(box.plan, box.h_c, box.h_u, W);
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int x = 0; x < W; ++x) {
+    b.phi_ceil[x] += u(rng) * kPi / H;
+    b.phi_floor[x] += u(rng) * kPi / H;
+  }
+  const CornerLayout gt = corners_from_floor_plan(box.plan, box.h_c, box.h_u, W, H);
+  const std::vector<double> z = corner_logits(xs_of(gt));
+  const LayoutDecodeResult r =
+      decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H);
+  ASSERT_TRUE(r.valid) << r.note;
+  EXPECT_FALSE(r.cuboid);
+  EXPECT_NEAR(r.ratio.kappa, 1.3 / 1.5, 0.01);
+  EXPECT_LT(max_vertex_error(r.metric_plan(box.h_c), box.plan), 0.02);
+  ASSERT_EQ(r.corners.corners.size(), 4u);
+  for (size_t k = 0; k < 4; ++k) EXPECT_NEAR(r.corners.corners[k].x, gt.corners[k].x, 0.5) << k;
+}
+
 // The manhattan path of the reference: decode, ray-cast the polygon, render D_b.
 TEST(LayoutDecode, ManhattanBackgroundDepthBox) {
   const AnalyticRoom box = box_room();
@@ -137,7 +161,8 @@ TEST(LayoutDecode, LRoomGeneral) {
   int inferred = 0;
   for (const auto& w : r.walls) inferred += w.group < 0;
   EXPECT_EQ(inferred, 1);
-  // The step is placed on column 399's ray, 0.22 column before the true corner: ≈ 4 mm.
+  // The step runs along the ray between columns 399 and 400, 0.28 column from the true occluding
+  // corner (399.22): ≈ 5 mm on v3 and v4, which no column sees.
   EXPECT_LT(max_vertex_error(r.metric_plan(l.h_c), l.plan), 0.01);
   const CornerLayout gt = corners_from_floor_plan(l.plan, l.h_c, l.h_u, W, H);
   ASSERT_EQ(r.corners.corners.size(), 6u);
@@ -145,6 +170,22 @@ TEST(LayoutDecode, LRoomGeneral) {
     EXPECT_NEAR(r.corners.corners[k].x, gt.corners[k].x, 0.5) << k;
     EXPECT_NEAR(r.corners.corners[k].y_floor, gt.corners[k].y_floor, 0.5) << k;
   }
+  // Every column's first hit on the decoded polygon is on the right wall, so the manhattan
+  // background depth is exact, across the occlusion at column 399/400 included.
+  const PrismDepth truth = render_room_depth(l.plan, l.h_c, l.h_u, W, H);
+  BackgroundDepthInputs<double> in;
+  in.width = W;
+  in.height = H;
+  in.phi_ceil = b.phi_ceil.data();
+  in.phi_floor = b.phi_floor.data();
+  in.corner_logit = z.data();
+  in.depth = truth.depth.data();
+  const auto m = compute_background_depth_manhattan(in, {}, opt);
+  ASSERT_TRUE(m.used_polygon);
+  double e = 0;
+  for (size_t i = 0; i < truth.depth.size(); ++i)
+    e = std::max(e, std::abs(m.result.background_depth[i] - truth.depth[i]));
+  EXPECT_LT(e, 1e-6);
 }
 
 TEST(LayoutDecode, PeaksWrapAndAsymmetricWindow) {

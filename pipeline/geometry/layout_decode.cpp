@@ -112,8 +112,33 @@ Built build_cuboid(const Projected& pts, const std::vector<int>& gid, double tol
   return b;
 }
 
+// Where wall a ends and wall b (same type, so one coordinate) begins near the peak that
+// separates them: the split column s that best separates the columns whose ceiling point fits a
+// from those that fit b. The step between the walls then runs along the ray between columns
+// s−1 and s, so every column sees the wall it was voted for (the peak column alone can fall on
+// either side of the true occluding corner).
+double step_column(const Projected& pts, const ManhattanWall& a, const ManhattanWall& b, int peak,
+                   int radius, int width) {
+  const std::vector<double>& v = a.type == 0 ? pts.x_pp : pts.y_pp;
+  int best_s = peak, best_cost = -1;
+  for (int s = peak - radius + 1; s <= peak + radius; ++s) {
+    int cost = 0;
+    for (int c = peak - radius; c <= peak + radius; ++c) {
+      const double x = v[wrap_column(c, width)];
+      const bool fits_a = std::abs(x - a.value) <= std::abs(x - b.value);
+      cost += (c < s) != fits_a;
+    }
+    if (best_cost < 0 || cost < best_cost ||
+        (cost == best_cost && std::abs(s - peak) < std::abs(best_s - peak))) {
+      best_cost = cost;
+      best_s = s;
+    }
+  }
+  return best_s - 0.5;
+}
+
 Built build_general(const Projected& pts, const std::vector<int>& gid,
-                    const std::vector<int>& peaks, int width, double tol, bool quirk) {
+                    const std::vector<int>& peaks, int width, int window, double tol, bool quirk) {
   const int k = static_cast<int>(peaks.size());
   std::vector<Candidate> cand;
   std::vector<ManhattanWall> walls;
@@ -138,9 +163,12 @@ Built build_general(const Projected& pts, const std::vector<int>& gid,
     b.walls.push_back(walls[j]);
     const ManhattanWall& nxt = walls[(j + 1) % k];
     if (k > 1 && walls[j].type == nxt.type) {
-      // Wall j ends and wall j+1 starts at peaks[j]: the step between them runs along that ray
-      // from the nearer (occluding) hit.
-      const double th = longitude(peaks[j], width);
+      // Wall j ends and wall j+1 starts near peaks[j]; the step between them runs along the
+      // ray of the split, from the nearer (occluding) of its two hits.
+      const int gap = wrap_column(peaks[(j + 1) % k] - peaks[j], width);
+      const int prev_gap = wrap_column(peaks[j] - peaks[(j + k - 1) % k], width);
+      const int radius = std::max(1, std::min({window / 2, gap / 2, prev_gap / 2}));
+      const double th = longitude(step_column(pts, walls[j], nxt, peaks[j], radius, width), width);
       Eigen::Vector2d ha, hb;
       const bool oka = ray_wall_hit(walls[j], th, &ha), okb = ray_wall_hit(nxt, th, &hb);
       Eigen::Vector2d h;
@@ -284,7 +312,8 @@ LayoutDecodeResult decode_manhattan_layout(const double* corner_logit, const dou
       find_corner_peaks(prob, std::max(window, 1), opt.min_peak_general, 0);
   if (peaks.size() >= 2) {
     r.peaks = peaks;
-    finish(r, build_general(pts, group_ids(peaks, width), peaks, width, tol, opt.vote_count_quirk),
+    finish(r, build_general(pts, group_ids(peaks, width), peaks, width, std::max(window, 2), tol,
+                           opt.vote_count_quirk),
            width, height);
     if (r.valid) return r;
     r.note = "general polygon invalid (self-intersecting, degenerate or camera outside)";

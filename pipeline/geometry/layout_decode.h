@@ -16,8 +16,10 @@
 //    Cuboid: types forced to alternate, whichever pattern the summed scores favour.
 //    General: walls are fixed from the highest score down (a wall between two fixed walls of
 //    its own type is flipped); two adjacent walls still of one type get an inferred wall of the
-//    other type through the nearer of their two hits on the ray of the peak that separates them
-//    (the occluding corner).
+//    other type through the nearer of their two hits (the occluding corner) on the ray where
+//    the columns stop fitting the first wall and start fitting the second (searched within
+//    half a peak window of the separating peak; HorizonNet uses the peak column itself, which
+//    can put the step on the wrong side of that column).
 //    Corner between walls j and j+1: (x = v_{j+1}, y = v_j) if wall j is type 1, else
 //    (x = v_j, y = v_{j+1}).
 // 5. The polygon must be simple and contain the camera; general mode falls back to cuboid.
