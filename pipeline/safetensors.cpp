@@ -77,41 +77,42 @@ const char* json_type(const json& j) {
   }
 }
 
-// A first, DOM-free pass over the header with nlohmann's SAX parser (which is iterative): it
-// refuses syntax errors, nesting past the limit (before a DOM could be built and destroyed
-// recursively) and duplicate keys in any object (which the DOM parser silently merges, making a
-// file with two entries of one name ambiguous).
+// A first, DOM-free pass over the header with nlohmann's SAX parser (which is iterative). It
+// refuses, before any DOM exists: syntax errors; nesting past the limit (a DOM is built and
+// destroyed recursively); duplicate keys in any object (the DOM parser silently keeps the last,
+// making a file with two entries of one name ambiguous); and objects or arrays larger than a
+// header can need, which bounds the DOM a hostile 100 MiB header could otherwise inflate to.
 class HeaderCheck final : public nlohmann::json_sax<json> {
  public:
-  explicit HeaderCheck(int max_depth) : max_depth_(max_depth) {}
   std::string error;  // set when the pass fails
 
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override {
-    keys_.emplace_back();
-    return deeper();
-  }
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return value() && open(false); }
   bool key(string_t& k) override {
-    if (!keys_.empty() && !keys_.back().insert(k).second) {
+    Frame& f = frames_.back();
+    if (++f.count > SafeTensors::kMaxTensors + 1) {  // + __metadata__
+      error = "header has more than " + std::to_string(SafeTensors::kMaxTensors) + " entries in one object";
+      return false;
+    }
+    if (!f.keys.insert(k).second) {
       error = "header has the key '" + printable(k) + "' twice";
       return false;
     }
     return true;
   }
   bool end_object() override {
-    keys_.pop_back();
-    --depth_;
+    frames_.pop_back();
     return true;
   }
-  bool start_array(std::size_t) override { return deeper(); }
+  bool start_array(std::size_t) override { return value() && open(true); }
   bool end_array() override {
-    --depth_;
+    frames_.pop_back();
     return true;
   }
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
@@ -123,14 +124,28 @@ class HeaderCheck final : public nlohmann::json_sax<json> {
   }
 
  private:
-  bool deeper() {
-    if (++depth_ <= max_depth_) return true;
-    error = "header JSON nests deeper than " + std::to_string(max_depth_) + " levels (a safetensors header nests 3)";
+  struct Frame {
+    bool array;
+    std::size_t count = 0;
+    std::set<std::string> keys;  // objects only
+  };
+  bool value() {
+    if (frames_.empty() || !frames_.back().array) return true;
+    if (++frames_.back().count <= SafeTensors::kMaxRank) return true;
+    error = "header has an array of more than " + std::to_string(SafeTensors::kMaxRank) +
+            " entries (shapes have at most " + std::to_string(SafeTensors::kMaxRank) + " dimensions)";
     return false;
   }
-  int max_depth_;
-  int depth_ = 0;
-  std::vector<std::set<std::string>> keys_;
+  bool open(bool array) {
+    if (static_cast<int>(frames_.size()) >= SafeTensors::kMaxJsonDepth) {
+      error = "header JSON nests deeper than " + std::to_string(SafeTensors::kMaxJsonDepth) +
+              " levels (a safetensors header nests 3)";
+      return false;
+    }
+    frames_.push_back(Frame{array});
+    return true;
+  }
+  std::vector<Frame> frames_;
 };
 
 // Non-negative integer from a header number, or false.
@@ -348,7 +363,7 @@ void SafeTensors::parse(const std::uint8_t* bytes, std::uint64_t size) {
 
   const char* hdr = reinterpret_cast<const char*>(bytes + 8);
   const auto hlen = static_cast<std::size_t>(header_len);
-  HeaderCheck check(kMaxJsonDepth);
+  HeaderCheck check;
   bool ok = false;
   try {
     ok = json::sax_parse(hdr, hdr + hlen, &check);

@@ -48,6 +48,8 @@ class SafeTensors {
   // Limits checked before anything is parsed.
   static constexpr std::uint64_t kMaxHeaderBytes = 100ull << 20;  // 100 MiB
   static constexpr int kMaxJsonDepth = 8;  // a valid header nests 3 deep
+  static constexpr std::size_t kMaxTensors = 100000;  // entries in one header (PAGCNet: under 600)
+  static constexpr std::size_t kMaxRank = 64;         // longest array in a header (a shape)
 
   // Maps and validates the file. Throws Error(BadFile) naming the path and the problem.
   static SafeTensors open(const std::string& path);

@@ -262,6 +262,15 @@ TEST(SafeTensors, BadFilesEachGiveAClearError) {
   EXPECT_OPEN_FAILS(make_file("[1,2,3]"), "header is JSON but an array, expected an object");
   EXPECT_OPEN_FAILS(make_file("\"str\""), "header is JSON but a string, expected an object");
   EXPECT_OPEN_FAILS(make_file(std::string(20, '[') + std::string(20, ']')), "nests deeper than 8 levels");
+  {  // Limits that bound the memory a hostile header can take.
+    std::string shape = "[1";
+    for (int i = 0; i < 64; ++i) shape += ",1";
+    EXPECT_OPEN_FAILS(make_file("{\"a\":{\"dtype\":\"F32\",\"shape\":" + shape + "],\"data_offsets\":[0,4]}}", 4),
+                      "header has an array of more than 64 entries");
+    std::string many = "{";
+    for (int i = 0; i <= 100001; ++i) many += (i ? ",\"" : "\"") + std::to_string(i) + "\":0";
+    EXPECT_OPEN_FAILS(make_file(many + "}"), "header has more than 100000 entries in one object");
+  }
   // A deep header of brackets hidden in a string is fine for the nesting check (and a bad entry).
   EXPECT_OPEN_FAILS(make_file("{\"x\": \"[[[[[[[[[[[[[\"}"), "tensor 'x': entry is a string, expected an object");
 
