@@ -27,16 +27,24 @@ std::string shared_dir() {
   return "../shared";
 }
 
-std::string temp_dir() {
-  static std::string dir = [] {
-    std::string base = std::getenv("PAGC_BINARY_DIR") ? std::getenv("PAGC_BINARY_DIR") : "/tmp";
-    std::string tmpl = base + "/test_safetensors.XXXXXX";
+// A private directory for the files these tests write, removed (once emptied) at exit.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    const char* b = std::getenv("PAGC_BINARY_DIR");
+    std::string tmpl = std::string(b ? b : "/tmp") + "/test_safetensors.XXXXXX";
     std::vector<char> buf(tmpl.begin(), tmpl.end());
     buf.push_back('\0');
-    const char* d = mkdtemp(buf.data());
-    return std::string(d ? d : "/tmp");
-  }();
-  return dir;
+    if (mkdtemp(buf.data())) path = buf.data();
+  }
+  ~TempDir() {
+    if (!path.empty()) rmdir(path.c_str());
+  }
+};
+
+std::string temp_dir() {
+  static TempDir dir;
+  return dir.path.empty() ? "/tmp" : dir.path;
 }
 
 bool file_exists(const std::string& p) { return access(p.c_str(), F_OK) == 0; }
@@ -149,6 +157,7 @@ TEST(SafeTensors, RoundTripF32F16BF16AndMetadata) {
   w2.add("z", {1}, {9.0f});
   w2.write(path);
   EXPECT_EQ(SafeTensors::open(path).names(), std::vector<std::string>{"z"});
+  unlink(path.c_str());
 }
 
 TEST(SafeTensors, WriterRefusesBadInput) {
@@ -358,6 +367,7 @@ TEST(SafeTensors, OpenReportsThePath) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("file is empty"), std::string::npos) << e.what();
   }
+  unlink(empty.c_str());
   try {
     SafeTensors::open(temp_dir());
     FAIL();
