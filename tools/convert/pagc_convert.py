@@ -173,7 +173,12 @@ def convert(sd, meta, args):
         raise Refused(f"inferred config is not valid: {e}")
 
     expected = pagcnet.expected_state_dict_shapes(cfg, tuple(decoders))
-    optional = {k for k in expected if k.endswith("horizon_refine.pos")}
+    if "layout" in decoders:                     # PAGCNET.md: pred_bon/pred_cor bias optional
+        expected["layout.modalities.0.pred_bon.bias"] = (2,)
+        expected["layout.modalities.0.pred_cor.bias"] = (1,)
+    optional = {k for k in expected if k.endswith("horizon_refine.pos")
+                or k.startswith("layout.modalities.0.pred_")}
+    optional = {k for k in optional if not k.endswith(".weight")}
     dropped_nbt = [k for k in sd if k.endswith("num_batches_tracked")]
     present = OrderedDict((k, v) for k, v in sd.items() if not k.endswith("num_batches_tracked"))
     unknown = [k for k in present if k not in expected]

@@ -406,10 +406,14 @@ def upsample1d(cin, cout):
 
 
 class LayoutModality(nn.Module):
-    def __init__(self, c):
+    """pred_bon / pred_cor, Conv1d k1. HoHoNet's layout config has no bias (last_bias False);
+    PAGCNET.md allows one: `PAGCNet.load_pagc_state_dict` adds the biases when a state dict
+    carries them."""
+
+    def __init__(self, c, bias=False):
         super().__init__()
-        self.pred_bon = nn.Conv1d(c, 2, 1, bias=False)
-        self.pred_cor = nn.Conv1d(c, 1, 1, bias=False)
+        self.pred_bon = nn.Conv1d(c, 2, 1, bias=bias)
+        self.pred_cor = nn.Conv1d(c, 1, 1, bias=bias)
 
 
 class LayoutDecoder(nn.Module):
@@ -502,6 +506,12 @@ class PAGCNet(nn.Module):
         TransEn `pos` with the sinusoidal table. Returns load_state_dict's result."""
         sd = {k: (v if torch.is_tensor(v) else torch.from_numpy(np.ascontiguousarray(v)))
               for k, v in sd.items() if not k.endswith("num_batches_tracked")}
+        if "layout" in self.decoders:
+            mod = self.layout.modalities[0]
+            for n in ("pred_bon", "pred_cor"):
+                conv = getattr(mod, n)
+                if f"layout.modalities.0.{n}.bias" in sd and conv.bias is None:
+                    conv.bias = nn.Parameter(torch.zeros(conv.out_channels))
         for name, buf in self.named_buffers():
             if name.endswith("horizon_refine.pos") and name not in sd:
                 sd[name] = buf.clone()
