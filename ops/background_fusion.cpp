@@ -1,0 +1,76 @@
+#include "ops/background_fusion.h"
+
+#include <cmath>
+
+namespace pagc::ops {
+namespace {
+constexpr const char* kOp = "background_fusion";
+constexpr uint32_t kWorkgroup = 64;
+
+BufferRange whole(const Tensor& t, int64_t floats) { return t.range.sub(0, static_cast<VkDeviceSize>(floats) * 4); }
+}  // namespace
+
+BackgroundFusion::BackgroundFusion(Context& ctx, const Params& params) : params_(params) {
+  const Params& p = params_;
+  require(p.W >= 4 && p.W % 4 == 0, kOp, "W = " + std::to_string(p.W) + " must be a positive multiple of 4");
+  require(p.H >= 1, kOp, "H must be positive");
+  require(p.H * p.W <= 0xFFFFFFFFll, kOp, "H·W exceeds 2^32 pixels");
+  require(std::isfinite(p.depth_max) && p.depth_max > 0, kOp, "depth_max must be positive and finite");
+  require(std::isfinite(p.w_max) && p.w_max >= 0 && p.w_max <= 1, kOp, "w_max must lie in [0, 1]");
+  PipelineDesc desc;
+  desc.shader = "background_fusion";
+  desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel,
+                   BindKind::UniformTexel, BindKind::Storage,      BindKind::Storage,      BindKind::Storage,
+                   BindKind::Storage};
+  desc.push_size = 4;
+  desc.constant(0, static_cast<uint32_t>(p.W))
+      .constant(1, static_cast<uint32_t>(p.H))
+      .constant_f(2, p.depth_max)
+      .constant_f(3, p.w_max);
+  pipeline_ = &ctx.pipeline(desc);
+}
+
+void BackgroundFusion::record(Recording& rec, const Inputs& in, const Outputs& out, const std::string& stage) const {
+  const Params& p = params_;
+  const int64_t hw = p.H * p.W;
+  require_size(in.depth, hw, kOp, "depth");
+  require_size(in.rows, room_scalars::row_table_floats(p.H), kOp, "row table");
+  require_size(in.scalars, room_scalars::floats(p.W), kOp, "scalars");
+  if (in.z_bg) require_size(*in.z_bg, hw, kOp, "z_bg");
+  if (in.z_ir) require_size(*in.z_ir, hw, kOp, "z_ir");
+  require_size(out.background_depth, hw, kOp, "background_depth");
+  require_size(out.weight, hw, kOp, "weight");
+  require_size(out.fused_depth, hw, kOp, "fused_depth");
+  require_size(out.valid, hw, kOp, "valid");
+
+  const BufferRange depth = whole(in.depth, hw);
+  uint32_t flags = 0;
+  BufferRange zb = depth, zi = depth;  // absent logits: any texel binding; the flags say so
+  if (in.z_bg) { zb = whole(*in.z_bg, hw); flags |= 1; }
+  if (in.z_ir) { zi = whole(*in.z_ir, hw); flags |= 2; }
+  const BufferRange ins[] = {depth, zb, zi, whole(in.rows, room_scalars::row_table_floats(p.H)),
+                             whole(in.scalars, room_scalars::floats(p.W))};
+  const BufferRange outs[] = {whole(out.background_depth, hw), whole(out.weight, hw), whole(out.fused_depth, hw),
+                              whole(out.valid, hw)};
+  const char* names[] = {"background_depth", "weight", "fused_depth", "valid"};
+  for (int i = 0; i < 4; ++i) {
+    for (const BufferRange& r : ins)
+      require(!outs[i].overlaps(r), kOp, std::string(names[i]) + " overlaps an input (in-place is not supported)");
+    for (int j = i + 1; j < 4; ++j)
+      require(!outs[i].overlaps(outs[j]), kOp, std::string(names[i]) + " overlaps " + names[j]);
+  }
+
+  Dispatch d;
+  d.pipeline = pipeline_;
+  for (const BufferRange& r : ins) d.bindings.push_back({r, Access::Read});
+  for (const BufferRange& r : outs) d.bindings.push_back({r, Access::Write});
+  set_groups_1d(d, div_up(hw / 4, kWorkgroup));
+  d.push_constants(flags);
+  d.op = kOp;
+  d.stage = stage;
+  d.flops = 20ull * hw;
+  d.bytes = 4ull * hw * (1 + (in.z_bg ? 1 : 0) + (in.z_ir ? 1 : 0) + 4);
+  rec.dispatch(d);
+}
+
+}  // namespace pagc::ops
