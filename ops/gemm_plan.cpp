@@ -1,0 +1,158 @@
+#include "ops/gemm_plan.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+#include "engine/error.h"
+
+namespace pagc::ops {
+namespace {
+
+// Straight-line bodies of more than 8192 mul-adds per invocation cost seconds of JIT time and
+// spill; measured on lavapipe, NS·K ≤ 8192 is also what 32 KiB of shared memory allows.
+constexpr int64_t kMaxTileFloats = 8192;
+constexpr int64_t kBroadcastMinM = 16;  // below: nearly all lanes idle, generic is as good
+constexpr int64_t kTiledMinM = 32;
+constexpr uint32_t kTiledInvocations = 256;
+constexpr uint32_t kTiledSharedBytes = 2 * 16 * (64 + 1) * 4;
+
+bool is4(int64_t v) { return v % 4 == 0; }
+
+// Why the broadcast kernel cannot take this shape ("" = it can).
+std::string broadcast_blocker(const DeviceCaps& caps, const GemmLayout& l) {
+  if (!is4(l.K)) return "K % 4 != 0";
+  if (!is4(l.lda) || !is4(l.a_offset)) return "lda or a_offset % 4 != 0";
+  const int64_t budget = std::min<int64_t>(kMaxTileFloats, caps.max_compute_shared_memory / 4);
+  if (4 * l.K > budget) return "K > " + std::to_string(budget / 4) + " (4 columns of K do not fit shared memory)";
+  const uint64_t a_texels = static_cast<uint64_t>((l.M - 1) * l.lda + l.a_offset + l.K) / 4;
+  const uint64_t w_texels = static_cast<uint64_t>(l.N * l.K) / 4;
+  if (std::max(a_texels, w_texels) > caps.max_texel_buffer_elements) return "A or W exceeds maxTexelBufferElements";
+  if (caps.max_workgroup_invocations < 64) return "maxComputeWorkGroupInvocations < 64";
+  return "";
+}
+
+std::string tiled_blocker(const DeviceCaps& caps) {
+  if (caps.max_workgroup_invocations < kTiledInvocations) return "maxComputeWorkGroupInvocations < 256";
+  if (caps.max_compute_shared_memory < kTiledSharedBytes) return "too little shared memory";
+  return "";
+}
+
+void apply_tune(GemmPlan& plan) {
+  const char* env = std::getenv("PAGC_GEMM_TUNE");
+  if (!env || !*env) return;
+  std::stringstream s(env);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: '" + item + "' is not key=value");
+    const std::string key = item.substr(0, eq);
+    const uint32_t v = static_cast<uint32_t>(std::strtoul(item.c_str() + eq + 1, nullptr, 10));
+    if (key == "ns") plan.ns = v;
+    else if (key == "nc") plan.nc = v;
+    else if (key == "wg") plan.wg = v;
+    else if (key == "order") plan.order = v;
+    else throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: unknown key '" + key + "' (ns, nc, wg, order)");
+  }
+}
+
+void size_broadcast(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan) {
+  const int64_t budget = std::min<int64_t>(kMaxTileFloats, caps.max_compute_shared_memory / 4);
+  const int64_t target = std::max<int64_t>(4, std::min<int64_t>(64, budget / l.K));
+  plan.ns = static_cast<uint32_t>(target);
+  // K = 32 layers: component-outer order and 8 accumulators; deeper K: column-outer, 16.
+  plan.nc = l.K <= 32 ? 8 : 16;
+  plan.order = l.K <= 32 ? 1 : 0;
+  plan.wg = l.M >= 2048 ? 128 : 64;
+  apply_tune(plan);
+
+  const int64_t budget_ns = budget / l.K;
+  if (plan.ns < 1 || plan.ns > budget_ns)
+    throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: ns " + std::to_string(plan.ns) + " outside [1, " +
+                                                std::to_string(budget_ns) + "] for K " + std::to_string(l.K));
+  if (plan.nc == 0 || plan.nc % 4 != 0) throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: nc must be a multiple of 4");
+  if (plan.wg < 64 || plan.wg > caps.max_workgroup_invocations)
+    throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: wg must be in [64, maxComputeWorkGroupInvocations]");
+
+  if (l.N <= plan.ns) {
+    plan.ns = static_cast<uint32_t>(l.N);
+    plan.slices = 1;
+    plan.tail_ns = 0;
+  } else {
+    // Slices start at multiples of 4 (vec4 stores); prefer a width that divides N (no tail).
+    uint32_t ns = std::max<uint32_t>(4, plan.ns & ~3u);
+    for (uint32_t c = ns; c >= std::max<uint32_t>(4, ns / 2); c -= 4)
+      if (l.N % c == 0) {
+        ns = c;
+        break;
+      }
+    plan.ns = ns;
+    plan.slices = static_cast<uint32_t>(l.N / ns);
+    plan.tail_ns = static_cast<uint32_t>(l.N % ns);
+  }
+  plan.nc = std::min<uint32_t>(plan.nc, (plan.ns + 3) & ~3u);
+  const bool aligned_slices = plan.ns % 4 == 0 || (plan.slices == 1 && plan.tail_ns == 0);
+  plan.c_vec = aligned_slices && is4(l.ldc) && is4(l.c_offset);
+  plan.r_vec = l.residual && aligned_slices && is4(l.ldr) && is4(l.r_offset);
+}
+
+}  // namespace
+
+const char* to_string(GemmVariant v) {
+  switch (v) {
+    case GemmVariant::Auto: return "auto";
+    case GemmVariant::Generic: return "generic";
+    case GemmVariant::Fast: return "fast";
+    case GemmVariant::Broadcast: return "broadcast";
+    case GemmVariant::Tiled: return "tiled";
+  }
+  return "?";
+}
+
+GemmVariant parse_gemm_variant(const std::string& name) {
+  for (GemmVariant v : {GemmVariant::Auto, GemmVariant::Generic, GemmVariant::Fast, GemmVariant::Broadcast,
+                        GemmVariant::Tiled})
+    if (name == to_string(v)) return v;
+  throw Error(ErrorKind::InvalidArgument,
+              "unknown GEMM variant '" + name + "' (expected auto, generic, fast, broadcast or tiled)");
+}
+
+GemmPlan plan_gemm(const DeviceCaps& caps, const GemmLayout& l, GemmVariant requested) {
+  GemmVariant want = requested;
+  if (want == GemmVariant::Auto) {
+    const char* env = std::getenv("PAGC_GEMM");
+    if (env && *env) want = parse_gemm_variant(env);
+  }
+  const bool heuristics = want == GemmVariant::Auto;
+  if (want == GemmVariant::Auto || want == GemmVariant::Fast)
+    want = caps.is_cpu_driver() ? GemmVariant::Broadcast : GemmVariant::Tiled;
+
+  GemmPlan plan;
+  if (want == GemmVariant::Generic) {
+    plan.why = "requested";
+    return plan;
+  }
+  if (want == GemmVariant::Broadcast) {
+    std::string blocker = broadcast_blocker(caps, l);
+    if (blocker.empty() && heuristics && l.M < kBroadcastMinM) blocker = "M < " + std::to_string(kBroadcastMinM);
+    if (!blocker.empty()) {
+      plan.why = "broadcast: " + blocker;
+      return plan;
+    }
+    plan.variant = GemmVariant::Broadcast;
+    size_broadcast(caps, l, plan);
+    plan.why = heuristics ? "cpu driver" : "requested";
+    return plan;
+  }
+  std::string blocker = tiled_blocker(caps);
+  if (blocker.empty() && heuristics && l.M < kTiledMinM) blocker = "M < " + std::to_string(kTiledMinM);
+  if (!blocker.empty()) {
+    plan.why = "tiled: " + blocker;
+    return plan;
+  }
+  plan.variant = GemmVariant::Tiled;
+  plan.why = heuristics ? "gpu" : "requested";
+  return plan;
+}
+
+}  // namespace pagc::ops

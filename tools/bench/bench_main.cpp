@@ -1,0 +1,203 @@
+// pagc-bench: op micro-benchmarks on the selected Vulkan device.
+//   pagc-bench ops [--filter SUBSTR] [--runs N] [--warmup N] [--rounds N] [--list]
+// Each case is recorded once with profiling on and submitted warmup + runs times per round; the
+// GPU time of a submit is the sum of its dispatches' timestamp intervals. Rounds interleave all
+// selected cases (case 1, case 2, ..., case 1, case 2, ...) so that variants of one shape are
+// compared under the same machine load; medians and minima are over all rounds' runs.
+#include <CLI/CLI.hpp>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/arena.h"
+#include "engine/context.h"
+#include "engine/error.h"
+#include "engine/recording.h"
+#include "tools/bench/bench_registry.h"
+
+namespace {
+
+using namespace pagc;
+
+struct Options {
+  std::string filter, device;
+  int runs = 7, warmup = 2, rounds = 1;
+  bool list = false;
+};
+
+struct Result {
+  std::string variant, error;
+  std::vector<double> ms;             // every run of every round
+  std::vector<double> round_medians;  // one per round
+  double cpu_ms = 0;                  // process CPU time per timed submit, summed over rounds
+  uint64_t flops = 0, bytes = 0;
+  uint32_t dispatches = 0;
+  double setup_s = 0, setup_cpu_s = 0;  // first round: includes pipeline creation (JIT)
+};
+
+// User + system CPU time of this process (lavapipe's worker threads included), in ms.
+double process_cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string cpu_model() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  return "unknown CPU";
+}
+
+void run_case(Context& ctx, Arena& arena, const bench::Case& c, const Options& o, Result& res, bool first) {
+  RecordingOptions ro;
+  ro.profile = true;
+  Recording rec(ctx, ro);
+  bench::Bench b(ctx, arena, rec);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_ms();
+  c.body(b);
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (first) {
+    res.setup_s = setup;
+    res.setup_cpu_s = (process_cpu_ms() - c0) * 1e-3;
+  }
+  if (rec.dispatch_count() == 0) throw Error(ErrorKind::Internal, "case recorded no dispatch");
+  res.variant = b.note_text();
+  res.dispatches = rec.dispatch_count();
+  res.flops = res.bytes = 0;
+  for (const auto& r : rec.records()) {
+    res.flops += r.flops;
+    res.bytes += r.bytes;
+  }
+  std::vector<double> ms;
+  double cpu0 = 0;
+  for (int i = 0; i < o.warmup + o.runs; ++i) {
+    if (i == o.warmup) cpu0 = process_cpu_ms();
+    rec.submit();
+    if (i < o.warmup) continue;
+    double t = 0;
+    for (const auto& r : rec.records()) t += r.gpu_ms;
+    ms.push_back(t);
+  }
+  res.cpu_ms += (process_cpu_ms() - cpu0) / o.runs;
+  res.ms.insert(res.ms.end(), ms.begin(), ms.end());
+  res.round_medians.push_back(median(ms));
+}
+
+int cmd_ops(const Options& o) {
+  std::vector<const bench::Case*> cases;
+  for (const auto& c : bench::registry().cases())
+    if (o.filter.empty() || c.label().find(o.filter) != std::string::npos) cases.push_back(&c);
+  if (o.list) {
+    for (const auto* c : cases) std::printf("%s\n", c->label().c_str());
+    return 0;
+  }
+  if (cases.empty()) {
+    std::fprintf(stderr, "pagc-bench: no case matches '%s' (try --list)\n", o.filter.c_str());
+    return 2;
+  }
+  if (o.runs < 1 || o.warmup < 0 || o.rounds < 1) {
+    std::fprintf(stderr, "pagc-bench: --runs and --rounds must be >= 1, --warmup >= 0\n");
+    return 2;
+  }
+  ContextOptions co;
+  co.device = o.device;
+  co.validation = 0;  // timing: never through the validation layer
+  co.quiet = true;
+  Context ctx(co);
+  Arena arena(ctx, "bench");
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  std::printf("device: %s\n", ctx.caps().banner().c_str());
+  std::printf("host: %u CPUs, %s%s%s\n", std::thread::hardware_concurrency(), cpu_model().c_str(),
+              lp ? ", LP_NUM_THREADS=" : "", lp ? lp : "");
+  std::printf("runs %d, warmup %d, rounds %d (rounds interleave the cases); GFLOP/s and GB/s at the median GPU time;\n"
+              "cpu ms: this process's CPU time per submit (on a CPU driver: the work itself, robust to a loaded host)\n\n",
+              o.runs, o.warmup, o.rounds);
+
+  std::vector<Result> results(cases.size());
+  for (int round = 0; round < o.rounds; ++round)
+    for (size_t i = 0; i < cases.size(); ++i) {
+      if (!results[i].error.empty()) continue;
+      try {
+        run_case(ctx, arena, *cases[i], o, results[i], round == 0);
+      } catch (const Error& e) {
+        results[i].error = e.what();
+      }
+      std::fprintf(stderr, "\r[round %d/%d] %zu/%zu %-60s", round + 1, o.rounds, i + 1, cases.size(),
+                   cases[i]->label().c_str());
+      std::fflush(stderr);
+    }
+  std::fprintf(stderr, "\r%100s\r", "");
+
+  std::printf("| case | shape | variant | disp | median ms | min ms | GFLOP/s | GB/s | cpu ms | round medians ms | setup s (cpu) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  int failed = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Result& r = results[i];
+    if (!r.error.empty()) {
+      std::printf("| %s | %s | ERROR: %s ||||||||\n", cases[i]->op.c_str(), cases[i]->shape.c_str(), r.error.c_str());
+      ++failed;
+      continue;
+    }
+    const double med = median(r.ms), mn = *std::min_element(r.ms.begin(), r.ms.end());
+    std::string rounds;
+    for (double m : r.round_medians) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.3f", rounds.empty() ? "" : " / ", m);
+      rounds += buf;
+    }
+    char gflops[32] = "-", gbs[32] = "-";
+    if (r.flops && med > 0) std::snprintf(gflops, sizeof gflops, "%.1f", r.flops / (med * 1e6));
+    if (r.bytes && med > 0) std::snprintf(gbs, sizeof gbs, "%.1f", r.bytes / (med * 1e6));
+    std::printf("| %s | %s | %s | %u | %.3f | %.3f | %s | %s | %.1f | %s | %.2f (%.2f) |\n", cases[i]->op.c_str(),
+                cases[i]->shape.c_str(), r.variant.c_str(), r.dispatches, med, mn, gflops, gbs,
+                r.cpu_ms / r.round_medians.size(), rounds.c_str(), r.setup_s, r.setup_cpu_s);
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pagc-bench: op micro-benchmarks (GPU timestamps)"};
+  app.require_subcommand(1);
+  Options o;
+  auto* ops = app.add_subcommand("ops", "time single ops at real shapes");
+  ops->add_option("--filter", o.filter, "only cases whose 'op shape' label contains this");
+  ops->add_option("--runs", o.runs, "timed submits per round")->capture_default_str();
+  ops->add_option("--warmup", o.warmup, "untimed submits before them")->capture_default_str();
+  ops->add_option("--rounds", o.rounds, "passes over all selected cases, interleaved")->capture_default_str();
+  ops->add_option("--device", o.device, "device index or name substring (default: $PAGC_DEVICE / best)");
+  ops->add_flag("--list", o.list, "list the selected cases and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*ops) return cmd_ops(o);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "pagc-bench: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}
