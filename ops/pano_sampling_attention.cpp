@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace pagc::ops {
 namespace {
@@ -62,11 +63,6 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
                                     span(tokens, p.logit_ld, p.logit_offset, 9 * p.heads),
                                     span(tokens, p.out_ld, p.out_offset, p.C), tokens * 18});
   require(largest < (int64_t(1) << 31), kOp, "operands of " + s(largest) + " floats exceed 32-bit indexing");
-  require(static_cast<uint64_t>(span(tokens, p.v_ld, p.v_offset, p.C) / 4) <= ctx.caps().max_texel_buffer_elements,
-          kOp, "value map of " + s(span(tokens, p.v_ld, p.v_offset, p.C) / 4) +
-                   " texels exceeds the device's maxTexelBufferElements " +
-                   std::to_string(ctx.caps().max_texel_buffer_elements));
-
   // Widest chunk that divides the head: 8 vec4 accumulators keep register pressure modest.
   for (int64_t c : {32, 16, 8, 4})
     if (ch % c == 0) {
@@ -75,11 +71,16 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
     }
 
   texel_alignment_ = std::max<uint64_t>(ctx.caps().min_texel_buffer_offset_alignment, 1);
+  max_texels_ = ctx.caps().max_texel_buffer_elements;
 
+  // The texel path reads whole 16-byte texels: taken when full {H, W, ld} tensors are whole
+  // texels (every even-sized level); record() then wants each operand's span rounded up to 4.
+  texel_path_ = !p.generic_path && (tokens * p.off_ld) % 4 == 0 && (tokens * p.logit_ld) % 4 == 0 &&
+                (tokens * 18) % 4 == 0;
+  const BindKind qk = texel_path_ ? BindKind::UniformTexel : BindKind::Storage;
   PipelineDesc desc;
-  desc.shader = "pano_sampling_attention";
-  desc.bindings = {BindKind::UniformTexel, BindKind::Storage, BindKind::Storage, BindKind::Storage,
-                   BindKind::Storage};
+  desc.shader = texel_path_ ? "pano_sampling_attention_texel" : "pano_sampling_attention";
+  desc.bindings = {BindKind::UniformTexel, qk, qk, qk, BindKind::Storage};
   auto u = [](int64_t v) { return static_cast<uint32_t>(v); };
   desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, u(p.heads)).constant(3, u(ch)).constant(4, u(chunk_));
   desc.constant(5, u(p.v_ld)).constant(6, u(p.v_offset)).constant(7, u(p.off_ld)).constant(8, u(p.off_offset));
@@ -93,27 +94,48 @@ void PanoSamplingAttention::record(Recording& rec, const Tensor& v, const Tensor
   const Params& p = params_;
   const int64_t tokens = p.H * p.W;
   const int64_t v_span = span(tokens, p.v_ld, p.v_offset, p.C);
+  // The texel path binds whole texels (the extra floats are fetched, never used).
+  const int64_t off_raw = span(tokens, p.off_ld, p.off_offset, 18 * p.heads);
+  const int64_t logit_raw = span(tokens, p.logit_ld, p.logit_offset, 9 * p.heads);
+  const int64_t whole = texel_path_ ? 4 : 1;
+  const int64_t off_span = (off_raw + whole - 1) / whole * whole;
+  const int64_t logit_span = (logit_raw + whole - 1) / whole * whole;
+  const int64_t out_span = span(tokens, p.out_ld, p.out_offset, p.C);
   require_size(v, v_span, kOp, "value map");
-  require_size(offsets, span(tokens, p.off_ld, p.off_offset, 18 * p.heads), kOp, "offsets");
-  require_size(logits, span(tokens, p.logit_ld, p.logit_offset, 9 * p.heads), kOp, "logits");
+  for (const auto& [t, raw, need, name] :
+       {std::tuple{&offsets, off_raw, off_span, "offsets"}, {&logits, logit_raw, logit_span, "logits"}}) {
+    const int64_t have = static_cast<int64_t>(t->range.size / 4);
+    require(have < raw || have >= need, kOp,
+            std::string(name) + " hold " + std::to_string(have) + " floats: enough for the values, but the texel " +
+                "path reads whole 16-byte texels and needs " + std::to_string(need) + " (a full {H, W, ld} tensor)");
+    require_size(*t, need, kOp, name);
+  }
   require(ref.numel() == tokens * 18, kOp,
           "reference points " + ref.shape_str() + " are not [" + s(p.H) + "," + s(p.W) + ",9,2]");
   require_size(ref, tokens * 18, kOp, "reference points");
-  require_size(out, span(tokens, p.out_ld, p.out_offset, p.C), kOp, "output");
-  require(v.range.offset % texel_alignment_ == 0, kOp,
-          "value map at byte offset " + std::to_string(v.range.offset) + " is not aligned to the device's " +
-              std::to_string(texel_alignment_) + "-byte texel-buffer offset alignment");
+  require_size(out, out_span, kOp, "output");
+  // Bind only the spans read, so hazards are tracked on what the kernel touches.
   const BufferRange v_r = v.range.sub(0, static_cast<VkDeviceSize>(v_span) * 4);
-  const BufferRange o_r = out.range.sub(0, static_cast<VkDeviceSize>(span(tokens, p.out_ld, p.out_offset, p.C)) * 4);
-  for (const BufferRange* in : {&v_r, &offsets.range, &logits.range, &ref.range})
+  const BufferRange off_r = offsets.range.sub(0, static_cast<VkDeviceSize>(off_span) * 4);
+  const BufferRange logit_r = logits.range.sub(0, static_cast<VkDeviceSize>(logit_span) * 4);
+  const BufferRange ref_r = ref.range.sub(0, static_cast<VkDeviceSize>(tokens) * 18 * 4);
+  const BufferRange o_r = out.range.sub(0, static_cast<VkDeviceSize>(out_span) * 4);
+  std::vector<std::pair<const BufferRange*, const char*>> texel = {{&v_r, "value map"}};
+  if (texel_path_) texel.insert(texel.end(), {{&off_r, "offsets"}, {&logit_r, "logits"}, {&ref_r, "reference points"}});
+  for (const auto& [r, name] : texel) {
+    require(r->offset % texel_alignment_ == 0, kOp,
+            std::string(name) + " at byte offset " + std::to_string(r->offset) + " is not aligned to the device's " +
+                std::to_string(texel_alignment_) + "-byte texel-buffer offset alignment");
+    require(r->size / 16 <= max_texels_, kOp,
+            std::string(name) + " of " + std::to_string(r->size / 16) +
+                " texels exceeds the device's maxTexelBufferElements " + std::to_string(max_texels_));
+  }
+  for (const BufferRange* in : {&v_r, &off_r, &logit_r, &ref_r})
     require(!o_r.overlaps(*in), kOp, "output overlaps an input (the kernel reads and writes in one pass)");
 
   Dispatch d;
   d.pipeline = pipeline_;
-  d.bindings = {{v_r, Access::Read},
-                {offsets.range, Access::Read},
-                {logits.range, Access::Read},
-                {ref.range.sub(0, static_cast<VkDeviceSize>(tokens) * 18 * 4), Access::Read},
+  d.bindings = {{v_r, Access::Read}, {off_r, Access::Read}, {logit_r, Access::Read}, {ref_r, Access::Read},
                 {o_r, Access::Write}};
   set_groups_1d(d, div_up(static_cast<uint64_t>(tokens) * p.C / chunk_, 64));
   d.op = kOp;

@@ -39,6 +39,7 @@ class PanoSamplingAttention {
     int64_t off_ld = 0, off_offset = 0;      // off_ld 0 = 18·heads
     int64_t logit_ld = 0, logit_offset = 0;  // logit_ld 0 = 9·heads
     int64_t out_ld = 0, out_offset = 0;      // out_ld 0 = C
+    bool generic_path = false;  // force the SSBO-scalar shader even where the texel path applies (tests)
 
     // Offsets and logits in one {H, W, 27·heads} tensor: 18·heads offsets, then 9·heads logits.
     static Params concatenated(int64_t H, int64_t W, int64_t C, int64_t heads);
@@ -53,6 +54,11 @@ class PanoSamplingAttention {
   int64_t head_channels() const { return params_.C / params_.heads; }
   // Channels one invocation accumulates (a divisor of Ch: 32, 16, 8 or 4).
   int64_t channels_per_invocation() const { return chunk_; }
+  // Offsets, logits and reference points read through texel buffers (the fast path): chosen when
+  // full {H, W, ld} tensors of them are whole 16-byte texels, true for every even-sized level.
+  // Then record() wants the offsets/logits tensors to hold their span rounded up to 4 floats
+  // (a full {H, W, ld} tensor always does).
+  bool texel_path() const { return texel_path_; }
   // H·W·9·C: the unit of the G(sample·channel)/s figure.
   uint64_t sample_channels() const { return 9ull * params_.H * params_.W * params_.C; }
 
@@ -64,7 +70,8 @@ class PanoSamplingAttention {
  private:
   Params params_;
   int64_t chunk_ = 4;
-  uint64_t texel_alignment_ = 1;
+  uint64_t texel_alignment_ = 1, max_texels_ = 0;
+  bool texel_path_ = false;
   const Pipeline* pipeline_;
 };
 

@@ -69,12 +69,13 @@ Inputs random_inputs(const Params& pp, uint32_t seed, bool same_tensor) {
   std::mt19937 rng(seed + 1);
   std::uniform_real_distribution<float> small(-2.0f, 2.0f), large(-50.0f, 50.0f), lg(-3.0f, 3.0f),
       u01(0.0f, 1.0f);
-  in.off.assign(static_cast<size_t>((tokens - 1) * p.off_ld + p.off_offset + 18 * p.heads), 0.25f);
+  // Full {tokens, ld} tensors, as a GEMM writes them (the texel path reads whole texels).
+  in.off.assign(static_cast<size_t>(tokens * p.off_ld), 0.25f);
   for (int64_t q = 0; q < tokens; ++q)
     for (int64_t i = 0; i < 18 * p.heads; ++i)
       in.off[q * p.off_ld + p.off_offset + i] = u01(rng) < 0.1f ? large(rng) : small(rng);
   std::vector<float>& lbuf = same_tensor ? in.off : in.logit;
-  const size_t lneed = static_cast<size_t>((tokens - 1) * p.logit_ld + p.logit_offset + 9 * p.heads);
+  const size_t lneed = static_cast<size_t>(tokens * p.logit_ld);
   if (lbuf.size() < lneed) lbuf.resize(lneed, 0.5f);
   for (int64_t q = 0; q < tokens; ++q)
     for (int64_t i = 0; i < 9 * p.heads; ++i) lbuf[q * p.logit_ld + p.logit_offset + i] = lg(rng);
@@ -93,9 +94,14 @@ void check_random(const Params& p, uint32_t seed, bool same_tensor, double tol =
     init = test::random_vector(want.size(), seed + 7);
     want = init;
   }
-  auto got = run_gpu(p, in, same_tensor, init);
   PanoSamplingAttention::reference(p, in.v, in.off, same_tensor ? in.off : in.logit, in.ref, want);
-  EXPECT_LE(test::rel_l2(got, want), tol) << p.H << "x" << p.W << " C=" << p.C << " M=" << p.heads;
+  for (bool generic : {false, true}) {
+    Params pg = p;
+    pg.generic_path = generic;
+    auto got = run_gpu(pg, in, same_tensor, init);
+    EXPECT_LE(test::rel_l2(got, want), tol)
+        << p.H << "x" << p.W << " C=" << p.C << " M=" << p.heads << (generic ? " generic" : " auto");
+  }
 }
 
 // ---- exact cases -------------------------------------------------------------------------------
@@ -288,10 +294,13 @@ TEST_P(PsaZeroOffsets, OneHotIsExactTapWeight) {
   std::vector<int> hot(static_cast<size_t>(tokens * 9));
   for (size_t i = 0; i < hot.size(); ++i) hot[i] = static_cast<int>(i % 9);
   const Inputs in = one_hot_inputs(p, std::vector<float>(static_cast<size_t>(tokens * 9 * 18), 0.0f), hot, 80.0f);
-  const auto got = run_gpu(p, in, false);
   const auto want = expected_one_hot(p, in, hot);
-  const BitCompare b = compare_bits(got, want, p);
-  EXPECT_EQ(b.mismatches, 0u) << H << "x" << W << " first " << b.first;
+  for (bool generic : {false, true}) {
+    Params pg = p;
+    pg.generic_path = generic;
+    const BitCompare b = compare_bits(run_gpu(pg, in, false), want, p);
+    EXPECT_EQ(b.mismatches, 0u) << H << "x" << W << (generic ? " generic" : " texel") << " first " << b.first;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Levels, PsaZeroOffsets, testing::Values(256, 128, 32, 16, 2));
@@ -380,10 +389,13 @@ TEST(PsaExact, LargeOffsetsAndOffsetsLeavingTheMap) {
   for (float& o : off) o = fifty(rng);
   {
     const Inputs in = one_hot_inputs(p, off, hot, 1e30f);
-    const auto got = run_gpu(p, in, false);
     const auto want = expected_one_hot(p, in, hot);
-    const BitCompare b = compare_bits(got, want, p);
-    EXPECT_EQ(b.mismatches, 0u) << "±50 px: first " << b.first;
+    for (bool generic : {false, true}) {
+      Params pg = p;
+      pg.generic_path = generic;
+      const BitCompare b = compare_bits(run_gpu(pg, in, false), want, p);
+      EXPECT_EQ(b.mismatches, 0u) << "±50 px" << (generic ? " generic" : " texel") << ": first " << b.first;
+    }
     size_t zeros = 0;
     for (float w : want) zeros += w == 0.0f;
     EXPECT_LT(zeros, want.size());  // not trivially zero
@@ -418,6 +430,18 @@ std::string error_of(const std::function<void()>& f) {
 }
 }  // namespace
 
+TEST(Psa, TexelPathWhereverWholeTexels) {
+  auto& ctx = test::context();
+  // Every level of a 512×1024 input, with the concatenated GEMM output, takes the fast path.
+  for (int H : {256, 128, 64, 32, 16})
+    EXPECT_TRUE(PanoSamplingAttention(ctx, Params::concatenated(H, 2 * H, 32 * (256 / H), 256 / H)).texel_path()) << H;
+  EXPECT_TRUE(PanoSamplingAttention(ctx, level(8, 16, 8, 1)).texel_path());
+  EXPECT_FALSE(PanoSamplingAttention(ctx, level(3, 1, 8, 1)).texel_path());  // odd pixel count
+  Params p = level(8, 16, 8, 1);
+  p.generic_path = true;
+  EXPECT_FALSE(PanoSamplingAttention(ctx, p).texel_path());
+}
+
 TEST(Psa, BadParamsAreClearErrors) {
   auto& ctx = test::context();
   EXPECT_NE(error_of([&] { PanoSamplingAttention(ctx, level(8, 16, 24, 4)); }).find("C/heads = 6 must be a multiple of 4"),
@@ -447,6 +471,19 @@ TEST(Psa, BadTensorsAreClearErrors) {
   Tensor short_q = q;
   short_q.range.size -= 4;
   EXPECT_NE(error_of([&] { op.record(rec, v, short_q, short_q, ref, out); }).find("logits holds 3455 floats, needs 3456"),
+            std::string::npos);
+  // Offsets alone in a tensor of exactly their span (3455 floats of 3456 = 128·27): the texel path
+  // would need the whole last texel.
+  Params sep = level(8, 16, 32, 1);
+  sep.off_ld = 27;
+  sep.logit_ld = 27;
+  sep.logit_offset = 18;
+  PanoSamplingAttention op2(ctx, sep);
+  ASSERT_TRUE(op2.texel_path());
+  Tensor exact = q;
+  exact.range.size = (127 * 27 + 18) * 4;
+  EXPECT_NE(error_of([&] { op2.record(rec, v, exact, q, ref, out); })
+                .find("offsets hold 3447 floats: enough for the values, but the texel path reads whole 16-byte texels and needs 3448"),
             std::string::npos);
   for (const Tensor& t : {v, q, ref, out, small_ref}) test::release(t);
 }

@@ -1,0 +1,101 @@
+// Shared core of the fused PanoFormer sampling attention shaders (contract in
+// ops/pano_sampling_attention.h). One invocation per (query pixel, head, chunk of CK channels),
+// head fastest, so neighbouring lanes read neighbouring offsets/logits and value channels. The
+// including shader loads the head's 18 offsets, 9 logits and the pixel's 9 reference points.
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint H = 1;
+layout(constant_id = 1) const uint W = 1;
+layout(constant_id = 2) const uint M = 1;   // heads
+layout(constant_id = 3) const uint CH = 4;  // channels per head
+layout(constant_id = 4) const uint CK = 4;  // channels per invocation (divides CH, multiple of 4)
+layout(constant_id = 5) const uint V_LD = 4;  // value row stride, floats
+layout(constant_id = 6) const uint V_OFF = 0;
+layout(constant_id = 7) const uint OFF_LD = 18;
+layout(constant_id = 8) const uint OFF_COL = 0;
+layout(constant_id = 9) const uint LOG_LD = 9;
+layout(constant_id = 10) const uint LOG_COL = 0;
+layout(constant_id = 11) const uint OUT_LD = 4;
+layout(constant_id = 12) const uint OUT_OFF = 0;
+layout(constant_id = 13) const float SY = 1.0;  // float(H / max(H−1, 1))
+layout(constant_id = 14) const float SX = 1.0;
+const uint NV = CK / 4;  // vec4 accumulators
+const uint NCHUNK = CH / CK;
+
+// The value map through an RGBA32F texel buffer: lavapipe's fast gather path.
+layout(binding = 0) uniform samplerBuffer V;
+layout(std430, binding = 4) writeonly buffer Out_ { vec4 out4[]; };
+
+struct Work {
+  uint q, m, chunk;
+};
+
+// false for the padding invocations of the last workgroup.
+bool work_item(out Work w) {
+  const uint gid = (gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.y) * gl_WorkGroupSize.x +
+                   gl_LocalInvocationID.x;
+  w.chunk = gid % NCHUNK;
+  w.m = (gid / NCHUNK) % M;
+  w.q = gid / (NCHUNK * M);
+  return w.q < H * W;
+}
+
+void sample_and_store(Work w, float off[18], float lg[9], vec2 ref[9]) {
+  // Softmax over the 9 logits in fp32, max-subtracted (logits of ±1e30 stay finite).
+  float mx = lg[0];
+  for (uint k = 1; k < 9; ++k) mx = max(mx, lg[k]);
+  float e[9];
+  float sum = 0.0;
+  for (uint k = 0; k < 9; ++k) {
+    e[k] = exp(lg[k] - mx);
+    sum += e[k];
+  }
+  const float inv = 1.0 / sum;
+
+  // Texel index of channel (m·CH + chunk·CK) of pixel 0; a pixel is V_LD/4 texels.
+  const int tbase = int((V_OFF + w.m * CH + w.chunk * CK) / 4u);
+  const int tpix = int(V_LD / 4u);
+  vec4 acc[NV];
+  for (uint j = 0; j < NV; ++j) acc[j] = vec4(0.0);
+
+  for (uint k = 0; k < 9; ++k) {
+    // The official sampler: (n−1)-normalised grid, align_corners=False (pitfall 1).
+    precise float py = ref[k].x + off[2u * k];
+    precise float px = ref[k].y + off[2u * k + 1u];
+    precise float ys = py * SY - 0.5;
+    precise float xs = px * SX - 0.5;
+    const float y0f = floor(ys), x0f = floor(xs);
+    precise float fy = ys - y0f;
+    precise float fx = xs - x0f;
+    const float a = e[k] * inv;
+    precise float ay1 = a * fy;
+    precise float ay0 = a * (1.0 - fy);
+    precise float w00 = ay0 * (1.0 - fx);
+    precise float w01 = ay0 * fx;
+    precise float w10 = ay1 * (1.0 - fx);
+    precise float w11 = ay1 * fx;
+    // Zero padding per tap; comparisons are false for NaN, so a NaN position contributes 0.
+    const bool vy0 = y0f >= 0.0 && y0f <= float(H - 1u);
+    const bool vy1 = y0f >= -1.0 && y0f <= float(H) - 2.0;
+    const bool vx0 = x0f >= 0.0 && x0f <= float(W - 1u);
+    const bool vx1 = x0f >= -1.0 && x0f <= float(W) - 2.0;
+    w00 = (vy0 && vx0) ? w00 : 0.0;
+    w01 = (vy0 && vx1) ? w01 : 0.0;
+    w10 = (vy1 && vx0) ? w10 : 0.0;
+    w11 = (vy1 && vx1) ? w11 : 0.0;
+    // Clamped indices keep every fetch inside the map; a clamped tap has weight 0.
+    const int yc = int(clamp(y0f, -1.0, float(H)));
+    const int xc = int(clamp(x0f, -1.0, float(W)));
+    const int yi0 = clamp(yc, 0, int(H) - 1), yi1 = clamp(yc + 1, 0, int(H) - 1);
+    const int xi0 = clamp(xc, 0, int(W) - 1), xi1 = clamp(xc + 1, 0, int(W) - 1);
+    const int t00 = (yi0 * int(W) + xi0) * tpix + tbase;
+    const int t01 = (yi0 * int(W) + xi1) * tpix + tbase;
+    const int t10 = (yi1 * int(W) + xi0) * tpix + tbase;
+    const int t11 = (yi1 * int(W) + xi1) * tpix + tbase;
+    for (uint j = 0; j < NV; ++j) {
+      acc[j] += w00 * texelFetch(V, t00 + int(j)) + w01 * texelFetch(V, t01 + int(j)) +
+                w10 * texelFetch(V, t10 + int(j)) + w11 * texelFetch(V, t11 + int(j));
+    }
+  }
+  const uint o4 = (w.q * OUT_LD + OUT_OFF + w.m * CH + w.chunk * CK) / 4u;
+  for (uint j = 0; j < NV; ++j) out4[o4 + j] = acc[j];
+}
