@@ -4,78 +4,92 @@
 
 namespace pagc::ops {
 namespace {
-constexpr uint32_t kRows = 4 * 64;  // rows per workgroup: RM × local size in the shader
-constexpr uint32_t kCols = 8;       // TN
+const char* const kOp = "conv_transpose2x2";
 
 ConvTranspose2x2::Params normalised(ConvTranspose2x2::Params p) {
   if (p.ldc == 0) p.ldc = p.Cout;
   return p;
 }
-}  // namespace
 
-ConvTranspose2x2::ConvTranspose2x2(Context& ctx, const Params& params) : params_(normalised(params)) {
-  const Params& p = params_;
-  const std::string op = "conv_transpose2x2";
-  require(p.H > 0 && p.W > 0 && p.Cin > 0 && p.Cout > 0, op,
+// Validates before Gemm sees the shape, so errors name this op.
+Gemm::Params gemm_params(const ConvTranspose2x2::Params& p) {
+  require(p.H > 0 && p.W > 0 && p.Cin > 0 && p.Cout > 0, kOp,
           "H, W, Cin, Cout must be positive, got " + std::to_string(p.H) + "x" + std::to_string(p.W) + "x" +
               std::to_string(p.Cin) + " -> " + std::to_string(p.Cout));
-  require(p.c_offset >= 0 && p.c_offset + p.Cout <= p.ldc, op,
+  require(p.c_offset >= 0 && p.c_offset + p.Cout <= p.ldc, kOp,
           "output slice [" + std::to_string(p.c_offset) + ", +" + std::to_string(p.Cout) + ") exceeds ldc " +
               std::to_string(p.ldc));
-  require(4 * p.H * p.W * p.ldc < (int64_t(1) << 32), op, "output exceeds 2^32 floats");
+  require(4 * p.H * p.W * p.ldc < (int64_t(1) << 32), kOp, "output exceeds 2^32 floats");
+  Gemm::Params g;
+  g.M = p.H * p.W;
+  g.N = 4 * p.Cout;
+  g.K = p.Cin;
+  g.bias = false;  // added by the scatter, so the caller's bias stays [Cout]
+  return g;
+}
+}  // namespace
+
+ConvTranspose2x2::ConvTranspose2x2(Context& ctx, const Params& params)
+    : params_(normalised(params)), gemm_(ctx, gemm_params(params_)) {
+  const Params& p = params_;
   PipelineDesc desc;
-  desc.shader = "conv_transpose2x2";
-  desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage, BindKind::Storage};
+  desc.shader = "conv_transpose2x2_scatter";
+  desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage};
   desc.push_size = 8;
-  desc.constant(0, static_cast<uint32_t>(4 * p.Cout)).constant(1, p.Cin).constant(2, p.W).constant(3, p.ldc);
-  desc.constant(4, p.Cout).constant(5, p.bias).constant(6, static_cast<uint32_t>(p.act));
-  pipeline_ = &ctx.pipeline(desc);
+  desc.constant(0, p.Cout).constant(1, p.W).constant(2, p.ldc).constant(3, p.bias);
+  desc.constant(4, static_cast<uint32_t>(p.act));
+  vec4_ = p.Cout % 4 == 0 && p.ldc % 4 == 0 && p.c_offset % 4 == 0;
+  desc.constant(5, vec4_);
+  scatter_ = &ctx.pipeline(desc);
 }
 
 void ConvTranspose2x2::record(Recording& rec, const Tensor& x, const Tensor& w_packed, const Tensor* bias,
-                              const Tensor& out, const std::string& stage) const {
+                              const Tensor& scratch, const Tensor& out, const std::string& stage) const {
   const Params& p = params_;
-  const std::string op = "conv_transpose2x2";
-  require(x.numel() == p.H * p.W * p.Cin, op,
+  require(x.numel() == p.H * p.W * p.Cin, kOp,
           "input " + x.shape_str() + " is not {" + std::to_string(p.H) + "," + std::to_string(p.W) + "," +
               std::to_string(p.Cin) + "}");
-  require_size(x, p.H * p.W * p.Cin, op, "input");
+  require_size(x, p.H * p.W * p.Cin, kOp, "input");
   // The exact 2-D shape, so an unpacked [Cin,Cout,2,2] weight (same size) is caught.
-  require(w_packed.shape == std::vector<int64_t>{4 * p.Cout, p.Cin}, op,
+  require(w_packed.shape == std::vector<int64_t>{4 * p.Cout, p.Cin}, kOp,
           "packed weight " + w_packed.shape_str() + " is not [" + std::to_string(4 * p.Cout) + "," +
               std::to_string(p.Cin) + "] (use pack_weight on the PyTorch [Cin,Cout,2,2] weight)");
-  require_size(w_packed, 4 * p.Cout * p.Cin, op, "weight");
-  require(!p.bias || (bias && bias->numel() == p.Cout), op, "bias must have Cout = " + std::to_string(p.Cout) + " elements");
+  require(!p.bias || (bias && bias->numel() == p.Cout), kOp,
+          "bias must have Cout = " + std::to_string(p.Cout) + " elements");
+  if (p.bias) require_size(*bias, p.Cout, kOp, "bias");
+  require_size(scratch, scratch_floats(), kOp, "scratch");
   const int64_t out_floats = 4 * p.H * p.W * p.ldc;
-  require(out.numel() >= out_floats, op,
+  require(out.numel() >= out_floats, kOp,
           "output " + out.shape_str() + " is smaller than {" + std::to_string(2 * p.H) + "," +
               std::to_string(2 * p.W) + "," + std::to_string(p.ldc) + "}");
-  require_size(out, out_floats, op, "output");
+  require_size(out, out_floats, kOp, "output");
 
-  const uint32_t M = static_cast<uint32_t>(p.H * p.W);
+  const std::string st = stage.empty() ? std::string(kOp) : stage;
+  Tensor t{scratch.range.sub(0, static_cast<VkDeviceSize>(scratch_floats()) * 4), {p.H * p.W, 4 * p.Cout}};
+  gemm_.record(rec, x, w_packed, nullptr, nullptr, t, st + ".gemm");
+
+  const uint32_t total = static_cast<uint32_t>(scratch_floats());
+  const uint32_t groups = vec4_ ? total / 4 : total;
   struct {
-    uint32_t M, c_off;
-  } push{M, static_cast<uint32_t>(p.c_offset)};
-  const BufferRange w_r = w_packed.range.sub(0, w_packed.bytes());
+    uint32_t groups, c_off;
+  } push{groups, static_cast<uint32_t>(p.c_offset)};
   Dispatch d;
-  d.pipeline = pipeline_;
-  d.bindings = {{x.range.sub(0, x.bytes()), Access::Read},
-                {w_r, Access::Read},
-                {p.bias ? bias->range.sub(0, bias->bytes()) : w_r, Access::Read},
+  d.pipeline = scatter_;
+  d.bindings = {{t.range, Access::Read},
+                {p.bias ? bias->range.sub(0, bias->bytes()) : t.range, Access::Read},
                 {out.range.sub(0, static_cast<VkDeviceSize>(out_floats) * 4), Access::Write}};
-  d.groups[0] = div_up(M, kRows);
-  d.groups[1] = div_up(4 * p.Cout, kCols);
+  set_groups_1d(d, div_up(groups, 64));
   d.push_constants(push);
-  d.op = op;
-  d.stage = stage;
-  d.flops = flops();
-  d.bytes = 4ull * (M * p.Cin + 4 * p.Cout * p.Cin + 4ull * M * p.Cout);
+  d.op = "conv_transpose2x2_scatter";
+  d.stage = st + ".scatter";
+  d.flops = p.bias ? total : 0;
+  d.bytes = 8ull * total;
   rec.dispatch(d);
 }
 
 std::vector<float> ConvTranspose2x2::pack_weight(const std::vector<float>& w, int64_t cin, int64_t cout) {
-  require(cin > 0 && cout > 0, "conv_transpose2x2", "pack_weight: Cin and Cout must be positive");
-  require(static_cast<int64_t>(w.size()) == cin * cout * 4, "conv_transpose2x2",
+  require(cin > 0 && cout > 0, kOp, "pack_weight: Cin and Cout must be positive");
+  require(static_cast<int64_t>(w.size()) == cin * cout * 4, kOp,
           "pack_weight: weight holds " + std::to_string(w.size()) + " floats, expected [" + std::to_string(cin) +
               "," + std::to_string(cout) + ",2,2]");
   std::vector<float> packed(w.size());
@@ -96,10 +110,13 @@ void ConvTranspose2x2::reference(const Params& params, const std::vector<float>&
       for (int64_t a = 0; a < 2; ++a)
         for (int64_t c = 0; c < 2; ++c)
           for (int64_t o = 0; o < p.Cout; ++o) {
-            double s = p.bias ? (*bias)[o] : 0.0;
+            double s = 0.0;
             for (int64_t ci = 0; ci < p.Cin; ++ci) s += double(xp[ci]) * w[((ci * p.Cout + o) * 2 + a) * 2 + c];
+            // As the device does it: the fp32 GEMM result, then the fp32 bias add.
+            float v = static_cast<float>(s);
+            if (p.bias) v += (*bias)[o];
             const int64_t row = (2 * i + a) * (2 * p.W) + 2 * j + c;
-            out[row * p.ldc + p.c_offset + o] = reference_activation(static_cast<float>(s), p.act);
+            out[row * p.ldc + p.c_offset + o] = reference_activation(v, p.act);
           }
     }
 }

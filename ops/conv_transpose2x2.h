@@ -4,14 +4,22 @@
 // The output may be a channel slice [c_offset, c_offset + Cout) of a wider destination row of
 // ldc floats: the decoder writes the upsampled half of its concat [upsampled, skip] in place.
 //
+// Two dispatches: the GEMM T = x·Wpᵀ {H·W, 4·Cout} through ops::Gemm (so it runs whatever kernel
+// Gemm picks for the device: on lavapipe the broadcast kernel is ~10× a hand-rolled loop kernel
+// that stores scattered rows directly), then a scatter that adds the bias, applies the
+// activation and stores every value at its output pixel and channel slice. T lives in a caller
+// scratch tensor of scratch_floats(). (Once Gemm can store rows in groups — row m to
+// (m / W)·group_stride + (m % W)·ldc — four Gemms with c_offset per tap would write the slice
+// directly and the scratch and scatter would go.)
+//
 // Weights: PyTorch stores [Cin, Cout, 2, 2]. pack_weight() repacks that once at load into
-// [4·Cout, Cin] with row (a·2 + c)·Cout + o, i.e. four stacked Linear weights in [out, in] order,
-// which is what the shader (and Gemm, should it grow a scattered-row store) reads contiguously.
+// [4·Cout, Cin] with row (a·2 + c)·Cout + o: four stacked Linear weights in Gemm's [out, in] order.
 #include <vector>
 
 #include "engine/context.h"
 #include "engine/recording.h"
 #include "engine/tensor.h"
+#include "ops/gemm.h"
 #include "ops/op_util.h"
 
 namespace pagc::ops {
@@ -27,12 +35,16 @@ class ConvTranspose2x2 {
 
   ConvTranspose2x2(Context& ctx, const Params& params);
   // x: {H, W, Cin}; w_packed: [4·Cout, Cin] from pack_weight(); bias: [Cout] (if params.bias);
-  // out: ≥ 4·H·W·ldc floats, i.e. {2H, 2W, ldc}. Channels outside the slice are not touched.
-  void record(Recording& rec, const Tensor& x, const Tensor& w_packed, const Tensor* bias,
+  // scratch: ≥ scratch_floats(), must not overlap the others; out: ≥ 4·H·W·ldc floats, i.e.
+  // {2H, 2W, ldc}. Channels outside the slice are not touched.
+  void record(Recording& rec, const Tensor& x, const Tensor& w_packed, const Tensor* bias, const Tensor& scratch,
               const Tensor& out, const std::string& stage = "") const;
 
+  int64_t scratch_floats() const { return 4 * params_.H * params_.W * params_.Cout; }
   uint64_t flops() const { return 8ull * params_.H * params_.W * params_.Cout * params_.Cin; }
   const Params& params() const { return params_; }
+  const Gemm& gemm() const { return gemm_; }
+  bool vec4_scatter() const { return vec4_; }
 
   // PyTorch [Cin, Cout, 2, 2] → [4·Cout, Cin].
   static std::vector<float> pack_weight(const std::vector<float>& w_torch, int64_t cin, int64_t cout);
@@ -44,7 +56,9 @@ class ConvTranspose2x2 {
 
  private:
   Params params_;
-  const Pipeline* pipeline_;
+  Gemm gemm_;
+  const Pipeline* scatter_;
+  bool vec4_ = false;  // scatter moves 4 channels per invocation
 };
 
 }  // namespace pagc::ops

@@ -31,11 +31,12 @@ std::vector<float> run(const ConvTranspose2x2::Params& p, const std::vector<floa
   Tensor out = test::nan_tensor({2 * p.H, 2 * p.W, ldc});
   if (!init.empty()) upload(ctx, out, init);
   ConvTranspose2x2 op(ctx, p);
+  Tensor scratch = test::nan_tensor({op.scratch_floats()});
   Recording rec(ctx);
-  op.record(rec, xt, wt, p.bias ? &bt : nullptr, out);
+  op.record(rec, xt, wt, p.bias ? &bt : nullptr, scratch, out);
   rec.submit();
   auto result = download(ctx, out);
-  for (auto t : {xt, wt, bt, out}) test::release(t);
+  for (auto t : {xt, wt, bt, out, scratch}) test::release(t);
   return result;
 }
 
@@ -73,6 +74,8 @@ INSTANTIATE_TEST_SUITE_P(
                     Case{9, 13, 37, 9, 23, 11, true, Activation::None},    // slice in the middle
                     Case{4, 8, 32, 16, 32, 0, true, Activation::None},     // [upsampled, skip] layout
                     Case{17, 30, 24, 5, 0, 0, true, Activation::None},     // M not a multiple of 256
+                    Case{7, 9, 20, 12, 40, 24, true, Activation::Relu},    // vec4 scatter, offset slice
+                    Case{3, 5, 7, 8, 0, 0, true, Activation::None},        // generic GEMM, vec4 scatter
                     Case{16, 32, 128, 64, 128, 0, true, Activation::None}));  // decoder-like, half slice
 
 TEST(ConvTranspose2x2, WeightLayoutIsCinCoutKhKw) {
@@ -105,6 +108,13 @@ TEST(ConvTranspose2x2, IntegerDataIsBitExact) {
   }
 }
 
+TEST(ConvTranspose2x2, ScatterPathFollowsAlignment) {
+  auto& ctx = test::context();
+  EXPECT_TRUE(ConvTranspose2x2(ctx, {2, 2, 4, 8, 16, 8, true, Activation::None}).vec4_scatter());
+  EXPECT_FALSE(ConvTranspose2x2(ctx, {2, 2, 4, 8, 16, 6, true, Activation::None}).vec4_scatter());
+  EXPECT_FALSE(ConvTranspose2x2(ctx, {2, 2, 4, 7, 0, 0, true, Activation::None}).vec4_scatter());
+}
+
 TEST(ConvTranspose2x2, BadShapesAreClearErrors) {
   auto& ctx = test::context();
   auto expect_error = [](auto&& f, const std::string& text) {
@@ -124,11 +134,13 @@ TEST(ConvTranspose2x2, BadShapesAreClearErrors) {
   ConvTranspose2x2 op(ctx, {2, 3, 4, 5, 0, 0, true, Activation::None});
   Tensor x = test::nan_tensor({2, 3, 4}), w = test::nan_tensor({20, 4}), b = test::nan_tensor({5}),
          out = test::nan_tensor({4, 6, 5}), bad_x = test::nan_tensor({3, 2, 5}), bad_w = test::nan_tensor({4, 5, 2, 2}),
-         small = test::nan_tensor({4, 6, 4});
+         small = test::nan_tensor({4, 6, 4}), scratch = test::nan_tensor({120}), small_scratch = test::nan_tensor({119});
   Recording rec(ctx);
-  expect_error([&] { op.record(rec, bad_x, w, &b, out); }, "input [3,2,5] is not {2,3,4}");
-  expect_error([&] { op.record(rec, x, bad_w, &b, out); }, "packed weight [4,5,2,2] is not [20,4]");
-  expect_error([&] { op.record(rec, x, w, nullptr, out); }, "bias must have Cout = 5 elements");
-  expect_error([&] { op.record(rec, x, w, &b, small); }, "output [4,6,4] is smaller than {4,6,5}");
-  for (auto t : {x, w, b, out, bad_x, bad_w, small}) test::release(t);
+  expect_error([&] { op.record(rec, bad_x, w, &b, scratch, out); }, "input [3,2,5] is not {2,3,4}");
+  expect_error([&] { op.record(rec, x, bad_w, &b, scratch, out); }, "packed weight [4,5,2,2] is not [20,4]");
+  expect_error([&] { op.record(rec, x, w, nullptr, scratch, out); }, "bias must have Cout = 5 elements");
+  expect_error([&] { op.record(rec, x, w, &b, scratch, small); }, "output [4,6,4] is smaller than {4,6,5}");
+  expect_error([&] { op.record(rec, x, w, &b, small_scratch, out); }, "scratch holds 119 floats, needs 120");
+  EXPECT_EQ(rec.dispatch_count(), 0u);
+  for (auto t : {x, w, b, out, bad_x, bad_w, small, scratch, small_scratch}) test::release(t);
 }
