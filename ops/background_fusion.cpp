@@ -30,7 +30,7 @@ BackgroundFusion::BackgroundFusion(Context& ctx, const Params& params) : params_
   pipeline_ = &ctx.pipeline(desc);
 }
 
-void BackgroundFusion::record(Recording& rec, const Inputs& in, const Outputs& out, const std::string& stage) const {
+void BackgroundFusion::check(const Inputs& in, const Outputs& out) const {
   const Params& p = params_;
   const int64_t hw = p.H * p.W;
   require_size(in.depth, hw, kOp, "depth");
@@ -44,10 +44,7 @@ void BackgroundFusion::record(Recording& rec, const Inputs& in, const Outputs& o
   require_size(out.valid, hw, kOp, "valid");
 
   const BufferRange depth = whole(in.depth, hw);
-  uint32_t flags = 0;
-  BufferRange zb = depth, zi = depth;  // absent logits: any texel binding; the flags say so
-  if (in.z_bg) { zb = whole(*in.z_bg, hw); flags |= 1; }
-  if (in.z_ir) { zi = whole(*in.z_ir, hw); flags |= 2; }
+  const BufferRange zb = in.z_bg ? whole(*in.z_bg, hw) : depth, zi = in.z_ir ? whole(*in.z_ir, hw) : depth;
   const BufferRange ins[] = {depth, zb, zi, whole(in.rows, room_scalars::row_table_floats(p.H)),
                              whole(in.scalars, room_scalars::floats(p.W))};
   const BufferRange outs[] = {whole(out.background_depth, hw), whole(out.weight, hw), whole(out.fused_depth, hw),
@@ -59,6 +56,21 @@ void BackgroundFusion::record(Recording& rec, const Inputs& in, const Outputs& o
     for (int j = i + 1; j < 4; ++j)
       require(!outs[i].overlaps(outs[j]), kOp, std::string(names[i]) + " overlaps " + names[j]);
   }
+}
+
+void BackgroundFusion::record(Recording& rec, const Inputs& in, const Outputs& out, const std::string& stage) const {
+  check(in, out);
+  const Params& p = params_;
+  const int64_t hw = p.H * p.W;
+  const BufferRange depth = whole(in.depth, hw);
+  uint32_t flags = 0;
+  BufferRange zb = depth, zi = depth;  // absent logits: any texel binding; the flags say so
+  if (in.z_bg) { zb = whole(*in.z_bg, hw); flags |= 1; }
+  if (in.z_ir) { zi = whole(*in.z_ir, hw); flags |= 2; }
+  const BufferRange ins[] = {depth, zb, zi, whole(in.rows, room_scalars::row_table_floats(p.H)),
+                             whole(in.scalars, room_scalars::floats(p.W))};
+  const BufferRange outs[] = {whole(out.background_depth, hw), whole(out.weight, hw), whole(out.fused_depth, hw),
+                              whole(out.valid, hw)};
 
   Dispatch d;
   d.pipeline = pipeline_;

@@ -34,6 +34,8 @@ class BackgroundFusion {
   BackgroundFusion(Context& ctx, const Params& params);
   // Inputs are bound as RGBA32F texel buffers (16-byte aligned offsets, as the arenas give).
   void record(Recording& rec, const Inputs& in, const Outputs& out, const std::string& stage = "") const;
+  // The checks record() makes, without recording.
+  void check(const Inputs& in, const Outputs& out) const;
 
   const Params& params() const { return params_; }
 

@@ -39,6 +39,7 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
               p.ceil_lat_max < 0,
           kOp, "boundary clip range must satisfy 0 < floor_lat_min <= floor_lat_max and ceil_lat_min <= ceil_lat_max < 0");
 
+  require(p.pole_gap > 0 && p.pole_gap < 0.7853981f, kOp, "pole_gap must lie in (0, π/4)");
   const uint32_t npad = next_pow2(static_cast<uint32_t>(p.W));
   const uint64_t shared = 4ull * npad + 8ull * kWorkgroup;
   require(shared <= ctx.caps().max_compute_shared_memory, kOp,
@@ -67,16 +68,17 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
       .constant_f(14, p.floor_lat_max)
       .constant_f(15, p.ceil_lat_min)
       .constant_f(16, p.ceil_lat_max)
-      .constant(17, npad);
+      .constant(17, npad)
+      .constant_f(18, p.pole_gap);
   pipeline_ = &ctx.pipeline(desc);
 }
 
-void RoomLayoutReduce::record(Recording& rec, const Inputs& in, const Tensor& scalars, const std::string& stage) const {
+void RoomLayoutReduce::check(const Inputs& in, const Tensor& scalars) const {
   const Params& p = params_;
   const int64_t hw = p.H * p.W;
   require_size(in.layout, p.W * p.layout_stride, kOp, "layout");
   require_size(in.depth, hw, kOp, "depth");
-  require_size(in.rows, 4 * p.H, kOp, "row table");
+  require_size(in.rows, room_scalars::row_table_floats(p.H), kOp, "row table");
   if (in.z_bg) require_size(*in.z_bg, hw, kOp, "z_bg");
   if (in.z_ir) require_size(*in.z_ir, hw, kOp, "z_ir");
   if (in.pose) require_size(*in.pose, 2, kOp, "pose");
@@ -84,18 +86,32 @@ void RoomLayoutReduce::record(Recording& rec, const Inputs& in, const Tensor& sc
   const int64_t n_out = room_scalars::floats(p.W);
   require_size(scalars, n_out, kOp, "scalars");
   const BufferRange out = whole(scalars, n_out);
+  auto apart = [&](const Tensor& t, int64_t floats, const char* name) {
+    require(!whole(t, floats).overlaps(out), kOp, std::string(name) + " overlaps the scalars buffer");
+  };
+  apart(in.layout, p.W * p.layout_stride, "layout");
+  apart(in.depth, hw, "depth");
+  apart(in.rows, room_scalars::row_table_floats(p.H), "row table");
+  if (in.z_bg) apart(*in.z_bg, hw, "z_bg");
+  if (in.z_ir) apart(*in.z_ir, hw, "z_ir");
+  if (in.pose) apart(*in.pose, 2, "pose");
+  if (in.host_wall) apart(*in.host_wall, room_scalars::host_wall_floats(p.W), "host wall range");
+}
+
+void RoomLayoutReduce::record(Recording& rec, const Inputs& in, const Tensor& scalars, const std::string& stage) const {
+  check(in, scalars);
+  const Params& p = params_;
+  const int64_t hw = p.H * p.W;
+  const int64_t n_out = room_scalars::floats(p.W);
+  const BufferRange out = whole(scalars, n_out);
   const BufferRange depth = whole(in.depth, hw);
-  for (const Tensor* t : {&in.layout, &in.depth, &in.rows})
-    require(!t->range.overlaps(out), kOp, "an input overlaps the scalars buffer");
 
   // Absent optional inputs bind D_p in their place; the push-constant flags say what is real.
   uint32_t flags = 0;
   auto optional = [&](const std::optional<Tensor>& t, int64_t floats, uint32_t bit) {
     if (!t) return depth;
     flags |= bit;
-    const BufferRange r = whole(*t, floats);
-    require(!r.overlaps(out), kOp, "an input overlaps the scalars buffer");
-    return r;
+    return whole(*t, floats);
   };
   Dispatch d;
   d.pipeline = pipeline_;
@@ -104,7 +120,7 @@ void RoomLayoutReduce::record(Recording& rec, const Inputs& in, const Tensor& sc
                 {optional(in.z_bg, hw, 1), Access::Read},
                 {optional(in.z_ir, hw, 2), Access::Read},
                 {optional(in.pose, 2, 4), Access::Read},
-                {whole(in.rows, 4 * p.H), Access::Read},
+                {whole(in.rows, room_scalars::row_table_floats(p.H)), Access::Read},
                 {optional(in.host_wall, room_scalars::host_wall_floats(p.W), 8), Access::Read},
                 {out, Access::Write}};
   d.push_constants(flags);

@@ -38,6 +38,9 @@ class RoomLayoutReduce {
     // comparisons decide exactly as the double ones: floor_lat_min = the smallest float ≥
     // 1.5π/H, floor_lat_max = the largest float ≤ π/2 − 1.5π/H, and likewise for the ceiling.
     float floor_lat_min = 0, floor_lat_max = 0, ceil_lat_min = 0, ceil_lat_max = 0;
+    // 1.5π/H (nearest float): the distance of the bounds next to the poles from ±π/2. tan of a
+    // boundary clamped there is taken as 1/tan(pole_gap), which a float holds far better.
+    float pole_gap = 0;
   };
 
   struct Inputs {
@@ -52,6 +55,8 @@ class RoomLayoutReduce {
   RoomLayoutReduce(Context& ctx, const Params& params);
   // scalars: room_scalars::floats(W) floats, fully written.
   void record(Recording& rec, const Inputs& in, const Tensor& scalars, const std::string& stage = "") const;
+  // The checks record() makes, without recording (lets a composite fail before recording anything).
+  void check(const Inputs& in, const Tensor& scalars) const;
 
   const Params& params() const { return params_; }
 

@@ -31,6 +31,7 @@ layout(constant_id = 14) const float F_HI = 1.0;
 layout(constant_id = 15) const float C_LO = -1.0;   // φ_c clip range
 layout(constant_id = 16) const float C_HI = 0.0;
 layout(constant_id = 17) const uint NPAD = 1024;    // next power of two ≥ W
+layout(constant_id = 18) const float POLE_GAP = 0.01;  // 1.5π/H: the clip bounds' distance from ±π/2
 
 #include "room_scalars.glsl"
 #include "accurate_tan.glsl"
@@ -153,6 +154,20 @@ int row_above(float c) {
 bool is_nan(float v) { return (floatBitsToUint(v) & 0x7fffffffu) > 0x7f800000u; }
 float clamp_keep_nan(float v, float lo, float hi) { return is_nan(v) ? v : clamp(v, lo, hi); }
 
+// tan φ_f' and tan(−φ_c') of the clamped boundaries. A boundary clamped to the bound next to the
+// pole (π/2 − 1.5π/H) cannot be held in a float precisely enough: tan there amplifies the
+// argument's rounding ~170× (H = 512). tan(π/2 − g) = 1/tan g with g = 1.5π/H instead.
+float tan_floor(float f) {
+  if (is_nan(f)) return f;
+  if (f > F_HI) return 1.0 / accurate_tan(POLE_GAP);
+  return accurate_tan(clamp(f, F_LO, F_HI));
+}
+float tan_ceil(float c) {
+  if (is_nan(c)) return c;
+  if (c < C_LO) return 1.0 / accurate_tan(POLE_GAP);
+  return accurate_tan(-clamp(c, C_LO, C_HI));
+}
+
 void main() {
   const uint lid = gl_LocalInvocationID.x;
   const bool e1 = ESTIMATOR == 0u;
@@ -164,11 +179,10 @@ void main() {
     float z1 = rs_inf();
     if (x < W) {
       const float c = Lay[x * LSTRIDE + CH_C], f = Lay[x * LSTRIDE + CH_F];
-      const float cc = clamp_keep_nan(c, C_LO, C_HI), fc = clamp_keep_nan(f, F_LO, F_HI);
-      Out[RS_COL_PHI_CEIL + x] = cc;
-      Out[RS_COL_PHI_FLOOR + x] = fc;
+      Out[RS_COL_PHI_CEIL + x] = clamp_keep_nan(c, C_LO, C_HI);
+      Out[RS_COL_PHI_FLOOR + x] = clamp_keep_nan(f, F_LO, F_HI);
       if (rs_finite(c) && rs_finite(f)) {
-        z1 = -(50.0 / accurate_tan(-cc)) * accurate_tan(fc);
+        z1 = -(50.0 / tan_ceil(c)) * tan_floor(f);
         ++nfin;
       }
     }
@@ -208,8 +222,9 @@ void main() {
     float h = rs_nan(), hu = rs_nan();
     if (ok) {
       const float rho_hat = 0.5 * (Dp[y_up * W + x] * Rows[y_up].y + Dp[y_lo * W + x] * Rows[y_lo].y);
-      h = e1 ? Dp[uint(yb) * W + x] * Rows[yb].x : rho_hat * accurate_tan(f);
-      if (depth_ceiling) hu = e1 ? -Dp[uint(ya) * W + x] * Rows[ya].x : rho_hat * accurate_tan(-c);
+      // On V the boundaries lie inside the clip range: tan_floor(f) = tan f, tan_ceil(c) = tan(−c).
+      h = e1 ? Dp[uint(yb) * W + x] * Rows[yb].x : rho_hat * tan_floor(f);
+      if (depth_ceiling) hu = e1 ? -Dp[uint(ya) * W + x] * Rows[ya].x : rho_hat * tan_ceil(c);
       hsum += h;
       if (depth_ceiling) husum += hu;
       ++nv;
@@ -283,15 +298,15 @@ void main() {
   for (uint x = lid; x < W; x += WG) {
     float rho = rs_inf(), hu_used = h_u;
     if (layout_valid) {
-      const float cc = Out[RS_COL_PHI_CEIL + x];
+      const float tc = tan_ceil(Lay[x * LSTRIDE + CH_C]);
       float r;
       if (mode == 1u) r = h_c * Host[HW_HEADER + x];
       else if (mode == 2u) r = Host[HW_HEADER + x];
-      else if (WALL == 0u) r = h_u / accurate_tan(-cc);
-      else r = h_c / accurate_tan(Out[RS_COL_PHI_FLOOR + x]);
+      else if (WALL == 0u) r = h_u / tc;
+      else r = h_c / tan_floor(Lay[x * LSTRIDE + CH_F]);
       if (rs_finite(r) && r > 0.0 && r <= RHO_MAX) {
         rho = r;
-        if (CEILING == 2u) hu_used = r * accurate_tan(-cc);
+        if (CEILING == 2u) hu_used = r * tc;
       }
     }
     Out[RS_COL_RHO + x] = rho;

@@ -177,6 +177,10 @@ double rel_err(double got, double want) {
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+bool near_or_both_nan(double a, double b, double tol) {
+  return (std::isnan(a) && std::isnan(b)) || std::abs(a - b) <= tol;
+}
+
 struct Errors {
   double db_abs = 0, db_rel = 0, w_abs = 0, h_rel = 0, col_rel = 0;
   size_t valid_pixels = 0, borderline = 0;
@@ -221,8 +225,8 @@ Errors compare(const HostCase& c, const BackgroundDepthOptions& opt, const GpuRe
                     std::isnan(s.column_height[x]) == std::isnan(r.column_height[x]) &&
                     std::isnan(s.column_ceiling[x]) == std::isnan(r.column_ceiling[x]) &&
                     std::isinf(s.rho[x]) == std::isinf(r.rho[x]) &&
-                    std::abs(s.phi_ceil[x] - r.phi_ceil[x]) <= 2e-7 &&
-                    std::abs(s.phi_floor[x] - r.phi_floor[x]) <= 2e-7;
+                    near_or_both_nan(s.phi_ceil[x], r.phi_ceil[x], 2e-7) &&
+                    near_or_both_nan(s.phi_floor[x], r.phi_floor[x], 2e-7);
     if (!ok && ++bad_columns <= 5)
       ADD_FAILURE() << "column " << x << ": valid " << int(s.column_valid[x]) << "/" << int(r.column_valid[x])
                     << " rho " << s.rho[x] << "/" << r.rho[x] << " phi_c " << s.phi_ceil[x] << "/" << r.phi_ceil[x];
@@ -259,8 +263,11 @@ Errors compare(const HostCase& c, const BackgroundDepthOptions& opt, const GpuRe
       continue;
     }
     if (!rv) {
-      // Identity blend, bit for bit.
-      if (!(same_bits(g.db[i], dp) && g.w[i] == 0.0f && same_bits(g.df[i], dp)) && ++bad <= 5)
+      // Identity blend, bit for bit (a non-finite D_p gives the reference's 0·D_p + 1·D_p).
+      const double rdf = r.fused_depth[i];
+      const bool df_ok = std::isfinite(dp) ? same_bits(g.df[i], dp)
+                                           : (std::isnan(rdf) ? std::isnan(g.df[i]) : g.df[i] == rdf);
+      if (!(same_bits(g.db[i], dp) && g.w[i] == 0.0f && df_ok) && ++bad <= 5)
         ADD_FAILURE() << "invalid pixel " << i << ": D_b " << g.db[i] << " w " << g.w[i] << " D_f " << g.df[i]
                       << " D_p " << dp;
       continue;
@@ -274,7 +281,10 @@ Errors compare(const HostCase& c, const BackgroundDepthOptions& opt, const GpuRe
     e.w_abs = std::max(e.w_abs, w_err);
     const double df_tol = kWeightAbs * std::abs(want - dp) + kDepthRel * std::abs(want) + 1e-6 * std::abs(dp) + 1e-12;
     const double df_err = std::abs(g.df[i] - r.fused_depth[i]);
-    const bool nan_df = std::isnan(r.fused_depth[i]) && std::isnan(g.df[i]);
+    // A non-finite D_p (which the column test excluded only at sampled pixels) propagates as in
+    // the reference: the same NaN or ±inf.
+    const bool nan_df = !std::isfinite(r.fused_depth[i]) &&
+                        (std::isnan(r.fused_depth[i]) ? std::isnan(g.df[i]) : g.df[i] == r.fused_depth[i]);
     if (!(abs_err <= kDepthRel * want && w_err <= kWeightAbs && (nan_df || df_err <= df_tol)) && ++bad <= 5)
       ADD_FAILURE() << "pixel " << i << ": D_b " << g.db[i] << " vs " << want << ", w " << g.w[i] << " vs "
                     << r.weight[i] << ", D_f " << g.df[i] << " vs " << r.fused_depth[i];
@@ -633,6 +643,13 @@ TEST(BackgroundDepthGpu, PerColumnTangentsAreAccurate) {
     c.phi_ceil(x) = static_cast<float>(ceiling_latitude_min(H) + t * (ceiling_latitude_max(H) - ceiling_latitude_min(H)));
     c.phi_floor(x) = static_cast<float>(floor_latitude_min(H) + t * (floor_latitude_max(H) - floor_latitude_min(H)));
   }
+  // And clamped at every bound (the ones next to the poles are the ill-conditioned ones).
+  for (int x : {0, 1, 2}) {
+    c.phi_ceil(x) = -1.6f;
+    c.phi_floor(x) = 1.6f;
+    c.phi_ceil(W - 1 - x) = -1e-5f;
+    c.phi_floor(W - 1 - x) = 1e-5f;
+  }
   c.pose = std::array<float, 2>{1.5f, 1.3f};
   std::fill(c.z_ir->begin(), c.z_ir->end(), 1.0f);  // no valid column: h_c = ĥ_c exactly
   for (auto wall : {WallRangeSource::Ceiling, WallRangeSource::Floor}) {
@@ -644,8 +661,9 @@ TEST(BackgroundDepthGpu, PerColumnTangentsAreAccurate) {
     ASSERT_EQ(g.s.h_c, 1.5f);
     double worst = 0;
     for (int x = 0; x < W; ++x) {
-      const double t = wall == WallRangeSource::Ceiling ? std::tan(-static_cast<double>(static_cast<float>(g.s.phi_ceil[x])))
-                                                        : std::tan(static_cast<double>(static_cast<float>(g.s.phi_floor[x])));
+      // The reference's clamp: in double, of the float input.
+      const double t = wall == WallRangeSource::Ceiling ? std::tan(-clamp_ceiling_latitude(c.phi_ceil(x), H))
+                                                        : std::tan(clamp_floor_latitude(c.phi_floor(x), H));
       const double h = wall == WallRangeSource::Ceiling ? g.s.h_u : g.s.h_c;
       worst = std::max(worst, std::abs(g.s.rho[x] * t / h - 1.0));
     }

@@ -67,6 +67,7 @@ ops::RoomLayoutReduce::Params BackgroundDepthGpu::reduce_params(const Background
   p.floor_lat_max = round_down(floor_latitude_max(height));
   p.ceil_lat_min = round_up(ceiling_latitude_min(height));
   p.ceil_lat_max = round_down(ceiling_latitude_max(height));
+  p.pole_gap = static_cast<float>(1.5 * kPi / height);
   return p;
 }
 
@@ -122,6 +123,16 @@ void BackgroundDepthGpu::record(Recording& rec, const GeometryInputs& in, const 
           "scalars " + out.scalars.shape_str() + " must hold at least " + std::to_string(scalars_floats(width_)) +
               " floats");
 
+  // The ops check their own bindings; what only the pair can see: no per-pixel output may
+  // overwrite an input of the reduction (the recording is submitted again and again).
+  for (const Tensor* o : {&out.background_depth, &out.weight, &out.fused_depth, &out.valid}) {
+    const BufferRange r = o->range.sub(0, o->bytes());
+    require(!r.overlaps(in.layout.range.sub(0, in.layout.bytes())), "a per-pixel output overlaps the layout");
+    if (in.pose) require(!r.overlaps(in.pose->range.sub(0, in.pose->bytes())), "a per-pixel output overlaps the pose");
+    if (in.host_wall)
+      require(!r.overlaps(in.host_wall->range.sub(0, in.host_wall->bytes())), "a per-pixel output overlaps host_wall");
+  }
+
   ops::RoomLayoutReduce::Inputs ri;
   ri.layout = in.layout;
   ri.depth = in.depth;
@@ -130,15 +141,18 @@ void BackgroundDepthGpu::record(Recording& rec, const GeometryInputs& in, const 
   ri.pose = in.pose;
   ri.rows = rows_;
   ri.host_wall = in.host_wall;
-  reduce_.record(rec, ri, out.scalars, stage);
-
   ops::BackgroundFusion::Inputs fi;
   fi.depth = in.depth;
   fi.z_bg = in.z_bg;
   fi.z_ir = in.z_ir;
   fi.rows = rows_;
   fi.scalars = out.scalars;
-  fusion_.record(rec, fi, {out.background_depth, out.weight, out.fused_depth, out.valid}, stage);
+  const ops::BackgroundFusion::Outputs fo{out.background_depth, out.weight, out.fused_depth, out.valid};
+  // Both checked before either is recorded: a bad call leaves the recording untouched.
+  reduce_.check(ri, out.scalars);
+  fusion_.check(fi, fo);
+  reduce_.record(rec, ri, out.scalars, stage);
+  fusion_.record(rec, fi, fo, stage);
 }
 
 BackgroundDepthScalars BackgroundDepthGpu::read_scalars(Context& ctx, const Tensor& scalars) const {
