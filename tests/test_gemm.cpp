@@ -1,5 +1,10 @@
-// GEMM against the Eigen reference on awkward shapes, outputs NaN-filled before each run.
+// GEMM against the Eigen reference on awkward shapes, outputs NaN-filled before each run, for
+// every kernel variant (generic, broadcast, tiled) forced through the variant constructor, plus
+// the variant choice itself (plan_gemm on synthetic DeviceCaps) and the PAGC_GEMM switch.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <limits>
 
 #include "ops/gemm.h"
 #include "test_support.h"
@@ -16,28 +21,37 @@ struct Case {
   bool bias, residual;
 };
 
-void run_case(const Gemm::Params& p, uint32_t seed, double tol) {
+using ops::GemmVariant;
+
+// Runs one GEMM with the given variant request and checks it against the reference. With
+// `expect` set, also checks that this kernel (not a fallback) ran. in_place: the residual is C.
+void run_case(const Gemm::Params& p, uint32_t seed, double tol, GemmVariant variant = GemmVariant::Auto,
+              GemmVariant expect = GemmVariant::Auto, bool in_place = false) {
   auto& ctx = test::context();
-  const int64_t lda = p.lda ? p.lda : p.K, ldc = p.ldc ? p.ldc : p.N;
+  Gemm op(ctx, p, variant);
+  if (expect != GemmVariant::Auto)
+    ASSERT_EQ(op.variant(), expect) << "M=" << p.M << " N=" << p.N << " K=" << p.K << ": " << op.plan().why;
+  const int64_t lda = p.lda ? p.lda : p.K, ldc = p.ldc ? p.ldc : p.N, ldr = p.ldr ? p.ldr : ldc;
   auto av = test::random_vector(p.M * lda, seed), wv = test::random_vector(p.N * p.K, seed + 1);
-  auto bv = test::random_vector(p.N, seed + 2), rv = test::random_vector(p.M * ldc, seed + 3);
+  auto bv = test::random_vector(p.N, seed + 2), rv = test::random_vector(p.M * ldr, seed + 3);
+  auto cv0 = test::random_vector(p.M * ldc, seed + 4);  // C's initial contents where they matter
   Tensor a = test::tensor_from({p.M, lda}, av), w = test::tensor_from({p.N, p.K}, wv);
   Tensor b = test::tensor_from({p.N}, bv);
-  Tensor r = test::tensor_from({p.M, ldc}, rv);
+  Tensor r = test::tensor_from({p.M, ldr}, rv);
   Tensor c = test::nan_tensor({p.M, ldc});
   std::vector<float> ref(p.M * ldc, std::numeric_limits<float>::quiet_NaN());
-  if (p.c_offset || ldc != p.N) {
-    // Columns outside the slice must stay untouched: start both from the same known values.
-    upload(ctx, c, rv);
-    ref = rv;
+  if (p.c_offset || ldc != p.N || in_place) {
+    // Columns outside the slice must stay untouched (and in place, C is the residual).
+    upload(ctx, c, cv0);
+    ref = cv0;
   }
-  Gemm op(ctx, p);
   Recording rec(ctx);
-  op.record(rec, a, w, p.bias ? &b : nullptr, p.residual ? &r : nullptr, c);
+  op.record(rec, a, w, p.bias ? &b : nullptr, p.residual ? (in_place ? &c : &r) : nullptr, c);
   rec.submit();
-  Gemm::reference(p, av, wv, &bv, &rv, ref);
-  auto cv = download(ctx, c);
-  EXPECT_LE(test::rel_l2(cv, ref), tol) << "M=" << p.M << " N=" << p.N << " K=" << p.K;
+  Gemm::reference(p, av, wv, &bv, in_place ? &cv0 : &rv, ref);
+  auto out = download(ctx, c);
+  EXPECT_LE(test::rel_l2(out, ref), tol) << "M=" << p.M << " N=" << p.N << " K=" << p.K << " variant "
+                                         << ops::to_string(op.variant());
   for (auto t : {a, w, b, r, c}) test::release(t);
 }
 
@@ -96,4 +110,290 @@ TEST(Gemm, WrongWeightShapeIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("weight [3,3] is not [3,2]"), std::string::npos) << e.what();
   }
   for (auto t : {a, w, b, c}) test::release(t);
+}
+
+// ---- Every kernel variant on the awkward shapes it must take itself ----
+
+struct VariantCase {
+  const char* name;
+  int64_t M, N, K;
+  int64_t lda = 0, a_offset = 0, ldc = 0, c_offset = 0, ldr = 0, r_offset = 0;
+  Activation act = Activation::None;
+  bool bias = true, residual = false, in_place = false;
+};
+
+VariantCase vc(const char* name, int64_t M, int64_t N, int64_t K) {
+  VariantCase c;
+  c.name = name;
+  c.M = M;
+  c.N = N;
+  c.K = K;
+  return c;
+}
+
+std::vector<VariantCase> variant_cases() {
+  std::vector<VariantCase> v;
+  v.push_back(vc("K4_MnotMultipleOfWorkgroup", 77, 12, 4));
+  v.push_back(vc("N27_OneSliceScalarStores", 300, 27, 32));
+  v.push_back(vc("N100_TailDispatch", 200, 100, 128));  // 64 columns + a 36-column tail
+  {
+    auto c = vc("N70_TailNotMultipleOf4_Gelu", 129, 70, 32);  // 64 + 6
+    c.act = Activation::Gelu;
+    v.push_back(c);
+  }
+  v.push_back(vc("K1024", 70, 24, 1024));  // 8-column slices
+  {
+    auto c = vc("K2048_NoBias", 40, 8, 2048);  // 4-column slices
+    c.bias = false;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("StridedA", 150, 32, 32);
+    c.lda = 96;
+    c.a_offset = 32;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("StridedA_CSliceVec4_Relu", 150, 16, 64);
+    c.lda = 128;
+    c.a_offset = 64;
+    c.ldc = 40;
+    c.c_offset = 8;
+    c.act = Activation::Relu;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("CSliceScalar_Sigmoid", 90, 9, 12);
+    c.ldc = 30;
+    c.c_offset = 13;
+    c.act = Activation::Sigmoid;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("ResidualInPlace_Gelu", 257, 64, 64);
+    c.residual = c.in_place = true;
+    c.act = Activation::Gelu;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("ResidualInPlaceCSlice", 65, 20, 16);
+    c.ldc = c.ldr = 44;
+    c.c_offset = c.r_offset = 20;
+    c.residual = c.in_place = true;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("ResidualStridedVec4", 130, 20, 16);
+    c.ldr = 36;
+    c.r_offset = 12;
+    c.residual = true;
+    v.push_back(c);
+  }
+  {
+    auto c = vc("ResidualStridedScalar", 130, 20, 16);
+    c.ldr = 37;
+    c.r_offset = 5;
+    c.residual = true;
+    v.push_back(c);
+  }
+  return v;
+}
+
+using VariantParam = std::tuple<GemmVariant, VariantCase>;
+class GemmVariants : public testing::TestWithParam<VariantParam> {};
+
+TEST_P(GemmVariants, MatchesEigen) {
+  const auto& [variant, k] = GetParam();
+  Gemm::Params p;
+  p.M = k.M;
+  p.N = k.N;
+  p.K = k.K;
+  p.lda = k.lda;
+  p.a_offset = k.a_offset;
+  p.ldc = k.ldc;
+  p.c_offset = k.c_offset;
+  p.ldr = k.ldr;
+  p.r_offset = k.r_offset;
+  p.act = k.act;
+  p.bias = k.bias;
+  p.residual = k.residual;
+  run_case(p, static_cast<uint32_t>(k.M * 13 + k.N * 5 + k.K), 1e-5, variant, variant, k.in_place);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, GemmVariants,
+                         testing::Combine(testing::Values(GemmVariant::Generic, GemmVariant::Broadcast,
+                                                          GemmVariant::Tiled),
+                                          testing::ValuesIn(variant_cases())),
+                         [](const testing::TestParamInfo<VariantParam>& info) {
+                           return std::string(ops::to_string(std::get<0>(info.param))) + "_" +
+                                  std::get<1>(info.param).name;
+                         });
+
+// Tensors that are views at 16-byte (not block-aligned) offsets into a buffer: the texel views
+// start there (or, where the device wants coarser texel alignment, are rebased below it).
+TEST(Gemm, BroadcastWithOffsetViews) {
+  auto& ctx = test::context();
+  Gemm::Params p;
+  p.M = 100;
+  p.N = 16;
+  p.K = 32;
+  Gemm op(ctx, p, GemmVariant::Broadcast);
+  ASSERT_EQ(op.variant(), GemmVariant::Broadcast) << op.plan().why;
+  auto av = test::random_vector(p.M * p.K + 68, 5), wv = test::random_vector(p.N * p.K + 68, 6);
+  auto bv = test::random_vector(p.N, 7);
+  Tensor abuf = test::tensor_from({p.M * p.K + 68}, av), wbuf = test::tensor_from({p.N * p.K + 68}, wv);
+  Tensor b = test::tensor_from({p.N}, bv);
+  for (int64_t shift : {4, 68}) {  // floats: 16 and 272 bytes
+    Tensor a{abuf.range.sub(4 * shift, 4 * p.M * p.K), {p.M, p.K}};
+    Tensor w{wbuf.range.sub(4 * shift, 4 * p.N * p.K), {p.N, p.K}};
+    Tensor c = test::nan_tensor({p.M, p.N});
+    Recording rec(ctx);
+    op.record(rec, a, w, &b, nullptr, c);
+    rec.submit();
+    std::vector<float> as(av.begin() + shift, av.begin() + shift + p.M * p.K);
+    std::vector<float> ws(wv.begin() + shift, wv.begin() + shift + p.N * p.K);
+    std::vector<float> ref;
+    Gemm::reference(p, as, ws, &bv, nullptr, ref);
+    EXPECT_LE(test::rel_l2(download(ctx, c), ref), 1e-5) << "shift " << shift << " floats";
+    test::release(c);
+  }
+  for (auto t : {abuf, wbuf, b}) test::release(t);
+}
+
+// ---- Which variant runs (plan_gemm on synthetic capabilities) ----
+
+DeviceCaps synthetic_caps(VkPhysicalDeviceType type) {
+  DeviceCaps c;
+  c.type = type;
+  c.max_compute_shared_memory = 32768;
+  c.max_workgroup_invocations = 1024;
+  c.max_texel_buffer_elements = 1u << 27;
+  c.subgroup_size = type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 32;
+  return c;
+}
+
+// Sets (or with "" effectively clears) an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old, had_ = true;
+    setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (had_) setenv(name_, old_.c_str(), 1);
+    else unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::string old_;
+  bool had_ = false;
+};
+
+ops::GemmLayout layout(int64_t M, int64_t N, int64_t K) {
+  ops::GemmLayout l;
+  l.M = M;
+  l.N = N;
+  l.K = K;
+  l.lda = K;
+  l.ldc = l.ldr = N;
+  return l;
+}
+
+TEST(GemmPlan, CpuDriverSlicesNByWhatSharedMemoryHolds) {
+  ScopedEnv clear("PAGC_GEMM", "");
+  const DeviceCaps cpu = synthetic_caps(VK_PHYSICAL_DEVICE_TYPE_CPU);
+  struct Want {
+    int64_t M, N, K;
+    uint32_t ns, slices, tail;
+  };
+  for (const Want& w : {Want{131072, 128, 32, 64, 2, 0}, Want{131072, 32, 128, 32, 1, 0},
+                        Want{131072, 27, 32, 27, 1, 0}, Want{2048, 2048, 512, 16, 128, 0},
+                        Want{256, 3072, 1024, 8, 384, 0}, Want{200, 100, 128, 64, 1, 36},
+                        Want{100, 1000, 64, 40, 25, 0}, Want{40, 8, 2048, 4, 2, 0}}) {
+    const auto plan = ops::plan_gemm(cpu, layout(w.M, w.N, w.K), GemmVariant::Auto);
+    ASSERT_EQ(plan.variant, GemmVariant::Broadcast) << w.M << "x" << w.N << "x" << w.K << ": " << plan.why;
+    EXPECT_EQ(plan.ns, w.ns) << w.M << "x" << w.N << "x" << w.K;
+    EXPECT_EQ(plan.slices, w.slices) << w.M << "x" << w.N << "x" << w.K;
+    EXPECT_EQ(plan.tail_ns, w.tail) << w.M << "x" << w.N << "x" << w.K;
+    EXPECT_LE(plan.ns * w.K * 4, cpu.max_compute_shared_memory);
+  }
+  // Vector stores need 4-aligned rows and slices.
+  EXPECT_TRUE(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Auto).c_vec);
+  EXPECT_FALSE(ops::plan_gemm(cpu, layout(4096, 27, 32), GemmVariant::Auto).c_vec);
+}
+
+TEST(GemmPlan, FallsBackToGenericWithAReason) {
+  ScopedEnv clear("PAGC_GEMM", "");
+  const DeviceCaps cpu = synthetic_caps(VK_PHYSICAL_DEVICE_TYPE_CPU);
+  auto plan = ops::plan_gemm(cpu, layout(4096, 64, 30), GemmVariant::Auto);
+  EXPECT_EQ(plan.variant, GemmVariant::Generic);
+  EXPECT_NE(plan.why.find("K % 4"), std::string::npos) << plan.why;
+  auto l = layout(4096, 64, 32);
+  l.lda = 34;
+  EXPECT_EQ(ops::plan_gemm(cpu, l, GemmVariant::Broadcast).variant, GemmVariant::Generic);
+  plan = ops::plan_gemm(cpu, layout(4096, 64, 4096), GemmVariant::Broadcast);
+  EXPECT_EQ(plan.variant, GemmVariant::Generic) << "K 4096 does not fit shared memory";
+  // Tiny M: the heuristics pick generic, a forced fast kernel still runs.
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Auto).variant, GemmVariant::Generic);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Fast).variant, GemmVariant::Broadcast);
+}
+
+TEST(GemmPlan, GpuTakesTiled) {
+  ScopedEnv clear("PAGC_GEMM", "");
+  const DeviceCaps gpu = synthetic_caps(VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU);
+  EXPECT_EQ(ops::plan_gemm(gpu, layout(131072, 32, 32), GemmVariant::Auto).variant, GemmVariant::Tiled);
+  EXPECT_EQ(ops::plan_gemm(gpu, layout(4096, 64, 30), GemmVariant::Auto).variant, GemmVariant::Tiled);
+  EXPECT_EQ(ops::plan_gemm(gpu, layout(4096, 64, 32), GemmVariant::Fast).variant, GemmVariant::Tiled);
+  EXPECT_EQ(ops::plan_gemm(gpu, layout(4, 64, 32), GemmVariant::Auto).variant, GemmVariant::Generic);
+  DeviceCaps small = gpu;
+  small.max_workgroup_invocations = 128;
+  EXPECT_EQ(ops::plan_gemm(small, layout(4096, 64, 32), GemmVariant::Tiled).variant, GemmVariant::Generic);
+}
+
+// PAGC_GEMM forces a variant for requests that leave the choice to the plan.
+TEST(GemmPlan, EnvironmentSwitch) {
+  const DeviceCaps cpu = synthetic_caps(VK_PHYSICAL_DEVICE_TYPE_CPU);
+  {
+    ScopedEnv env("PAGC_GEMM", "generic");
+    EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Auto).variant, GemmVariant::Generic);
+    // An explicit request is not overridden.
+    EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Broadcast).variant, GemmVariant::Broadcast);
+  }
+  {
+    ScopedEnv env("PAGC_GEMM", "fast");
+    EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Auto).variant, GemmVariant::Broadcast);
+    EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 30), GemmVariant::Auto).variant, GemmVariant::Generic);
+  }
+  {
+    ScopedEnv env("PAGC_GEMM", "tiled");
+    EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Auto).variant, GemmVariant::Tiled);
+  }
+  {
+    ScopedEnv env("PAGC_GEMM", "fastest");
+    try {
+      ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Auto);
+      FAIL() << "no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("unknown GEMM variant 'fastest'"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The real device with a forced environment: the op reports the kernel that runs.
+TEST(Gemm, EnvironmentSwitchReachesTheOp) {
+  auto& ctx = test::context();
+  Gemm::Params p;
+  p.M = 256;
+  p.N = 32;
+  p.K = 32;
+  {
+    ScopedEnv env("PAGC_GEMM", "generic");
+    EXPECT_EQ(Gemm(ctx, p).variant(), GemmVariant::Generic);
+  }
+  {
+    ScopedEnv env("PAGC_GEMM", "fast");
+    EXPECT_EQ(Gemm(ctx, p).variant(),
+              ctx.caps().is_cpu_driver() ? GemmVariant::Broadcast : GemmVariant::Tiled);
+  }
 }
