@@ -49,7 +49,7 @@ TEST(GeometryConventions, RayFrame) {
   EXPECT_NEAR(d.norm(), 1.0, 1e-15);
   for (int y = 0; y < H; y += 37)
     for (int x = 0; x < W; x += 53) {
-      const auto p = 2.5 * pixel_ray(x, y, W, H);
+      const Eigen::Vector3d p = 2.5 * pixel_ray(x, y, W, H);
       double th, ph;
       direction_to_angles(p, &th, &ph);
       EXPECT_NEAR(th, longitude(x, W), 1e-12);
