@@ -60,9 +60,10 @@ void size_broadcast(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan)
   const int64_t budget = std::min<int64_t>(kMaxTileFloats, caps.max_compute_shared_memory / 4);
   const int64_t target = std::max<int64_t>(4, std::min<int64_t>(64, budget / l.K));
   plan.ns = static_cast<uint32_t>(target);
-  // K = 32 layers: component-outer order and 8 accumulators; deeper K: column-outer, 16.
+  // Measured on lavapipe (docs/PERFORMANCE.md): 8 accumulators at K ≤ 32, 16 deeper; the
+  // column-outer order is as fast as component-outer at K = 32 and JITs faster.
   plan.nc = l.K <= 32 ? 8 : 16;
-  plan.order = l.K <= 32 ? 1 : 0;
+  plan.order = 0;
   plan.wg = l.M >= 2048 ? 128 : 64;
   apply_tune(plan);
 
