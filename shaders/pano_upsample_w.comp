@@ -6,7 +6,8 @@
 // λ = src − i0, y = (1 − λ)·x[i0] + λ·x[i1], evaluated in the same fp32 order as PyTorch's CPU
 // kernel (`precise`: no FMA contraction), so power-of-two S matches it bit for bit.
 // HALO > 0 also writes HALO circularly wrapped output columns on each side (row width
-// S·W + 2·HALO), so a following circular k3 Conv1d can read its padding in place.
+// S·W + 2·HALO), so a following circular k3 Conv1d can read its padding in place. Output pixels
+// are LDC floats apart, the C channels at c_off (a channel slice, or an aligned row stride).
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint C = 1;
 layout(constant_id = 1) const uint WIN = 1;
@@ -14,6 +15,7 @@ layout(constant_id = 2) const uint S = 1;
 layout(constant_id = 3) const uint HALO = 0;
 layout(constant_id = 4) const uint VEC4 = 0;   // C % 4 == 0: 4 channels per invocation
 layout(constant_id = 5) const float INV_S = 1.0;  // float(1/S), as PyTorch rounds it
+layout(constant_id = 6) const uint LDC = 1;
 const uint V = VEC4 != 0u ? 4u : 1u;
 const uint CG = C / V;
 const uint WOUT = S * WIN;
@@ -23,7 +25,7 @@ layout(std430, binding = 0) readonly buffer X_ { float X[]; };
 layout(std430, binding = 0) readonly buffer X4_ { vec4 X4[]; };
 layout(std430, binding = 1) writeonly buffer Y_ { float Y[]; };
 layout(std430, binding = 1) writeonly buffer Y4_ { vec4 Y4[]; };
-layout(push_constant) uniform P { uint groups; } p;  // groups = H·WROW·CG
+layout(push_constant) uniform P { uint groups; uint c_off; } p;  // groups = H·WROW·CG
 
 void main() {
   const uint idx = (gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.y) * 64u + gl_LocalInvocationID.x;
@@ -32,9 +34,10 @@ void main() {
   const uint h = pix / WROW, xo = pix - h * WROW;
   const uint x = (xo + WOUT - HALO) % WOUT;  // logical output column (halo columns wrap)
   const uint rowbase = h * WIN * CG + g;
+  const uint dst = pix * (LDC / V) + p.c_off / V + g;
   if (S == 1u) {  // identity (plus halo): a copy
-    if (VEC4 != 0u) Y4[idx] = X4[rowbase + x * CG];
-    else Y[idx] = X[rowbase + x * CG];
+    if (VEC4 != 0u) Y4[dst] = X4[rowbase + x * CG];
+    else Y[dst] = X[rowbase + x * CG];
     return;
   }
   const float src = (float(x + S) + 0.5) * INV_S - 0.5;
@@ -45,9 +48,9 @@ void main() {
   const uint c0 = (i0 + WIN - 1u) % WIN, c1 = (i1 + WIN - 1u) % WIN;  // padded → input column
   if (VEC4 != 0u) {
     precise vec4 v = l0 * X4[rowbase + c0 * CG] + l1 * X4[rowbase + c1 * CG];
-    Y4[idx] = v;
+    Y4[dst] = v;
   } else {
     precise float v = l0 * X[rowbase + c0 * CG] + l1 * X[rowbase + c1 * CG];
-    Y[idx] = v;
+    Y[dst] = v;
   }
 }

@@ -14,12 +14,14 @@ using ops::PanoUpsampleW;
 
 namespace {
 
-std::vector<float> run(const PanoUpsampleW::Params& p, const std::vector<float>& x, bool* vec4 = nullptr) {
+std::vector<float> run(const PanoUpsampleW::Params& p, const std::vector<float>& x, bool* vec4 = nullptr,
+                       const std::vector<float>& init = {}) {
   auto& ctx = test::context();
   PanoUpsampleW op(ctx, p);
   if (vec4) *vec4 = op.vec4();
   Tensor xt = test::tensor_from({p.H, p.W, p.C}, x);
-  Tensor out = test::nan_tensor({p.H, op.out_width(), p.C});
+  Tensor out = test::nan_tensor({p.H, op.out_width(), p.ldc ? p.ldc : p.C});
+  if (!init.empty()) upload(ctx, out, init);
   Recording rec(ctx);
   op.record(rec, xt, out);
   rec.submit();
@@ -103,6 +105,22 @@ TEST(PanoUpsampleW, HaloWrapsTheOutput) {
     for (int c = 0; c < 3; ++c) EXPECT_EQ(with[xo * 3 + c], core[((xo - 2 + 10) % 10) * 3 + c]) << xo;
 }
 
+TEST(PanoUpsampleW, ChannelSliceAndRowStride) {
+  // Slices (scalar and vec4 paths) keep the channels around them; s = 1 + halo + stride is the
+  // padded Conv1d input layout.
+  for (PanoUpsampleW::Params p : {PanoUpsampleW::Params{2, 5, 3, 2, 0, 7, 2}, PanoUpsampleW::Params{3, 4, 8, 4, 1, 20, 8},
+                                  PanoUpsampleW::Params{1, 9, 6, 1, 1, 64, 0}, PanoUpsampleW::Params{2, 3, 5, 3, 2, 9, 4}}) {
+    PanoUpsampleW op(test::context(), p);
+    auto x = test::random_vector(p.H * p.W * p.C, 11);
+    auto ref = test::random_vector(op.out_floats(), 12);
+    auto init = ref;
+    PanoUpsampleW::reference(p, x, ref);
+    auto got = run(p, x, nullptr, init);
+    EXPECT_LE(test::rel_l2(got, ref), 1e-6) << p.W << "x" << p.C << " s" << p.s << " ldc " << p.ldc;
+    if (p.s == 1) EXPECT_EQ(got, ref);
+  }
+}
+
 TEST(PanoUpsampleW, BothPathsRun) {
   bool v = false;
   run({1, 3, 8, 2, 0}, test::random_vector(24, 1), &v);
@@ -125,10 +143,11 @@ TEST(PanoUpsampleW, BadShapesAreClearErrors) {
   expect_error([&] { PanoUpsampleW(ctx, {1, 4, 2, 2, 9}); }, "halo 9 must be in [0, s·W = 8]");
   expect_error([&] { PanoUpsampleW(ctx, {1, 0, 2, 2, 0}); }, "H, W, C must be positive, got {1,0,2}");
   PanoUpsampleW op(ctx, {2, 4, 3, 2, 1});
+  expect_error([&] { PanoUpsampleW(ctx, {1, 4, 4, 2, 0, 6, 3}); }, "output slice [3, +4) exceeds ldc 6");
   Tensor x = test::nan_tensor({2, 4, 3}), bad = test::nan_tensor({2, 5, 3}), out = test::nan_tensor({2, 10, 3}),
          small = test::nan_tensor({2, 8, 3});
   Recording rec(ctx);
   expect_error([&] { op.record(rec, bad, out); }, "input [2,5,3] is not {2,4,3}");
-  expect_error([&] { op.record(rec, x, small); }, "output [2,8,3] is not {2,10,3}");
+  expect_error([&] { op.record(rec, x, small); }, "output [2,8,3] is smaller than {2,10,3}");
   for (auto t : {x, bad, out, small}) test::release(t);
 }
