@@ -12,8 +12,12 @@
 #include <limits>
 #include <random>
 
+#include <filesystem>
+#include <fstream>
+
 #include "ops/pano_sampling_attention.h"
 #include "ops/reference_points.h"
+#include "pipeline/safetensors.h"
 #include "test_support.h"
 
 // The expected values below are fp32 expressions that must round exactly as the shader's
@@ -416,6 +420,116 @@ TEST(PsaExact, LargeOffsetsAndOffsetsLeavingTheMap) {
     EXPECT_EQ(b.mismatches, 0u) << "offset (" << a[0] << ", " << a[1] << "): first " << b.first;
   }
 }
+
+// ---- end to end against the official code ----------------------------------------------------
+
+namespace {
+
+// A little-endian float32 C-order .npy (version 1 or 2 header), as the golden runs store them.
+std::vector<float> read_npy_f32(const std::string& path, std::vector<int64_t>& shape) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error(ErrorKind::BadFile, path + ": cannot open");
+  char magic[8];
+  f.read(magic, 8);
+  if (!f || std::memcmp(magic, "\x93NUMPY", 6) != 0) throw Error(ErrorKind::BadFile, path + ": not a .npy file");
+  uint32_t hlen = 0;
+  if (magic[6] == 1) {
+    uint8_t b[2];
+    f.read(reinterpret_cast<char*>(b), 2);
+    hlen = b[0] | (b[1] << 8);
+  } else {
+    uint8_t b[4];
+    f.read(reinterpret_cast<char*>(b), 4);
+    hlen = b[0] | (b[1] << 8) | (b[2] << 16) | (uint32_t(b[3]) << 24);
+  }
+  std::string header(hlen, ' ');
+  f.read(header.data(), hlen);
+  if (header.find("'<f4'") == std::string::npos || header.find("'fortran_order': False") == std::string::npos)
+    throw Error(ErrorKind::BadFile, path + ": expected C-order <f4, header " + header);
+  const size_t open = header.find('(', header.find("'shape'")), close = header.find(')', open);
+  shape.clear();
+  std::string dims = header.substr(open + 1, close - open - 1);
+  for (size_t i = 0; i < dims.size();) {
+    const size_t comma = dims.find(',', i);
+    const std::string d = dims.substr(i, comma == std::string::npos ? std::string::npos : comma - i);
+    if (d.find_first_of("0123456789") != std::string::npos) shape.push_back(std::stoll(d));
+    if (comma == std::string::npos) break;
+    i = comma + 1;
+  }
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  std::vector<float> data(static_cast<size_t>(n));
+  f.read(reinterpret_cast<char*>(data.data()), n * 4);
+  if (!f) throw Error(ErrorKind::BadFile, path + ": truncated");
+  return data;
+}
+
+// y[r, o] = Σ_i x[r, i]·w[o, i] + b[o], in double (a PyTorch Linear on [rows, in]).
+std::vector<float> linear(const std::vector<float>& x, int64_t rows, int64_t in, const std::vector<float>& w,
+                          const std::vector<float>& b) {
+  const int64_t out = static_cast<int64_t>(b.size());
+  std::vector<float> y(static_cast<size_t>(rows * out));
+  for (int64_t r = 0; r < rows; ++r)
+    for (int64_t o = 0; o < out; ++o) {
+      double acc = b[o];
+      for (int64_t i = 0; i < in; ++i) acc += static_cast<double>(x[r * in + i]) * w[o * in + i];
+      y[r * out + o] = static_cast<float>(acc);
+    }
+  return y;
+}
+
+}  // namespace
+
+class PsaGolden : public testing::TestWithParam<const char*> {};
+
+// The first block of encoderlayer_0: psa = wm_proj(PSA core(...)) of the golden norm1 output,
+// with the projections on the CPU and the core on the device, against the official code's psa.
+TEST_P(PsaGolden, FirstBlockMatchesOfficialCode) {
+  const std::string shared = test::shared_dir();
+  const std::string dir = shared + "/golden/" + GetParam();
+  if (shared.empty() || !std::filesystem::exists(dir + "/run/enc0_blk0_psa.npy"))
+    GTEST_SKIP() << "no golden run in " << dir;
+  std::vector<int64_t> shape, pshape;
+  const auto n1 = read_npy_f32(dir + "/run/enc0_blk0_norm1.npy", shape);
+  const auto want = read_npy_f32(dir + "/run/enc0_blk0_psa.npy", pshape);
+  ASSERT_EQ(shape.size(), 3u);
+  ASSERT_EQ(shape, pshape);
+  const int64_t H = shape[0], W = shape[1], C = shape[2], heads = 1, tokens = H * W;  // stage 0: 1 head
+  SafeTensors st = SafeTensors::open(dir + "/pagcnet.safetensors");
+  const std::string pre = "encoderlayer_0.blocks.0.dattn.";
+  auto w = [&](const std::string& n) { return st.float32(pre + n); };
+  const auto q = linear(n1, tokens, C, w("q_proj.weight"), w("q_proj.bias"));
+  const auto v = linear(n1, tokens, C, w("k_proj.weight"), w("k_proj.bias"));
+  // One GEMM of the concatenated [offset_proj; A_proj] weights: {tokens, 27·heads}.
+  auto wcat = w("offset_proj.weight"), bcat = w("offset_proj.bias");
+  const auto wa = w("A_proj.weight"), ba = w("A_proj.bias");
+  wcat.insert(wcat.end(), wa.begin(), wa.end());
+  bcat.insert(bcat.end(), ba.begin(), ba.end());
+  ASSERT_EQ(bcat.size(), static_cast<size_t>(27 * heads));
+  const auto qa = linear(q, tokens, C, wcat, bcat);
+
+  const Params p = Params::concatenated(H, W, C, heads);
+  Inputs in;
+  in.v = v;
+  in.off = qa;
+  in.ref = official_ref(H, W);
+  for (bool generic : {false, true}) {
+    Params pg = p;
+    pg.generic_path = generic;
+    const auto o = run_gpu(pg, in, true);
+    const auto got = linear(o, tokens, C, w("wm_proj.weight"), w("wm_proj.bias"));
+    // fp32 official code vs this path: expected ~1e-6 (golden README: ≤ 1e-5 per stage).
+    const double err = test::rel_l2(got, want);
+    EXPECT_LE(err, 1e-5) << GetParam() << (generic ? " generic" : " texel");
+    std::printf("  %s %s: rel L2 vs official psa %.3g\n", GetParam(), generic ? "generic" : "texel", err);
+    std::vector<float> o_ref;
+    PanoSamplingAttention::reference(p, in.v, in.off, in.off, in.ref, o_ref);
+    EXPECT_LE(test::rel_l2(linear(o_ref, tokens, C, w("wm_proj.weight"), w("wm_proj.bias")), want), 1e-5)
+        << "double reference";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Runs, PsaGolden, testing::Values("tiny64", "small128"));
 
 // ---- errors -----------------------------------------------------------------------------------
 
