@@ -3,7 +3,9 @@
 // Background depth, validity, fusion weight and fused depth per pixel (GEOMETRY.md §3.4, §3.6,
 // §5.1; steps (8)–(10) of pipeline/geometry/background_depth_ref.h), four pixels of one row per
 // invocation (W % 4 == 0). Inputs are read through RGBA32F texel buffers and outputs written as
-// vec4 stores: the cheap per-lane paths on lavapipe, and coalesced on GPUs.
+// vec4 stores: the cheap per-lane paths on lavapipe, and coalesced on GPUs. (Several rows per
+// invocation, to fetch ρ(x)/h_u(x) once for them, measured no faster on lavapipe: 2, 4 rows
+// equal or slower by CPU time, 8 rows 2× slower.)
 //   D = min(ρ(x)/cos φ, s > 0 ? h_c/s : ∞, s < 0 ? h_u(x)/(−s) : ∞),  s = sin φ(y)
 //   valid = column usable (ρ finite) ∧ D finite ∧ D ≤ D_MAX
 //   w = valid ? (z_ir > 0 ? 0 : W_MAX·σ(z_bg)) : 0;  D_b = valid ? D : D_p;  D_f = w·D_b + (1−w)·D_p

@@ -133,6 +133,17 @@ void BackgroundDepthGpu::record(Recording& rec, const GeometryInputs& in, const 
       require(!r.overlaps(in.host_wall->range.sub(0, in.host_wall->bytes())), "a per-pixel output overlaps host_wall");
   }
 
+  const ops::RoomLayoutReduce::Inputs ri = reduce_inputs(in);
+  const ops::BackgroundFusion::Inputs fi = fusion_inputs(in, out.scalars);
+  const ops::BackgroundFusion::Outputs fo{out.background_depth, out.weight, out.fused_depth, out.valid};
+  // Both checked before either is recorded: a bad call leaves the recording untouched.
+  reduce_.check(ri, out.scalars);
+  fusion_.check(fi, fo);
+  reduce_.record(rec, ri, out.scalars, stage);
+  fusion_.record(rec, fi, fo, stage);
+}
+
+ops::RoomLayoutReduce::Inputs BackgroundDepthGpu::reduce_inputs(const GeometryInputs& in) const {
   ops::RoomLayoutReduce::Inputs ri;
   ri.layout = in.layout;
   ri.depth = in.depth;
@@ -141,18 +152,17 @@ void BackgroundDepthGpu::record(Recording& rec, const GeometryInputs& in, const 
   ri.pose = in.pose;
   ri.rows = rows_;
   ri.host_wall = in.host_wall;
+  return ri;
+}
+
+ops::BackgroundFusion::Inputs BackgroundDepthGpu::fusion_inputs(const GeometryInputs& in, const Tensor& scalars) const {
   ops::BackgroundFusion::Inputs fi;
   fi.depth = in.depth;
   fi.z_bg = in.z_bg;
   fi.z_ir = in.z_ir;
   fi.rows = rows_;
-  fi.scalars = out.scalars;
-  const ops::BackgroundFusion::Outputs fo{out.background_depth, out.weight, out.fused_depth, out.valid};
-  // Both checked before either is recorded: a bad call leaves the recording untouched.
-  reduce_.check(ri, out.scalars);
-  fusion_.check(fi, fo);
-  reduce_.record(rec, ri, out.scalars, stage);
-  fusion_.record(rec, fi, fo, stage);
+  fi.scalars = scalars;
+  return fi;
 }
 
 BackgroundDepthScalars BackgroundDepthGpu::read_scalars(Context& ctx, const Tensor& scalars) const {

@@ -86,6 +86,11 @@ class BackgroundDepthGpu {
   int width() const { return width_; }
   const BackgroundDepthOptions& options() const { return options_; }
   const Tensor& row_table() const { return rows_; }
+  // The two kernels, for benchmarks and tests that run one alone.
+  const ops::RoomLayoutReduce& reduce_op() const { return reduce_; }
+  const ops::BackgroundFusion& fusion_op() const { return fusion_; }
+  ops::RoomLayoutReduce::Inputs reduce_inputs(const GeometryInputs& in) const;
+  ops::BackgroundFusion::Inputs fusion_inputs(const GeometryInputs& in, const Tensor& scalars) const;
 
  private:
   static ops::RoomLayoutReduce::Params reduce_params(const BackgroundDepthOptions& o, int height, int width);
