@@ -1,5 +1,6 @@
 #include "ops/room_layout_reduce.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pagc::ops {
@@ -22,10 +23,10 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
   require(p.W >= 4 && p.W <= kMaxW && p.W % 4 == 0, kOp,
           "W = " + std::to_string(p.W) + " must be a multiple of 4 in [4, " + std::to_string(kMaxW) + "]");
   require(p.H >= 8 && p.H <= 65536, kOp, "H = " + std::to_string(p.H) + " must be in [8, 65536]");
-  require(p.layout_stride >= 1 && p.ceil_channel >= 0 && p.ceil_channel < p.layout_stride &&
-              p.floor_channel >= 0 && p.floor_channel < p.layout_stride,
-          kOp, "layout channels (" + std::to_string(p.ceil_channel) + ", " + std::to_string(p.floor_channel) +
-                   ") must lie inside the layout stride " + std::to_string(p.layout_stride));
+  require(p.column_stride >= 1 && p.ceil_offset >= 0 && p.floor_offset >= 0 && p.ceil_offset != p.floor_offset &&
+              layout_floats() <= 0xFFFFFFFFll,
+          kOp, "layout views (stride " + std::to_string(p.column_stride) + ", offsets " + std::to_string(p.ceil_offset) +
+                   ", " + std::to_string(p.floor_offset) + ") must be a positive stride and two distinct offsets");
   require(p.min_valid_columns >= 1, kOp, "min_valid_columns must be >= 1");
   require(p.estimator == Estimator::BoundaryPixel || p.estimator == Estimator::Horizon, kOp, "unknown estimator");
   require(p.aggregate == Aggregate::Mean || p.aggregate == Aggregate::TrimmedMean, kOp, "unknown aggregate");
@@ -53,9 +54,9 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
   desc.push_size = 4;
   desc.constant(0, static_cast<uint32_t>(p.W))
       .constant(1, static_cast<uint32_t>(p.H))
-      .constant(2, static_cast<uint32_t>(p.layout_stride))
-      .constant(3, static_cast<uint32_t>(p.ceil_channel))
-      .constant(4, static_cast<uint32_t>(p.floor_channel))
+      .constant(2, static_cast<uint32_t>(p.column_stride))
+      .constant(3, static_cast<uint32_t>(p.ceil_offset))
+      .constant(4, static_cast<uint32_t>(p.floor_offset))
       .constant(5, static_cast<uint32_t>(p.estimator))
       .constant(6, static_cast<uint32_t>(p.aggregate))
       .constant(7, static_cast<uint32_t>(p.min_valid_columns))
@@ -73,10 +74,15 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
   pipeline_ = &ctx.pipeline(desc);
 }
 
+int64_t RoomLayoutReduce::layout_floats() const {
+  const Params& p = params_;
+  return std::max(p.ceil_offset, p.floor_offset) + (p.W - 1) * p.column_stride + 1;
+}
+
 void RoomLayoutReduce::check(const Inputs& in, const Tensor& scalars) const {
   const Params& p = params_;
   const int64_t hw = p.H * p.W;
-  require_size(in.layout, p.W * p.layout_stride, kOp, "layout");
+  require_size(in.layout, layout_floats(), kOp, "layout");
   require_size(in.depth, hw, kOp, "depth");
   require_size(in.rows, room_scalars::row_table_floats(p.H), kOp, "row table");
   if (in.z_bg) require_size(*in.z_bg, hw, kOp, "z_bg");
@@ -89,7 +95,7 @@ void RoomLayoutReduce::check(const Inputs& in, const Tensor& scalars) const {
   auto apart = [&](const Tensor& t, int64_t floats, const char* name) {
     require(!whole(t, floats).overlaps(out), kOp, std::string(name) + " overlaps the scalars buffer");
   };
-  apart(in.layout, p.W * p.layout_stride, "layout");
+  apart(in.layout, layout_floats(), "layout");
   apart(in.depth, hw, "depth");
   apart(in.rows, room_scalars::row_table_floats(p.H), "row table");
   if (in.z_bg) apart(*in.z_bg, hw, "z_bg");
@@ -115,7 +121,7 @@ void RoomLayoutReduce::record(Recording& rec, const Inputs& in, const Tensor& sc
   };
   Dispatch d;
   d.pipeline = pipeline_;
-  d.bindings = {{whole(in.layout, p.W * p.layout_stride), Access::Read},
+  d.bindings = {{whole(in.layout, layout_floats()), Access::Read},
                 {depth, Access::Read},
                 {optional(in.z_bg, hw, 1), Access::Read},
                 {optional(in.z_ir, hw, 2), Access::Read},
@@ -127,7 +133,7 @@ void RoomLayoutReduce::record(Recording& rec, const Inputs& in, const Tensor& sc
   d.op = kOp;
   d.stage = stage;
   d.flops = 64ull * p.W;
-  d.bytes = 4ull * (p.W * (p.layout_stride + 8) + n_out);
+  d.bytes = 4ull * (p.W * 10 + n_out);
   rec.dispatch(d);
 }
 

@@ -25,9 +25,10 @@ class RoomLayoutReduce {
 
   struct Params {
     int64_t H = 0, W = 0;  // W in [4, 4096], W % 4 == 0; H ≥ 8
-    // The layout tensor holds `layout_stride` floats per column; φ_c and φ_f are channels
-    // `ceil_channel` / `floor_channel` (HorizonNet order [corner, φ_c, φ_f] by default).
-    int64_t layout_stride = 3, ceil_channel = 1, floor_channel = 2;
+    // Strided views of the layout tensor: column x's φ_c is float ceil_offset + x·column_stride,
+    // its φ_f float floor_offset + x·column_stride. Default: token-major {W, 3} with HorizonNet's
+    // order [corner, φ_c, φ_f]; channel-major {3, W} is stride 1, offsets W and 2W.
+    int64_t column_stride = 3, ceil_offset = 1, floor_offset = 2;
     Estimator estimator = Estimator::BoundaryPixel;
     Aggregate aggregate = Aggregate::Mean;
     int64_t min_valid_columns = 16;  // N_min ≥ 1
@@ -44,7 +45,7 @@ class RoomLayoutReduce {
   };
 
   struct Inputs {
-    Tensor layout;                     // W·layout_stride floats
+    Tensor layout;                     // at least layout_floats() floats
     Tensor depth;                      // D_p, H·W
     std::optional<Tensor> z_bg, z_ir;  // H·W logits; absent: all background / nothing irregular
     std::optional<Tensor> pose;        // 2 floats (ĥ_c, ĥ_u); absent: no pose decoder
@@ -59,6 +60,8 @@ class RoomLayoutReduce {
   void check(const Inputs& in, const Tensor& scalars) const;
 
   const Params& params() const { return params_; }
+  // Floats the strided layout views reach.
+  int64_t layout_floats() const;
 
  private:
   Params params_;

@@ -15,9 +15,9 @@ const uint WG = 256u;
 
 layout(constant_id = 0) const uint W = 1024;
 layout(constant_id = 1) const uint H = 512;
-layout(constant_id = 2) const uint LSTRIDE = 3;     // floats per layout column
-layout(constant_id = 3) const uint CH_C = 1;        // φ_c channel
-layout(constant_id = 4) const uint CH_F = 2;        // φ_f channel
+layout(constant_id = 2) const uint LSTRIDE = 3;     // floats between layout columns
+layout(constant_id = 3) const uint OFF_C = 1;       // column 0's φ_c
+layout(constant_id = 4) const uint OFF_F = 2;       // column 0's φ_f
 layout(constant_id = 5) const uint ESTIMATOR = 0;   // 0 E1 boundary pixel, 1 E2 horizon
 layout(constant_id = 6) const uint AGGREGATE = 0;   // 0 mean, 1 TM25,75
 layout(constant_id = 7) const uint N_MIN = 16;
@@ -178,7 +178,7 @@ void main() {
   for (uint x = lid; x < NPAD; x += WG) {
     float z1 = rs_inf();
     if (x < W) {
-      const float c = Lay[x * LSTRIDE + CH_C], f = Lay[x * LSTRIDE + CH_F];
+      const float c = Lay[OFF_C + x * LSTRIDE], f = Lay[OFF_F + x * LSTRIDE];
       Out[RS_COL_PHI_CEIL + x] = clamp_keep_nan(c, C_LO, C_HI);
       Out[RS_COL_PHI_FLOOR + x] = clamp_keep_nan(f, F_LO, F_HI);
       if (rs_finite(c) && rs_finite(f)) {
@@ -203,7 +203,7 @@ void main() {
   float hsum = 0.0, husum = 0.0;
   uint nv = 0u;
   for (uint x = lid; x < W; x += WG) {
-    const float c = Lay[x * LSTRIDE + CH_C], f = Lay[x * LSTRIDE + CH_F];
+    const float c = Lay[OFF_C + x * LSTRIDE], f = Lay[OFF_F + x * LSTRIDE];
     bool ok = rs_finite(f) && f >= F_LO && f <= F_HI;
     int yb = 0, ya = 0;
     if (ok) {
@@ -298,12 +298,12 @@ void main() {
   for (uint x = lid; x < W; x += WG) {
     float rho = rs_inf(), hu_used = h_u;
     if (layout_valid) {
-      const float tc = tan_ceil(Lay[x * LSTRIDE + CH_C]);
+      const float tc = tan_ceil(Lay[OFF_C + x * LSTRIDE]);
       float r;
       if (mode == 1u) r = h_c * Host[HW_HEADER + x];
       else if (mode == 2u) r = Host[HW_HEADER + x];
       else if (WALL == 0u) r = h_u / tc;
-      else r = h_c / tan_floor(Lay[x * LSTRIDE + CH_F]);
+      else r = h_c / tan_floor(Lay[OFF_F + x * LSTRIDE]);
       if (rs_finite(r) && r > 0.0 && r <= RHO_MAX) {
         rho = r;
         if (CEILING == 2u) hu_used = r * tc;

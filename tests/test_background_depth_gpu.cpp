@@ -16,6 +16,8 @@
 //    |z| ≤ 12 used here; D_f then within 2e-6·|D_b − D_p| + 1e-5·|D_b| + 1e-6·|D_p|.
 //  - Pixel validity may differ only where the reference D is within 1e-5 (relative) of D_B_MAX.
 //  - Where D_b is invalid the GPU must give w = 0, D_b = D_p and D_f = D_p bit for bit.
+// Measured on lavapipe (LLVM 15): T2 max abs 1.6e-6 m, max rel 4.3e-7 (BOX); random cases D_b rel
+// ≤ 3.1e-7, scalars rel ≤ 2.3e-7, h(x) rel ≤ 7.8e-8, w abs ≤ 1.2e-7, per-column tan ≤ 1.8e-7.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -426,6 +428,58 @@ TEST(BackgroundDepthGpu, RandomPerturbationsMatchReference) {
       if (HasFailure()) return;
     }
   }
+}
+
+// Widths that are no power of two (the percentile sort pads with +inf), an odd height (the
+// centre row sits on the horizon: sin φ = 0 up to rounding), and the largest width, 4096 (the
+// sort's shared memory at its maximum).
+TEST(BackgroundDepthGpu, OddSizesAndMaximumWidth) {
+  BackgroundDepthOptions tm;
+  tm.aggregate = HeightAggregate::TrimmedMean;
+  tm.ceiling = CeilingMode::DepthBased;
+  uint32_t seed = 300;
+  for (auto [W, H] : {std::pair{1000, 500}, std::pair{1000, 501}, std::pair{132, 67}, std::pair{4096, 256}}) {
+    for (const auto& [name, opt] : {std::pair<std::string, BackgroundDepthOptions>{"default", {}}, {"TM+DepthBased", tm}}) {
+      HostCase c = perturbed_case(l_room(), W, seed++);
+      if (c.H != H) {  // re-render at the odd height with the same kind of perturbation
+        HostCase r = scene_case(l_room(), W, H);
+        r.pose = c.pose;
+        std::mt19937 rng(seed);
+        std::normal_distribution<float> n01(0.0f, 1.0f);
+        for (float& d : r.depth) d *= 1.0f + 0.01f * n01(rng);
+        for (float& v : *r.z_bg) v = 2.0f + 3.0f * n01(rng);
+        c = r;
+      }
+      const std::string what = std::to_string(H) + "x" + std::to_string(W) + " " + name;
+      const Errors e = check_case(c, opt, what);
+      std::printf("[sizes] %-24s valid px %7zu  D_b rel %.2e  scalars rel %.2e\n", what.c_str(), e.valid_pixels,
+                  e.db_rel, e.h_rel);
+      EXPECT_GT(e.valid_pixels, 0u) << what;
+    }
+  }
+}
+
+// A channel-major {3, W} layout (strided views with stride 1) gives the token-major result bit
+// for bit.
+TEST(BackgroundDepthGpu, ChannelMajorLayoutView) {
+  auto& ctx = test::context();
+  const HostCase c = perturbed_case(box_room(), 256, 21);
+  const GpuResult token = run_gpu(c, {});
+  BackgroundDepthGpu geo(ctx, {}, c.H, c.W, LayoutView::channel_major(c.W));
+  CaseTensors t(c, geo);
+  std::vector<float> planar(3 * static_cast<size_t>(c.W));
+  for (int x = 0; x < c.W; ++x)
+    for (int k = 0; k < 3; ++k) planar[k * c.W + x] = c.layout[3 * x + k];
+  upload(ctx, t.in.layout, planar);
+  t.in.layout.shape = {3, c.W};
+  Recording rec(ctx);
+  geo.record(rec, t.in, t.out);
+  rec.submit();
+  const GpuResult g = t.read(geo);
+  for (size_t i = 0; i < c.depth.size(); ++i) ASSERT_TRUE(same_bits(g.df[i], token.df[i])) << i;
+  EXPECT_EQ(g.s.h_c, token.s.h_c);
+  EXPECT_EQ(g.s.kappa, token.s.kappa);
+  EXPECT_THROW(BackgroundDepthGpu(ctx, {}, c.H, c.W, LayoutView{3, 1, 3 * c.W}), Error);  // reaches past 3·W
 }
 
 // §3.1 fallbacks: no pose → h_geo; too few valid columns → ĥ_c; neither → no layout, w ≡ 0.

@@ -42,7 +42,7 @@ std::optional<double> finite(float v) {
 }  // namespace
 
 ops::RoomLayoutReduce::Params BackgroundDepthGpu::reduce_params(const BackgroundDepthOptions& o, int height,
-                                                                int width) {
+                                                                int width, const LayoutView& layout) {
   require(height >= 8 && width >= 4, "H×W = " + std::to_string(height) + "×" + std::to_string(width) +
                                          " is too small (H ≥ 8, W ≥ 4)");
   require(o.min_valid_columns >= 1, "min_valid_columns must be >= 1");
@@ -50,9 +50,9 @@ ops::RoomLayoutReduce::Params BackgroundDepthGpu::reduce_params(const Background
   R::Params p;
   p.H = height;
   p.W = width;
-  p.layout_stride = 3;
-  p.ceil_channel = 1;
-  p.floor_channel = 2;
+  p.column_stride = layout.column_stride;
+  p.ceil_offset = layout.ceil_offset;
+  p.floor_offset = layout.floor_offset;
   p.estimator = o.estimator == HeightEstimator::Horizon ? R::Estimator::Horizon : R::Estimator::BoundaryPixel;
   p.aggregate = o.aggregate == HeightAggregate::TrimmedMean ? R::Aggregate::TrimmedMean : R::Aggregate::Mean;
   p.min_valid_columns = o.min_valid_columns;
@@ -81,13 +81,15 @@ ops::BackgroundFusion::Params BackgroundDepthGpu::fusion_params(const Background
   return p;
 }
 
-BackgroundDepthGpu::BackgroundDepthGpu(Context& ctx, const BackgroundDepthOptions& options, int height, int width)
+BackgroundDepthGpu::BackgroundDepthGpu(Context& ctx, const BackgroundDepthOptions& options, int height, int width,
+                                       const LayoutView& layout)
     : options_(options),
       height_(height),
       width_(width),
       arena_(ctx, kWho, VkDeviceSize(64) << 10),
-      reduce_(ctx, reduce_params(options, height, width)),
+      reduce_(ctx, reduce_params(options, height, width, layout)),
       fusion_(ctx, fusion_params(options, height, width)) {
+  require(reduce_.layout_floats() <= 3 * int64_t(width), "the layout views reach past the layout's 3·W floats");
   // sin/cos in double, rounded once (the Vulkan built-ins are only 2^-11 absolute); the latitude
   // bounds make the float boundary-row search decide as the double reference does.
   const TrigTables trig = make_trig_tables(width, height);
@@ -108,7 +110,7 @@ void BackgroundDepthGpu::record(Recording& rec, const GeometryInputs& in, const 
                                 const std::string& stage) const {
   const int64_t H = height_, W = width_, hw = H * W;
   const std::string grid = std::to_string(H) + "×" + std::to_string(W) + " floats";
-  require_numel(in.layout, 3 * W, "layout", "[" + std::to_string(W) + ", 3]");
+  require_numel(in.layout, 3 * W, "layout", "3·" + std::to_string(W) + " floats ([W, 3] or [3, W])");
   require_numel(in.depth, hw, "depth", grid);
   if (in.z_bg) require_numel(*in.z_bg, hw, "z_bg", grid);
   if (in.z_ir) require_numel(*in.z_ir, hw, "z_ir", grid);

@@ -28,7 +28,7 @@
 namespace pagc::geometry {
 
 struct GeometryInputs {
-  Tensor layout;                     // {W, 3}: per column [corner logit, φ_c, φ_f] (radians)
+  Tensor layout;                     // {W, 3}: per column [corner logit, φ_c, φ_f] (radians); see LayoutView
   Tensor depth;                      // D_p, H·W floats ({H, W} or {H, W, 1})
   std::optional<Tensor> z_bg, z_ir;  // H·W logits; absent: all background / nothing irregular
   std::optional<Tensor> pose;        // {2}: (ĥ_c, ĥ_u); absent: no pose decoder
@@ -57,6 +57,12 @@ struct BackgroundDepthScalars {
   std::vector<double> column_height, column_ceiling, rho, ceiling_used, phi_ceil, phi_floor;
 };
 
+// Where φ_c and φ_f sit in the layout tensor (3·W floats): strided views.
+struct LayoutView {
+  int64_t column_stride = 3, ceil_offset = 1, floor_offset = 2;  // token-major {W, 3}
+  static LayoutView channel_major(int width) { return {1, width, 2 * int64_t(width)}; }  // {3, W}
+};
+
 enum class HostWallMode { Raw = 0, UnitRange = 1 /*ρ(x)/h_c*/, Metres = 2 /*ρ(x)*/ };
 struct HostWallRange {
   HostWallMode mode = HostWallMode::Raw;
@@ -68,7 +74,8 @@ class BackgroundDepthGpu {
  public:
   // The wall-range option applies to raw mode. Throws pagc::Error for unsupported sizes
   // (W % 4 != 0, W > 4096, H < 8) or options.
-  BackgroundDepthGpu(Context& ctx, const BackgroundDepthOptions& options, int height, int width);
+  BackgroundDepthGpu(Context& ctx, const BackgroundDepthOptions& options, int height, int width,
+                     const LayoutView& layout = {});
   BackgroundDepthGpu(const BackgroundDepthGpu&) = delete;
   BackgroundDepthGpu& operator=(const BackgroundDepthGpu&) = delete;
 
@@ -93,7 +100,8 @@ class BackgroundDepthGpu {
   ops::BackgroundFusion::Inputs fusion_inputs(const GeometryInputs& in, const Tensor& scalars) const;
 
  private:
-  static ops::RoomLayoutReduce::Params reduce_params(const BackgroundDepthOptions& o, int height, int width);
+  static ops::RoomLayoutReduce::Params reduce_params(const BackgroundDepthOptions& o, int height, int width,
+                                                     const LayoutView& layout);
   static ops::BackgroundFusion::Params fusion_params(const BackgroundDepthOptions& o, int height, int width);
 
   BackgroundDepthOptions options_;
