@@ -11,7 +11,13 @@
 //   p = ref + off;  y_s = p_row·sy − 0.5 (sy = float(H/(H−1)), likewise x);  fy = y_s − floor(y_s);
 //   a_k = exp(l_k − max l) · (1 / Σ exp(l − max l));
 //   taps (y0,x0) (y0,x1) (y1,x0) (y1,x1) weighted (a_k·(1−fy))·(1−fx), (a_k·(1−fy))·fx, ...
-// The position and weight math is `precise` (no contraction), so it is reproducible bit for bit.
+// The position and tap-weight math is `precise` (no contraction), so given a_k it is reproducible
+// bit for bit on any device.
+//
+// Two shaders: pano_sampling_attention_texel (the fast path, chosen when full tensors of the
+// offsets, logits and reference points are whole 16-byte texels — every even-sized level) reads
+// them through RGBA32F texel buffers too; pano_sampling_attention reads them as SSBO scalars and
+// takes any layout. One invocation per (pixel, head, ≤32-channel chunk), 8 vec4 accumulators.
 //
 // Layouts (fp32, token-major, strides in floats):
 //   v       value map (k_proj output): pixel q's channel c at q·v_ld + v_offset + c; bound as an
