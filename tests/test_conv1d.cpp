@@ -3,6 +3,8 @@
 // hand-computed circular case; outputs NaN-filled.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstring>
 #include <limits>
