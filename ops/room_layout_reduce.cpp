@@ -43,10 +43,13 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
   require(p.pole_gap > 0 && p.pole_gap < 0.7853981f, kOp, "pole_gap must lie in (0, π/4)");
   const uint32_t npad = next_pow2(static_cast<uint32_t>(p.W));
   const uint64_t shared = 4ull * npad + 8ull * kWorkgroup;
-  require(shared <= ctx.caps().max_compute_shared_memory, kOp,
-          "needs " + std::to_string(shared) + " bytes of shared memory for W = " + std::to_string(p.W) +
-              ", the device offers " + std::to_string(ctx.caps().max_compute_shared_memory));
-  require(ctx.caps().max_workgroup_invocations >= kWorkgroup, kOp, "needs 256-invocation workgroups");
+  if (shared > ctx.caps().max_compute_shared_memory)
+    throw Error(ErrorKind::Unsupported, std::string(kOp) + ": needs " + std::to_string(shared) +
+                                            " bytes of shared memory for W = " + std::to_string(p.W) +
+                                            ", the device offers " +
+                                            std::to_string(ctx.caps().max_compute_shared_memory));
+  if (ctx.caps().max_workgroup_invocations < kWorkgroup)
+    throw Error(ErrorKind::Unsupported, std::string(kOp) + ": needs 256-invocation workgroups");
 
   PipelineDesc desc;
   desc.shader = "room_layout_reduce";

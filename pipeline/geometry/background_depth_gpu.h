@@ -79,6 +79,8 @@ class BackgroundDepthGpu {
   BackgroundDepthGpu(const BackgroundDepthGpu&) = delete;
   BackgroundDepthGpu& operator=(const BackgroundDepthGpu&) = delete;
 
+  // Records both kernels (all checks first: a bad call records nothing). This object owns the
+  // row table the dispatches read, so it must outlive every recording it recorded into.
   void record(Recording& rec, const GeometryInputs& in, const GeometryOutputs& out,
               const std::string& stage = "pa_bdr") const;
 
