@@ -2,8 +2,11 @@
 // HoHoNet's pano_upsample_w (lib/model/utils.py): width upsampling ×s of a panorama feature map
 // {H, W, C} (or a sequence {W, C}, H = 1), height untouched: prepend the last column and append
 // the first, interpolate linearly (bilinear with scale (1, s) in 4-D), align_corners=False,
-// then crop s columns on each side. s = 1 is the identity. Power-of-two s match PyTorch's CPU
-// result bit for bit (same fp32 operation order); other s agree to an ulp.
+// then crop s columns on each side. s = 1 is the identity (bit-exact). Against PyTorch 1.13's
+// CPU kernel (checked on random data): power-of-two s have the same indices and weights and the
+// blend differs by ≤ 1 ulp (PyTorch contracts it to FMA in its vector loops only); other s
+// differ by up to ~1e-6 in the weights (PyTorch's index arithmetic is not plain fp32). With
+// exact data the device matches the CPU reference bit for bit.
 //
 // halo > 0 writes `halo` extra circularly wrapped columns on each side ({H, s·W + 2·halo, C}),
 // the padding a following circular Conv1d/Conv2d would otherwise have to copy; with s = 1 that

@@ -3,8 +3,11 @@
 // linear interpolation, align_corners=False, height untouched. In PyTorch's padded coordinates
 // (column p of the padded row is input column (p − 1) mod W) output column x (after the crop of
 // S columns) samples src = (x + S + 0.5)·(1/S) − 0.5, i0 = floor(src), i1 = min(i0 + 1, W + 1),
-// λ = src − i0, y = (1 − λ)·x[i0] + λ·x[i1], evaluated in the same fp32 order as PyTorch's CPU
-// kernel (`precise`: no FMA contraction), so power-of-two S matches it bit for bit.
+// λ = src − i0, y = (1 − λ)·x[i0] + λ·x[i1]. src uses fma so that, where fma is fused, it is
+// PyTorch's value (the exact product rounded once); the blend is `precise` (no contraction), so
+// every device gives the same bits and exact data matches the CPU reference bit for bit.
+// (PyTorch's own CPU blend is contracted to FMA in its vector loops only, so it differs from
+// any fixed order by an ulp here and there.)
 // HALO > 0 also writes HALO circularly wrapped output columns on each side (row width
 // S·W + 2·HALO), so a following circular k3 Conv1d can read its padding in place. Output pixels
 // are LDC floats apart, the C channels at c_off (a channel slice, or an aligned row stride).
@@ -40,7 +43,7 @@ void main() {
     else Y[dst] = X[rowbase + x * CG];
     return;
   }
-  const float src = (float(x + S) + 0.5) * INV_S - 0.5;
+  const float src = fma(float(x + S) + 0.5, INV_S, -0.5);
   const uint i0 = uint(src);  // src > 0: truncation is floor
   const uint i1 = min(i0 + 1u, WIN + 1u);
   precise const float l1 = src - float(i0);
