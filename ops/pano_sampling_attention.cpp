@@ -85,7 +85,7 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
   desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, u(p.heads)).constant(3, u(ch)).constant(4, u(chunk_));
   desc.constant(5, u(p.v_ld)).constant(6, u(p.v_offset)).constant(7, u(p.off_ld)).constant(8, u(p.off_offset));
   desc.constant(9, u(p.logit_ld)).constant(10, u(p.logit_offset)).constant(11, u(p.out_ld)).constant(12, u(p.out_offset));
-  desc.constant_f(13, static_cast<float>(axis_scale(p.H))).constant_f(14, static_cast<float>(axis_scale(p.W)));
+  desc.constant_f(13, static_cast<float>(axis_scale(p.H) - 1.0)).constant_f(14, static_cast<float>(axis_scale(p.W) - 1.0));
   pipeline_ = &ctx.pipeline(desc);
 }
 

@@ -7,8 +7,12 @@
 // Sampling follows the official grid_sample call exactly (pitfall 1): the sampled continuous pixel
 // position is x_s = p_col·W/(W−1) − 0.5, y_s = p_row·H/(H−1) − 0.5 (max(n−1, 1) for n = 1), with
 // standard 4-tap bilinear weights and every tap outside [0,H−1]×[0,W−1] contributing 0 (no wrap,
-// no clamp; a col of exactly W is outside). fp32 arithmetic on the device, in this order:
-//   p = ref + off;  y_s = p_row·sy − 0.5 (sy = float(H/(H−1)), likewise x);  fy = y_s − floor(y_s);
+// no clamp; a col of exactly W is outside). fp32 arithmetic on the device, per axis, in this order
+// (d = float(n/max(n−1, 1) − 1) = 1/(n−1), 0 for n = 1):
+//   I = floor(ref) + floor(off)  (exact);   F = (ref − floor(ref)) + (off − floor(off));
+//   R = (I·d + F·d) + (F − 0.5);   y0 = I + floor(R);   fy = R − floor(R)
+// which is y_s = (ref + off)·n/(n−1) − 0.5 without rounding p = ref + off to fp32 first: ~1e-6 px
+// instead of the ~3e-5 px of a plain fp32 evaluation at col ≈ 500 (the official code's fp32 noise).
 //   a_k = exp(l_k − max l) · (1 / Σ exp(l − max l));
 //   taps (y0,x0) (y0,x1) (y1,x0) (y1,x1) weighted (a_k·(1−fy))·(1−fx), (a_k·(1−fy))·fx, ...
 // The position and tap-weight math is `precise` (no contraction), so given a_k it is reproducible

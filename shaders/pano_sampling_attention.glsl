@@ -16,8 +16,9 @@ layout(constant_id = 9) const uint LOG_LD = 9;
 layout(constant_id = 10) const uint LOG_COL = 0;
 layout(constant_id = 11) const uint OUT_LD = 4;
 layout(constant_id = 12) const uint OUT_OFF = 0;
-layout(constant_id = 13) const float SY = 1.0;  // float(H / max(H−1, 1))
-layout(constant_id = 14) const float SX = 1.0;
+layout(constant_id = 13) const float DY = 0.0;  // float(H / max(H−1, 1) − 1): 1/(H−1), 0 for H = 1
+layout(constant_id = 14) const float DX = 0.0;
+const vec2 D = vec2(DY, DX);
 const uint NV = CK / 4;  // vec4 accumulators
 const uint NCHUNK = CH / CK;
 
@@ -58,14 +59,24 @@ void sample_and_store(Work w, float off[18], float lg[9], vec2 ref[9]) {
   for (uint j = 0; j < NV; ++j) acc[j] = vec4(0.0);
 
   for (uint k = 0; k < 9; ++k) {
-    // The official sampler: (n−1)-normalised grid, align_corners=False (pitfall 1).
-    precise float py = ref[k].x + off[2u * k];
-    precise float px = ref[k].y + off[2u * k + 1u];
-    precise float ys = py * SY - 0.5;
-    precise float xs = px * SX - 0.5;
-    const float y0f = floor(ys), x0f = floor(xs);
-    precise float fy = ys - y0f;
-    precise float fx = xs - x0f;
+    // The official sampler ((n−1)-normalised grid, align_corners=False, pitfall 1) puts the tap
+    // at p·n/(n−1) − 0.5 = p + p·d − 0.5, d = 1/(n−1). Evaluated naively in fp32 near col 500
+    // that is only good to ~3e-5 px, so split p = ref + off into its exact integer part I and
+    // fraction F and carry only the small remainder R = I·d + F·d + (F − 0.5) in floats.
+    vec2 y0x0, frac;
+    {
+      precise vec2 r = vec2(ref[k].x, ref[k].y);
+      precise vec2 o = vec2(off[2u * k], off[2u * k + 1u]);
+      const vec2 ri = floor(r), oi = floor(o);
+      precise vec2 I = ri + oi;  // exact below 2^24
+      precise vec2 F = (r - ri) + (o - oi);
+      precise vec2 R = (I * D + F * D) + (F - 0.5);
+      const vec2 fl = floor(R);
+      y0x0 = I + fl;
+      frac = R - fl;
+    }
+    const float y0f = y0x0.x, x0f = y0x0.y;
+    const float fy = frac.x, fx = frac.y;
     const float a = e[k] * inv;
     precise float ay1 = a * fy;
     precise float ay0 = a * (1.0 - fy);

@@ -132,13 +132,22 @@ struct Taps {
   float w[4];  // (y0,x0) (y0,x1) (y1,x0) (y1,x1), 0 when outside
 };
 
+// One axis of the documented position arithmetic: the tap row/col y0 and the fraction fy.
+void expected_axis(int64_t n, float ref, float off, float& y0, float& fy) {
+  const float d = static_cast<float>(double(n) / double(std::max<int64_t>(n - 1, 1)) - 1.0);
+  const float ri = std::floor(ref), oi = std::floor(off);
+  const float I = ri + oi;
+  const float F = (ref - ri) + (off - oi);
+  const float R = (I * d + F * d) + (F - 0.5f);
+  const float fl = std::floor(R);
+  y0 = I + fl;
+  fy = R - fl;
+}
+
 Taps expected_taps(const Params& p, float ref_row, float ref_col, float off_row, float off_col) {
-  const float sy = static_cast<float>(double(p.H) / double(std::max<int64_t>(p.H - 1, 1)));
-  const float sx = static_cast<float>(double(p.W) / double(std::max<int64_t>(p.W - 1, 1)));
-  const float py = ref_row + off_row, px = ref_col + off_col;
-  const float ys = py * sy - 0.5f, xs = px * sx - 0.5f;
-  const float y0 = std::floor(ys), x0 = std::floor(xs);
-  const float fy = ys - y0, fx = xs - x0;
+  float y0, x0, fy, fx;
+  expected_axis(p.H, ref_row, off_row, y0, fy);
+  expected_axis(p.W, ref_col, off_col, x0, fx);
   const float ay0 = 1.0f * (1.0f - fy), ay1 = 1.0f * fy;
   Taps t;
   t.y0 = static_cast<int64_t>(y0);
@@ -231,6 +240,13 @@ INSTANTIATE_TEST_SUITE_P(Levels, PsaRandom,
                                           testing::Values(Combo{8, 1}, Combo{16, 2}, Combo{64, 2}, Combo{128, 4},
                                                           Combo{512, 16})));
 
+// The real enc0 and dec3 levels of a 512×1024 input: white-noise value maps make the output as
+// sensitive to position error as it gets (a plain fp32 position evaluation fails 1e-5 here).
+TEST(Psa, FullSizeLevels) {
+  check_random(Params::concatenated(256, 512, 32, 1), 51, true);
+  check_random(Params::concatenated(128, 256, 64, 2), 52, true);
+}
+
 TEST(Psa, OddHeadWidthsAndChunks) {
   check_random(level(16, 32, 512, 1), 11, false);  // Ch 512: 16 invocations of 32 channels
   check_random(level(16, 32, 48, 2), 12, false);   // Ch 24: chunks of 8
@@ -319,39 +335,43 @@ TEST(PsaExact, HandComputedEquatorPoleAndSeam) {
   const auto got = run_gpu(p, in, false);
   auto out = [&](int h, int w, int head, int j) { return got[(h * W + w) * 72 + head * 8 + j]; };
 
-  const float sy = static_cast<float>(16.0 / 15.0), sx = static_cast<float>(32.0 / 31.0);
+  // d = 1/(n−1) per axis, as the op passes it.
+  const float dy = static_cast<float>(16.0 / 15.0 - 1.0), dx = static_cast<float>(32.0 / 31.0 - 1.0);
 
-  // Equator pixel (8, 0), centre point p = (8, 0): x_s = 0·sx − 0.5 = −0.5, so the taps are x = −1
-  // (outside: 0) and x = 0 with fx = 0.5; y_s = 8·sy − 0.5 = 8.0333338, fy = y_s − 8.
-  const float fy = (8.0f * sy - 0.5f) - 8.0f;
-  EXPECT_NEAR(fy, 0.0333338f, 1e-7);
-  EXPECT_EQ(out(8, 0, 4, 0), (1.0f - fy) * 0.5f);         // tap (8, 0): parity class 0
-  EXPECT_EQ(out(8, 0, 4, 1), 0.0f);                       // tap (8, −1): outside
-  EXPECT_EQ(out(8, 0, 4, 2), fy * 0.5f);                  // tap (9, 0): class 2
-  EXPECT_EQ(out(8, 0, 4, 3), 0.0f);                       // tap (9, −1): outside
+  // Equator pixel (8, 0), centre point p = (8, 0). Col: I = 0, F = 0, R = −0.5, so the taps are
+  // x = −1 (outside: 0) and x = 0 with fx = 0.5. Row: I = 8, F = 0, R = 8·d − 0.5 = 0.0333334,
+  // so y0 = 8 and fy = R (y_s = 8·16/15 − 0.5).
+  const float fy = (8.0f * dy + 0.0f * dy) + (0.0f - 0.5f);
+  EXPECT_NEAR(fy, 8.0 * 16.0 / 15.0 - 8.5, 1e-7);
+  EXPECT_EQ(out(8, 0, 4, 0), (1.0f - fy) * 0.5f);           // tap (8, 0): parity class 0
+  EXPECT_EQ(out(8, 0, 4, 1), 0.0f);                         // tap (8, −1): outside
+  EXPECT_EQ(out(8, 0, 4, 2), fy * 0.5f);                    // tap (9, 0): class 2
+  EXPECT_EQ(out(8, 0, 4, 3), 0.0f);                         // tap (9, −1): outside
   EXPECT_EQ(out(8, 0, 4, 4), 2.0f * ((1.0f - fy) * 0.5f));  // second vec4: scale 2
-  EXPECT_NEAR(out(8, 0, 4, 0), 0.4833331f, 1e-7);
+  EXPECT_NEAR(out(8, 0, 4, 0), 0.4833333, 1e-7);
 
-  // Pole row, pixel (0, 5), centre point: its row is ~8e-8 px in the official table, so
-  // y_s ≈ −0.5: row −1 is outside and row 0 gets fy ≈ 0.5. x_s = 5·sx − 0.5 = 4.66129: x0 = 4.
+  // Pole row, pixel (0, 5), centre point: its row r0 is ~8e-8 px in the official table, so
+  // y_s = r0·16/15 − 0.5 ≈ −0.5: row −1 is outside and row 0 gets fy ≈ 0.5. Col: I = 5, F = 0,
+  // R = 5·d − 0.5 = −0.33871, so x0 = 4 and fx = R + 1 = 0.66129.
   const float r0 = in.ref[(0 * W + 5) * 18 + 8];
   EXPECT_GT(r0, 0.0f);
   EXPECT_LT(r0, 1e-6f);
-  const float ys = r0 * sy - 0.5f, fyp = ys - std::floor(ys);
-  const float xs = 5.0f * sx - 0.5f, fxp = xs - std::floor(xs);
-  EXPECT_EQ(std::floor(ys), -1.0f);
-  EXPECT_EQ(std::floor(xs), 4.0f);
+  const float Ry = (0.0f * dy + r0 * dy) + (r0 - 0.5f), Rx = (5.0f * dx + 0.0f * dx) + (0.0f - 0.5f);
+  EXPECT_EQ(std::floor(Ry), -1.0f);
+  EXPECT_EQ(std::floor(Rx), -1.0f);
+  const float fyp = Ry + 1.0f, fxp = Rx + 1.0f;
+  EXPECT_NEAR(fxp, 5.0 * 32.0 / 31.0 - 4.5, 1e-6);
   EXPECT_EQ(out(0, 5, 4, 0), fyp * (1.0f - fxp));  // tap (0, 4): class 0
   EXPECT_EQ(out(0, 5, 4, 1), fyp * fxp);           // tap (0, 5): class 1
   EXPECT_EQ(out(0, 5, 4, 2), 0.0f);                // tap (−1, 4): outside
   EXPECT_EQ(out(0, 5, 4, 3), 0.0f);                // tap (−1, 5): outside
   EXPECT_NEAR(out(0, 5, 4, 0) + out(0, 5, 4, 1), 0.5f, 1e-6);
 
-  // South pole row, pixel (15, 0), centre point (15, 0): y_s = 15·sy − 0.5 = 15.5, so row 16 is
-  // outside; x as at the equator.
-  const float ysS = 15.0f * sy - 0.5f, fyS = ysS - std::floor(ysS);
-  EXPECT_EQ(std::floor(ysS), 15.0f);
-  EXPECT_EQ(out(15, 0, 4, 2), (1.0f - fyS) * 0.5f);  // tap (15, 0): class 2
+  // South pole row, pixel (15, 0), centre point (15, 0): R = 15·d − 0.5 ≈ 0.5, y0 = 15: row 16
+  // is outside; x as at the equator.
+  const float RyS = (15.0f * dy + 0.0f * dy) + (0.0f - 0.5f);
+  EXPECT_EQ(std::floor(RyS), 0.0f);
+  EXPECT_EQ(out(15, 0, 4, 2), (1.0f - RyS) * 0.5f);  // tap (15, 0): class 2
   EXPECT_EQ(out(15, 0, 4, 0), 0.0f);                 // tap (16, 0): outside
   EXPECT_EQ(out(15, 0, 4, 3), 0.0f);                 // tap (15, −1): outside
   EXPECT_EQ(out(15, 0, 4, 1), 0.0f);                 // tap (16, −1): outside
