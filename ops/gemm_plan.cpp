@@ -12,7 +12,12 @@ namespace {
 // Straight-line bodies of more than 8192 mul-adds per invocation cost seconds of JIT time and
 // spill; measured on lavapipe, NS·K ≤ 8192 is also what 32 KiB of shared memory allows.
 constexpr int64_t kMaxTileFloats = 8192;
-constexpr int64_t kBroadcastMinM = 16;  // below: nearly all lanes idle, generic is as good
+constexpr int64_t kBroadcastMinM = 16;  // below: nearly all lanes idle
+// Below this much work the unrolled kernel's one-off pipeline build (0.1-2 s CPU on lavapipe,
+// growing with NS·K) costs more than the generic kernel's extra run time (generic runs at about
+// 1 GFLOP per CPU-second, so 2^26 FLOP is ~0.07 s per run). Every PAGCNet layer at 512×1024 is
+// ≥ 2^28 FLOP; small test inputs stay generic. PAGC_GEMM=fast forces broadcast anyway.
+constexpr uint64_t kBroadcastMinFlops = 1ull << 26;
 constexpr int64_t kTiledMinM = 32;
 constexpr uint32_t kTiledInvocations = 256;
 constexpr uint32_t kTiledSharedBytes = 2 * 16 * (64 + 1) * 4;
@@ -136,6 +141,8 @@ GemmPlan plan_gemm(const DeviceCaps& caps, const GemmLayout& l, GemmVariant requ
   if (want == GemmVariant::Broadcast) {
     std::string blocker = broadcast_blocker(caps, l);
     if (blocker.empty() && heuristics && l.M < kBroadcastMinM) blocker = "M < " + std::to_string(kBroadcastMinM);
+    if (blocker.empty() && heuristics && 2ull * l.M * l.N * l.K < kBroadcastMinFlops)
+      blocker = "under 2^26 FLOP (the pipeline build would cost more than it saves)";
     if (!blocker.empty()) {
       plan.why = "broadcast: " + blocker;
       return plan;

@@ -6,7 +6,9 @@
 //   broadcast  shaders/gemm_broadcast.comp: CPU drivers (lavapipe). Lane = output row, the
 //              workgroup's W tile in shared memory read at compile-time-constant offsets,
 //              fully unrolled by specialization constants. Needs K, lda, a_offset % 4 == 0 and
-//              the whole K of NS ≥ 4 columns in shared memory (K ≤ shared bytes / 16).
+//              the whole K of NS ≥ 4 columns in shared memory (K ≤ shared bytes / 16); chosen
+//              automatically for M ≥ 16 and ≥ 2^26 FLOP (below, its pipeline build costs more
+//              than it saves).
 //   tiled      shaders/gemm_tiled.comp: GPUs. 64×64 output tiles through shared memory, 4×4
 //              outputs per invocation; any shape and stride.
 //

@@ -311,7 +311,7 @@ TEST(GemmPlan, CpuDriverSlicesNByWhatSharedMemoryHolds) {
                         Want{131072, 27, 32, 27, 1, 0}, Want{2048, 2048, 512, 16, 128, 0},
                         Want{256, 3072, 1024, 8, 384, 0}, Want{200, 100, 128, 64, 1, 36},
                         Want{100, 1000, 64, 40, 25, 0}, Want{40, 8, 2048, 4, 2, 0}}) {
-    const auto plan = ops::plan_gemm(cpu, layout(w.M, w.N, w.K), GemmVariant::Auto);
+    const auto plan = ops::plan_gemm(cpu, layout(w.M, w.N, w.K), GemmVariant::Broadcast);
     ASSERT_EQ(plan.variant, GemmVariant::Broadcast) << w.M << "x" << w.N << "x" << w.K << ": " << plan.why;
     EXPECT_EQ(plan.ns, w.ns) << w.M << "x" << w.N << "x" << w.K;
     EXPECT_EQ(plan.slices, w.slices) << w.M << "x" << w.N << "x" << w.K;
@@ -319,8 +319,11 @@ TEST(GemmPlan, CpuDriverSlicesNByWhatSharedMemoryHolds) {
     EXPECT_LE(plan.ns * w.K * 4, cpu.max_compute_shared_memory);
   }
   // Vector stores need 4-aligned rows and slices.
-  EXPECT_TRUE(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Auto).c_vec);
-  EXPECT_FALSE(ops::plan_gemm(cpu, layout(4096, 27, 32), GemmVariant::Auto).c_vec);
+  EXPECT_TRUE(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Broadcast).c_vec);
+  EXPECT_FALSE(ops::plan_gemm(cpu, layout(4096, 27, 32), GemmVariant::Broadcast).c_vec);
+  // Every real PAGCNet shape takes it automatically.
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(256, 1024, 1024), GemmVariant::Auto).variant, GemmVariant::Broadcast);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(131072, 27, 32), GemmVariant::Auto).variant, GemmVariant::Broadcast);
 }
 
 TEST(GemmPlan, FallsBackToGenericWithAReason) {
@@ -334,9 +337,13 @@ TEST(GemmPlan, FallsBackToGenericWithAReason) {
   EXPECT_EQ(ops::plan_gemm(cpu, l, GemmVariant::Broadcast).variant, GemmVariant::Generic);
   plan = ops::plan_gemm(cpu, layout(4096, 64, 4096), GemmVariant::Broadcast);
   EXPECT_EQ(plan.variant, GemmVariant::Generic) << "K 4096 does not fit shared memory";
-  // Tiny M: the heuristics pick generic, a forced fast kernel still runs.
+  // Tiny M or little work: the heuristics pick generic, a forced fast kernel still runs.
   EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Auto).variant, GemmVariant::Generic);
   EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Fast).variant, GemmVariant::Broadcast);
+  plan = ops::plan_gemm(cpu, layout(2048, 32, 32), GemmVariant::Auto);
+  EXPECT_EQ(plan.variant, GemmVariant::Generic);
+  EXPECT_NE(plan.why.find("FLOP"), std::string::npos) << plan.why;
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(2048, 32, 32), GemmVariant::Fast).variant, GemmVariant::Broadcast);
 }
 
 TEST(GemmPlan, GpuTakesTiled) {
