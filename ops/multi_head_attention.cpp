@@ -54,20 +54,23 @@ MultiHeadAttention::MultiHeadAttention(Context& ctx, const Params& params) : par
     g.bias = bias;
     return g;
   };
-  gemms_.emplace_back(ctx, gemm(L, d, d, true));    // 0: Q
-  gemms_.emplace_back(ctx, gemm(L, hd, d, true));   // 1: K_h
-  gemms_.emplace_back(ctx, gemm(hd, L, d, false));  // 2: V_hᵀ = W_v,h · xᵀ
-  for (int64_t h = 0; h < H; ++h) {                 // 3 + h: S_h = Q[:, h·hd:] · K_hᵀ
+  // Per-head Gemms are small one by one, so Gemm's planner would keep them on its generic kernel
+  // to save a pipeline build; but all heads share one pipeline (offsets are push constants or
+  // views), so ask for the fast kernel (lavapipe, L = 256: scores and sums ~25× faster).
+  gemms_.emplace_back(ctx, gemm(L, d, d, true));                        // 0: Q
+  gemms_.emplace_back(ctx, gemm(L, hd, d, true), GemmVariant::Fast);    // 1: K_h
+  gemms_.emplace_back(ctx, gemm(hd, L, d, false), GemmVariant::Fast);   // 2: V_hᵀ = W_v,h · xᵀ
+  for (int64_t h = 0; h < H; ++h) {  // 3 + h: S_h = Q[:, h·hd:] · K_hᵀ
     Gemm::Params g = gemm(L, L, hd, false);
     g.lda = d;
     g.a_offset = h * hd;
-    gemms_.emplace_back(ctx, g);
+    gemms_.emplace_back(ctx, g, GemmVariant::Fast);
   }
   for (int64_t h = 0; h < H; ++h) {  // 3 + H + h: O[:, h·hd:] = P_h · V_h + b_v,h
     Gemm::Params g = gemm(L, hd, L, true);
     g.ldc = d;
     g.c_offset = h * hd;
-    gemms_.emplace_back(ctx, g);
+    gemms_.emplace_back(ctx, g, GemmVariant::Fast);
   }
   Gemm::Params g = gemm(L, d, d, true);  // 3 + 2H: out_proj
   g.residual = p.residual;
