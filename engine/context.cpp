@@ -1,7 +1,9 @@
 #include "engine/context.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -497,9 +499,13 @@ const Pipeline& Context::pipeline(const PipelineDesc& desc) {
   ci.stage.pName = "main";
   ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &spec;
   ci.layout = p->layout;
+  const auto t0 = std::chrono::steady_clock::now();
   VkResult r = vkCreateComputePipelines(device_, cache_, 1, &ci, nullptr, &p->pipeline);
+  p->create_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   vkDestroyShaderModule(device_, module, nullptr);
   vk_check(r, ("vkCreateComputePipelines(" + desc.shader + ")").c_str());
+  if (env_flag("PAGC_LOG_PIPELINES", false))
+    std::fprintf(stderr, "pagc: pipeline %s: %.0f ms\n", key.c_str(), p->create_ms);
   const Pipeline& ref = *p;
   pipelines_.emplace(key, std::move(p));
   return ref;

@@ -34,6 +34,7 @@ struct Pipeline {
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   VkPipeline pipeline = VK_NULL_HANDLE;
+  double create_ms = 0;  // driver compile time (JIT on lavapipe), for load-time profiles
 };
 
 }  // namespace pagc

@@ -155,3 +155,27 @@ void GraphBuilder::copy_channels(const std::string& name, Id src, Id dst, int64_
 }
 
 }  // namespace pagc
+
+#include "ops/depthwise_conv3x3.h"
+
+namespace pagc {
+
+void GraphBuilder::depthwise3x3(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t C,
+                                ops::Activation act) {
+  ops::DepthwiseConv3x3::Params p;
+  p.H = H;
+  p.W = W;
+  p.C = C;
+  p.act = act;
+  p.bias = host_.has(prefix + ".bias");
+  ops::DepthwiseConv3x3 op(ctx_, p);
+  flops_ += op.flops();
+  const Tensor w = weight(prefix + ".weight");
+  const Tensor bias = p.bias ? weight(prefix + ".bias") : Tensor{};
+  Graph& g = graph_;
+  node(prefix, {x, y}, [&g, op, w, bias, x, y, prefix](Recording& rec) {
+    op.record(rec, g.tensor(x), w, bias.range.valid() ? &bias : nullptr, g.tensor(y), prefix);
+  });
+}
+
+}  // namespace pagc

@@ -70,9 +70,28 @@ class GraphBuilder {
                  int64_t Cin, int64_t Cout, int64_t k, int64_t stride, int64_t pad, bool circular_w,
                  ops::Activation act, int64_t kh_override = 0, int64_t groups = 1, int64_t out_ldc = 0,
                  int64_t out_offset = 0);
+  // 3×3 zero-padded conv of the nearest ×upsample of x (never materialised); optional BN fold.
+  void conv2d_upsampled(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin, int64_t Cout,
+                        int64_t upsample, ops::Activation act, const std::string& bn_prefix = "");
+  // HoHoNet's depthwise (H×1) conv that collapses the height, into a channel slice of y.
+  void height_collapse(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t C, int64_t out_ldc,
+                       int64_t out_offset);
   void conv_transpose(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin, int64_t Cout,
                       int64_t ldc, int64_t c_offset);
-  void upsample_nearest2x(const std::string& name, Id x, Id y, int64_t H, int64_t W, int64_t C);
+  bool keeping_stages() const { return keep_stages_; }
+
+  // HoHoNet's pano_upsample_w: width ×s with a circular halo, linear, align_corners=False.
+  void pano_upsample_w(const std::string& name, Id x, Id y, int64_t H, int64_t W, int64_t C, int64_t s);
+  // One pre-norm TransEn layer, in place on x {L, d}; weights under `prefix` (PyTorch names).
+  void transen_layer(const std::string& prefix, Id x, int64_t L, int64_t d, int64_t heads, int64_t ffn);
+  // y {C} = mean over the L rows of x {L, C}.
+  void mean_rows(const std::string& name, Id x, Id y, int64_t L, int64_t C);
+  // A linear (or 1×1 conv) followed by an eval BatchNorm, folded; optional residual weight tensor.
+  void linear_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y, int64_t rows, int64_t K,
+                 int64_t Nout, ops::Activation act, const Tensor* residual);
+  // Several k=1 Conv1d heads over the same input as one GEMM (missing biases are zeros).
+  void conv1x1_concat(const std::string& name, const std::vector<std::string>& prefixes, Id x, Id y, int64_t rows,
+                      int64_t K);
 
   void add_flops(uint64_t f) { flops_ += f; }
   // A node whose recording is `fn`; `uses` as in Graph::add_node.
