@@ -69,7 +69,7 @@ void ConvTranspose2x2::record(Recording& rec, const Tensor& x, const Tensor& w_p
   gemm_.record(rec, x, w_packed, nullptr, nullptr, t, st + ".gemm");
 
   const uint32_t total = static_cast<uint32_t>(scratch_floats());
-  const uint32_t groups = vec4_ ? total / 4 : total;
+  const uint32_t groups = (vec4_ ? total / 4 : total) / 4;  // one invocation moves the 4 taps
   struct {
     uint32_t groups, c_off;
   } push{groups, static_cast<uint32_t>(p.c_offset)};
