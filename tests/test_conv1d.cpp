@@ -123,6 +123,32 @@ TEST(Conv1d, IntegerDataIsBitExact) {
   }
 }
 
+TEST(Conv1d, FedByPanoUpsampleWithHalo) {
+  // HoHoNet's Upsample1D chain without a pad copy: pano_upsample_w ×4 writes the circular halo
+  // straight into the conv's padded layout.
+  auto& ctx = test::context();
+  const int64_t L0 = 24, Cin = 20, Cout = 12;
+  Conv1d::Params cp{4 * L0, Cin, Cout, 3, true, Activation::Relu};
+  cp.input_halo = true;
+  Conv1d conv(ctx, cp);
+  ops::PanoUpsampleW::Params up{1, L0, Cin, 4, 1, conv.padded_ld(), 0};
+  ops::PanoUpsampleW upsample(ctx, up);
+  auto x = test::random_vector(L0 * Cin, 41), w = test::random_vector(Cout * Cin * 3, 42), b = test::random_vector(Cout, 43);
+  Tensor xt = test::tensor_from({L0, Cin}, x), padded = test::nan_tensor({conv.padded_floats()}),
+         wt = test::tensor_from({conv.packed_weight_floats()}, conv.pack_weight(w)), bt = test::tensor_from({Cout}, b),
+         out = test::nan_tensor({4 * L0, Cout});
+  Recording rec(ctx);
+  upsample.record(rec, xt, padded);
+  conv.record(rec, padded, wt, &bt, nullptr, out);
+  rec.submit();
+  std::vector<float> u, ref;
+  ops::PanoUpsampleW::reference({1, L0, Cin, 4, 0}, x, u);
+  cp.input_halo = false;
+  Conv1d::reference(cp, u, w, &b, ref);
+  EXPECT_LE(test::rel_l2(download(ctx, out), ref), 1e-5);
+  for (auto t : {xt, padded, wt, bt, out}) test::release(t);
+}
+
 TEST(Conv1d, BadShapesAreClearErrors) {
   auto& ctx = test::context();
   auto expect_error = [](auto&& f, const std::string& text) {
