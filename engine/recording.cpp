@@ -33,14 +33,15 @@ Recording::Recording(Context& ctx, RecordingOptions options) : ctx_(ctx), option
 
 Recording::~Recording() {
   VkDevice dev = ctx_.device();
-  for (VkQueryPool q : query_pools_) vkDestroyQueryPool(dev, q, nullptr);
-  for (VkBufferView v : views_) vkDestroyBufferView(dev, v, nullptr);
-  for (VkDescriptorPool p : pools_) vkDestroyDescriptorPool(dev, p, nullptr);
+  // The command buffer goes first: it still references the sets, views and queries below.
   if (cmd_) {
     std::lock_guard<std::mutex> lock(ctx_.pool_mutex());
     if (!finished_) vkEndCommandBuffer(cmd_);
     vkFreeCommandBuffers(dev, ctx_.command_pool(), 1, &cmd_);
   }
+  for (VkQueryPool q : query_pools_) vkDestroyQueryPool(dev, q, nullptr);
+  for (VkBufferView v : views_) vkDestroyBufferView(dev, v, nullptr);
+  for (VkDescriptorPool p : pools_) vkDestroyDescriptorPool(dev, p, nullptr);
 }
 
 bool Recording::hazard(const BufferRange& r, bool reads, bool writes) const {
