@@ -1,0 +1,8 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Dense Conv2d, input read as RGBA32F texels (Cin, ldi and the channel offset multiples of 4).
+layout(binding = 0) uniform samplerBuffer X;
+vec4 load_x(int pixel, uint c);
+#include "conv2d_body.glsl"
+
+vec4 load_x(int pixel, uint c) { return texelFetch(X, pixel * int(LDI / 4u) + int((p.in_off + c) / 4u)); }

@@ -1,0 +1,212 @@
+// The dense implicit-GEMM convolution shared by conv2d.comp (input through a texel buffer) and
+// conv2d_ssbo.comp (scalar SSBO input). The including file defines binding 0 and
+//   vec4 load_x(int pixel, uint c)   // channels c … c+3 of the current chunk at input `pixel`
+// One dispatch handles one chunk of the reduction: kernel rows [ky0, ky0 + KYC) × input channels
+// [in_off, in_off + CC). Invocation = R adjacent output pixels of one row; workgroup z = NS output
+// channels. Everything below is unrolled over specialization constants, so each shared-memory
+// weight read has a constant address (lavapipe: a broadcast operand folded into the multiply)
+// and identical input loads of different output groups are one value (the body is free of
+// control flow, so NIR's CSE merges them).
+#extension GL_EXT_control_flow_attributes : require
+#include "activation.glsl"
+
+layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const uint H = 1;    // physical input size
+layout(constant_id = 2) const uint W = 1;
+layout(constant_id = 3) const uint LDI = 1;  // floats per input pixel
+layout(constant_id = 4) const uint HO = 1;
+layout(constant_id = 5) const uint WO = 1;
+layout(constant_id = 6) const uint KW = 1;
+layout(constant_id = 7) const uint SH = 1;
+layout(constant_id = 8) const uint SW = 1;
+layout(constant_id = 9) const uint PH = 0;
+layout(constant_id = 10) const uint PW = 0;
+layout(constant_id = 11) const uint CIRC_H = 0;
+layout(constant_id = 12) const uint CIRC_W = 0;
+layout(constant_id = 13) const uint UP = 1;  // nearest upsampling of the input
+layout(constant_id = 14) const uint NS = 1;
+layout(constant_id = 15) const uint R = 1;
+layout(constant_id = 16) const uint KYC = 1;
+layout(constant_id = 17) const uint CCP = 4;  // chunk channels padded to 4 (weights zero there)
+layout(constant_id = 18) const uint CC = 4;   // real chunk channels
+layout(constant_id = 19) const uint ACT = 0;
+layout(constant_id = 20) const uint HAS_BIAS = 0;
+layout(constant_id = 21) const uint LDC = 1;
+layout(constant_id = 22) const uint VEC_OUT = 0;  // LDC, c_off, COUT multiples of 4: vec4 stores
+layout(constant_id = 23) const uint COUT = 1;
+layout(constant_id = 24) const uint NC = 1;  // accumulators per unrolled group, divides NS
+layout(constant_id = 25) const uint ORDER = 0;  // 0: output groups outer, 1: reduction outer
+const uint STEP = VEC_OUT != 0u ? 4u : 1u;  // channels per store
+const uint ACC = ORDER == 0u ? NC : R * NS;  // accumulators live at once
+
+layout(binding = 1) uniform samplerBuffer Wt;  // packed weights (Conv2d::pack_weights)
+layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
+layout(std430, binding = 3) buffer Y_ { float Y[]; };
+layout(std430, binding = 3) buffer Y4_ { vec4 Y4[]; };
+layout(push_constant) uniform P {
+  uint in_off;  // input channel offset of this chunk (in floats, within a pixel)
+  uint c_off;   // output channel offset
+  uint ky0;     // first kernel row of this chunk
+  uint w_off4;  // texel offset of this chunk's weights
+  uint flags;   // 1: first chunk (start from bias), 2: last chunk (apply the activation)
+} p;
+
+const uint KCP = KYC * KW * CCP;  // floats of one output channel's chunk weights
+const uint TILE = NS * KCP;
+const uint TILE4 = TILE / 4u;
+const uint HL = H * UP, WL = W * UP;  // logical (upsampled) input size
+// Input columns of an invocation: logical ox0·SW − PW + u, u < (R−1)·SW + KW. Because R·SW is a
+// multiple of UP, the physical column is ox0·SW/UP + DMIN + slot(u): taps that hit the same
+// upsampled source pixel share one load.
+const uint PWU = PW * (UP - 1u);
+const int DMIN = int(PWU / UP) - int(PW);
+const uint SLOTS = ((R - 1u) * SW + KW - 1u + PWU) / UP - PWU / UP + 1u;
+
+shared float Ws[TILE];
+shared float Bs[NS];
+
+uint slot(uint u) { return (u + PWU) / UP - PWU / UP; }
+
+// Start value of output channels n0 + jl … (+STEP) of pixel `pix`: the bias on the first chunk,
+// else the partial sum already in Y (zero past Cout).
+void start(inout float acc[ACC], uint i, bool first, uint pix, uint jl) {
+  const uint n = gl_WorkGroupID.z * NS + jl, o = pix * LDC + p.c_off + n;
+  if (first) {
+    [[unroll]] for (uint t = 0u; t < STEP; ++t) acc[i + t] = Bs[jl + t];
+  } else if (STEP == 4u) {
+    const vec4 v = n < COUT ? Y4[o / 4u] : vec4(0.0);
+    acc[i] = v.x;
+    acc[i + 1u] = v.y;
+    acc[i + 2u] = v.z;
+    acc[i + 3u] = v.w;
+  } else {
+    acc[i] = n < COUT ? Y[o] : 0.0;
+  }
+}
+
+// Stores STEP accumulators (activation applied on the last chunk); channels past Cout are dropped.
+void store(inout float acc[ACC], uint i, bool last, uint pix, uint jl) {
+  const uint n = gl_WorkGroupID.z * NS + jl, o = pix * LDC + p.c_off + n;
+  if (last) {
+    [[unroll]] for (uint t = 0u; t < STEP; ++t) acc[i + t] = pagc_act(acc[i + t], ACT);
+  }
+  if (STEP == 4u) {
+    if (n < COUT) Y4[o / 4u] = vec4(acc[i], acc[i + 1u], acc[i + 2u], acc[i + 3u]);
+  } else if (n < COUT) {
+    Y[o] = acc[i];
+  }
+}
+
+void main() {
+  const uint WG = gl_WorkGroupSize.x;
+  const uint lid = gl_LocalInvocationID.x;
+  const uint n0 = gl_WorkGroupID.z * NS;
+  const int wbase = int(p.w_off4 + gl_WorkGroupID.z * TILE4);
+  [[unroll]] for (uint t = 0u; t < (TILE4 + WG - 1u) / WG; ++t) {
+    const uint i = lid + t * WG;
+    if (i < TILE4) {
+      const vec4 v = texelFetch(Wt, wbase + int(i));
+      Ws[4u * i] = v.x;
+      Ws[4u * i + 1u] = v.y;
+      Ws[4u * i + 2u] = v.z;
+      Ws[4u * i + 3u] = v.w;
+    }
+  }
+  if (lid < NS) Bs[lid] = (HAS_BIAS != 0u && n0 + lid < COUT) ? bias[n0 + lid] : 0.0;
+  barrier();
+
+  const uint XG = (WO + R - 1u) / R;
+  const uint g = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * WG * gl_WorkGroupID.y;
+  if (g >= HO * XG) return;
+  const uint oy = g / XG, ox0 = (g % XG) * R;
+
+  // Source rows and columns (clamped when they are zero padding, so every load is in range).
+  uint prow[KYC];
+  bool vrow[KYC];
+  [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
+    int ly = int(oy * SH) - int(PH) + int(p.ky0 + ky);
+    if (CIRC_H != 0u) {
+      ly = ((ly % int(HL)) + int(HL)) % int(HL);
+      vrow[ky] = true;
+    } else {
+      vrow[ky] = ly >= 0 && ly < int(HL);
+      ly = clamp(ly, 0, int(HL) - 1);
+    }
+    prow[ky] = uint(ly) / UP;
+  }
+  uint pcol[SLOTS];
+  bool vcol[SLOTS];
+  const int cbase = int(ox0 * SW / UP) + DMIN;
+  [[unroll]] for (uint s = 0u; s < SLOTS; ++s) {
+    int c = cbase + int(s);
+    if (CIRC_W != 0u) {
+      c = ((c % int(W)) + int(W)) % int(W);
+      vcol[s] = true;
+    } else {
+      vcol[s] = c >= 0 && c < int(W);
+      c = clamp(c, 0, int(W) - 1);
+    }
+    pcol[s] = uint(c);
+  }
+
+  const bool first = (p.flags & 1u) != 0u, last = (p.flags & 2u) != 0u;
+  if (ORDER == 0u) {
+    // Output groups outer: NC accumulators live at a time; the input loads of later groups are
+    // the (CSE-merged) values of the first.
+    [[unroll]] for (uint r = 0u; r < R; ++r) {
+      const uint ox = ox0 + r;
+      const uint pix = oy * WO + min(ox, WO - 1u);
+      [[unroll]] for (uint gj = 0u; gj < NS / NC; ++gj) {
+        float acc[ACC];
+        [[unroll]] for (uint j = 0u; j < NC; j += STEP) start(acc, j, first, pix, gj * NC + j);
+        [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
+          [[unroll]] for (uint c4 = 0u; c4 < CCP / 4u; ++c4) {
+            [[unroll]] for (uint kx = 0u; kx < KW; ++kx) {
+              const uint s = slot(r * SW + kx);
+              const vec4 v = load_x(int(prow[ky] * W + pcol[s]), 4u * c4);
+              const vec4 a = mix(vec4(0.0), v, bvec4(vrow[ky] && vcol[s]));
+              const uint wb = gj * NC * KCP + (ky * KW + kx) * CCP + 4u * c4;
+              [[unroll]] for (uint j = 0u; j < NC; ++j) {
+                acc[j] += a.x * Ws[wb + j * KCP];
+                acc[j] += a.y * Ws[wb + j * KCP + 1u];
+                acc[j] += a.z * Ws[wb + j * KCP + 2u];
+                acc[j] += a.w * Ws[wb + j * KCP + 3u];
+              }
+            }
+          }
+        }
+        if (ox < WO) {
+          [[unroll]] for (uint j = 0u; j < NC; j += STEP) store(acc, j, last, pix, gj * NC + j);
+        }
+      }
+    }
+  } else {
+    // Reduction outer: all R·NS accumulators live; each input vec4 is used right after its load.
+    float acc[ACC];
+    [[unroll]] for (uint r = 0u; r < R; ++r)
+      [[unroll]] for (uint j = 0u; j < NS; j += STEP) start(acc, r * NS + j, first, oy * WO + min(ox0 + r, WO - 1u), j);
+    [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
+      [[unroll]] for (uint c4 = 0u; c4 < CCP / 4u; ++c4) {
+        vec4 a[SLOTS];
+        [[unroll]] for (uint s = 0u; s < SLOTS; ++s)
+          a[s] = mix(vec4(0.0), load_x(int(prow[ky] * W + pcol[s]), 4u * c4), bvec4(vrow[ky] && vcol[s]));
+        [[unroll]] for (uint r = 0u; r < R; ++r) {
+          [[unroll]] for (uint kx = 0u; kx < KW; ++kx) {
+            const vec4 v = a[slot(r * SW + kx)];
+            const uint wb = (ky * KW + kx) * CCP + 4u * c4;
+            [[unroll]] for (uint j = 0u; j < NS; ++j) {
+              acc[r * NS + j] += v.x * Ws[wb + j * KCP];
+              acc[r * NS + j] += v.y * Ws[wb + j * KCP + 1u];
+              acc[r * NS + j] += v.z * Ws[wb + j * KCP + 2u];
+              acc[r * NS + j] += v.w * Ws[wb + j * KCP + 3u];
+            }
+          }
+        }
+      }
+    }
+    [[unroll]] for (uint r = 0u; r < R; ++r)
+      if (ox0 + r < WO) {
+        [[unroll]] for (uint j = 0u; j < NS; j += STEP) store(acc, r * NS + j, last, oy * WO + ox0 + r, j);
+      }
+  }
+}

@@ -1,0 +1,55 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Depthwise Conv2d (groups = Cin = Cout), any kernel / stride / padding / upsampling: one
+// invocation per output (pixel, channel), channels fastest so neighbouring invocations read
+// neighbouring floats. Used for HoHoNet's (h×1) height collapse and other small depthwise convs
+// (LeFF's 3×3 has its own kernel, depthwise_conv3x3).
+#include "activation.glsl"
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint H = 1;
+layout(constant_id = 1) const uint W = 1;
+layout(constant_id = 2) const uint C = 1;
+layout(constant_id = 3) const uint LDI = 1;
+layout(constant_id = 4) const uint HO = 1;
+layout(constant_id = 5) const uint WO = 1;
+layout(constant_id = 6) const uint KH = 1;
+layout(constant_id = 7) const uint KW = 1;
+layout(constant_id = 8) const uint SH = 1;
+layout(constant_id = 9) const uint SW = 1;
+layout(constant_id = 10) const uint PH = 0;
+layout(constant_id = 11) const uint PW = 0;
+layout(constant_id = 12) const uint CIRC_H = 0;
+layout(constant_id = 13) const uint CIRC_W = 0;
+layout(constant_id = 14) const uint UP = 1;
+layout(constant_id = 15) const uint ACT = 0;
+layout(constant_id = 16) const uint HAS_BIAS = 0;
+layout(constant_id = 17) const uint LDC = 1;
+
+layout(std430, binding = 0) readonly buffer X_ { float X[]; };
+layout(std430, binding = 1) readonly buffer W_ { float wt[]; };  // [KH·KW][C]
+layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
+layout(std430, binding = 3) buffer Y_ { float Y[]; };
+layout(push_constant) uniform P { uint in_off; uint c_off; } p;
+
+const uint HL = H * UP, WL = W * UP;
+
+void main() {
+  const uint g = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
+  if (g >= HO * WO * C) return;
+  const uint c = g % C, pix = g / C;
+  const uint oy = pix / WO, ox = pix % WO;
+  float acc = HAS_BIAS != 0u ? bias[c] : 0.0;
+  for (uint ky = 0u; ky < KH; ++ky) {
+    int ly = int(oy * SH + ky) - int(PH);
+    if (CIRC_H != 0u) ly = ((ly % int(HL)) + int(HL)) % int(HL);
+    else if (ly < 0 || ly >= int(HL)) continue;
+    const uint row = uint(ly) / UP;
+    for (uint kx = 0u; kx < KW; ++kx) {
+      int lx = int(ox * SW + kx) - int(PW);
+      if (CIRC_W != 0u) lx = ((lx % int(WL)) + int(WL)) % int(WL);
+      else if (lx < 0 || lx >= int(WL)) continue;
+      acc += X[(row * W + uint(lx) / UP) * LDI + p.in_off + c] * wt[(ky * KW + kx) * C + c];
+    }
+  }
+  Y[pix * LDC + p.c_off + c] = pagc_act(acc, ACT);
+}
