@@ -40,8 +40,11 @@ void main() {
                            : vec4(0.0);
   barrier();
 
-  const uint g = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
-  if (g >= W * STRIPS) return;
+  // Idle invocations of the last workgroup compute a duplicate and store nothing: an early return
+  // would put the rest under an execution mask, where lavapipe loads shared memory per lane.
+  const uint g0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
+  const bool live = g0 < W * STRIPS;
+  const uint g = min(g0, W * STRIPS - 1u);
   const uint x = g % W, y0 = (g / W) * RB;
   const uint cols[3] = uint[3](x == 0u ? W - 1u : x - 1u, x, x == W - 1u ? 0u : x + 1u);
 
@@ -49,14 +52,16 @@ void main() {
   [[unroll]] for (uint r = 0u; r < RB; ++r)
     [[unroll]] for (uint j = 0u; j < CB4; ++j) acc[r * CB4 + j] = bs[j];
 
-  // Input rows y0 − 1 … y0 + RB; rows outside [0, H) are the zero padding.
+  // Input rows y0 − 1 … y0 + RB; rows outside [0, H) are the zero padding (clamped load, then
+  // a select: no branch).
   [[unroll]] for (uint rr = 0u; rr < RB + 2u; ++rr) {
     const int iy = int(y0 + rr) - 1;
-    if (iy < 0 || iy >= int(H)) continue;
+    const bvec4 valid = bvec4(iy >= 0 && iy < int(H));
+    const uint row = uint(clamp(iy, 0, int(H) - 1));
     [[unroll]] for (uint kx = 0u; kx < 3u; ++kx) {
-      const int base = int((uint(iy) * W + cols[kx]) * C4 + c0 / 4u);
+      const int base = int((row * W + cols[kx]) * C4 + c0 / 4u);
       [[unroll]] for (uint j = 0u; j < CB4; ++j) {
-        const vec4 a = texelFetch(X, base + int(j));
+        const vec4 a = mix(vec4(0.0), texelFetch(X, base + int(j)), valid);
         [[unroll]] for (uint r = 0u; r < RB; ++r) {
           const uint ky = rr - r;  // output row y0 + r uses input row y0 + r − 1 + ky
           if (ky < 3u) acc[r * CB4 + j] += a * ws[(ky * 3u + kx) * CB4 + j];
@@ -67,7 +72,7 @@ void main() {
 
   [[unroll]] for (uint r = 0u; r < RB; ++r) {
     const uint oy = y0 + r;
-    if (oy >= H) break;
+    if (!live || oy >= H) break;
     const uint o = (oy * W + x) * C4 + c0 / 4u;
     [[unroll]] for (uint j = 0u; j < CB4; ++j) {
       const vec4 v = acc[r * CB4 + j];

@@ -27,8 +27,11 @@ void main() {
     bs[i] = beta[i];
   }
   barrier();
-  const uint row = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
-  if (row >= p.N) return;
+  // Idle invocations of the last workgroup redo the last row and store nothing: an early return
+  // would put the rest under an execution mask, where lavapipe loads shared memory per lane.
+  const uint row0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
+  const bool live = row0 < p.N;
+  const uint row = min(row0, p.N - 1u);
   const int base = int(row * C4);
   const float x0 = texelFetch(X, base).x;
   if (C4 <= UNROLL_C4) {
@@ -45,7 +48,10 @@ void main() {
       q += v[i] * v[i];
     }
     const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
-    [[unroll]] for (uint i = 0u; i < C4; ++i) Y[row * C4 + i] = v[i] * rstd * gs[i] + bs[i];
+    [[unroll]] for (uint i = 0u; i < C4; ++i) v[i] = v[i] * rstd * gs[i] + bs[i];
+    if (live) {
+      [[unroll]] for (uint i = 0u; i < C4; ++i) Y[row * C4 + i] = v[i];
+    }
   } else {
     // Long rows: three rolled passes re-reading x (the unrolled form's JIT time grows
     // super-linearly: about 6 s at C = 512, 2 min at C = 1024).
@@ -58,7 +64,8 @@ void main() {
       q += d * d;
     }
     const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
-    [[dont_unroll]] for (uint i = 0u; i < C4; ++i)
-      Y[row * C4 + i] = ((texelFetch(X, base + int(i)) - x0) - m) * rstd * gs[i] + bs[i];
+    if (live)
+      [[dont_unroll]] for (uint i = 0u; i < C4; ++i)
+        Y[row * C4 + i] = ((texelFetch(X, base + int(i)) - x0) - m) * rstd * gs[i] + bs[i];
   }
 }

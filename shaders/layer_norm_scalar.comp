@@ -22,8 +22,11 @@ void main() {
     bs[i] = beta[i];
   }
   barrier();
-  const uint row = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
-  if (row >= p.N) return;
+  // Idle invocations of the last workgroup redo the last row and store nothing: an early return
+  // would put the rest under an execution mask, where lavapipe loads shared memory per lane.
+  const uint row0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
+  const bool live = row0 < p.N;
+  const uint row = min(row0, p.N - 1u);
   const uint base = row * C;
   const float x0 = X[base];
   if (C <= UNROLL_C) {
@@ -40,7 +43,10 @@ void main() {
       q += v[i] * v[i];
     }
     const float rstd = 1.0 / sqrt(q / float(C) + EPS);
-    [[unroll]] for (uint i = 0u; i < C; ++i) Y[base + i] = v[i] * rstd * gs[i] + bs[i];
+    [[unroll]] for (uint i = 0u; i < C; ++i) v[i] = v[i] * rstd * gs[i] + bs[i];
+    if (live) {
+      [[unroll]] for (uint i = 0u; i < C; ++i) Y[base + i] = v[i];
+    }
   } else {
     // Long rows: rolled passes re-reading x (see layer_norm.comp).
     float s = 0.0;
@@ -52,6 +58,7 @@ void main() {
       q += d * d;
     }
     const float rstd = 1.0 / sqrt(q / float(C) + EPS);
-    [[dont_unroll]] for (uint i = 0u; i < C; ++i) Y[base + i] = ((X[base + i] - x0) - m) * rstd * gs[i] + bs[i];
+    if (live)
+      [[dont_unroll]] for (uint i = 0u; i < C; ++i) Y[base + i] = ((X[base + i] - x0) - m) * rstd * gs[i] + bs[i];
   }
 }
