@@ -29,9 +29,6 @@ int64_t slots(const Conv2d::Params& p, int64_t r) {
   return ((r - 1) * p.sw + p.kw - 1 + pwu) / p.upsample - pwu / p.upsample + 1;
 }
 
-// Largest accumulator group ≤ 16 dividing ns (a multiple of 4 when ns is).
-uint32_t group_size(uint32_t ns) { return ns <= 16 ? ns : 16; }
-
 // Estimated time of a dense plan on lavapipe (2 cores at ~2.6 GHz, 8-wide lanes). Costs per
 // invocation in core cycles, from LAVAPIPE.md §3: a mul+add on 8 lanes ≈ 1 cycle; a texel-fetched
 // float ≈ 1.3 cycles per lane, an SSBO float ≈ 2.3; a stored float 2.6 (vec4) or 7.3 (scalar);
@@ -52,11 +49,12 @@ double estimate_ms(const Conv2d::Params& p, int64_t ho, int64_t wo, const Conv2d
   return cycles / (2 * 2.6e9) * 1e3 + groups * 1e-4 + c.chunks * 1e-2;
 }
 
-// Unrolled multiply-adds per invocation: JIT time on lavapipe grows faster than linearly with
-// the body (measured: ~2 s at 4096, 5–8 s at 8192, minutes at 16384 with many live loads).
-bool within_jit_budget(const Conv2d::Params& p, const Conv2dPlan& c) {
+// Registers and JIT time (lavapipe, measured at the Segmenter shape): more than 32 accumulators
+// spill (R·NS = 64/128 ran 10–50 % slower than 32) and cost seconds of JIT; the unrolled body is
+// capped at 20k multiply-adds (≈1–2 s of JIT at 32 accumulators).
+bool within_budget(const Conv2d::Params& p, const Conv2dPlan& c) {
   const int64_t kcp = c.kyc * p.kw * round_up(c.cc, 4);
-  return c.r * c.ns * kcp <= 8192;
+  return c.r * c.ns <= 32 && c.r * c.ns * kcp <= 20480;
 }
 
 std::vector<int64_t> divisors(int64_t n) {
@@ -99,7 +97,7 @@ std::pair<int64_t, int64_t> output_size(const Conv2d::Params& p) {
 }
 
 bool vec_out(const Conv2d::Params& p, const Conv2dPlan& c) {
-  return p.ldc % 4 == 0 && p.c_offset % 4 == 0 && p.Cout % 4 == 0 && c.nc % 4 == 0;
+  return p.ldc % 4 == 0 && p.c_offset % 4 == 0 && p.Cout % 4 == 0 && c.ns % 4 == 0;
 }
 
 }  // namespace
@@ -127,28 +125,23 @@ Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps) {
           if (p.force_cc ? cc != p.force_cc : (texel && cc % 4 != 0)) continue;
           const int64_t kcp = kyc * p.kw * round_up(cc, 4);
           if (ns * kcp + ns > shared_floats) continue;
-          for (uint32_t order : {0u, 1u}) {
-            if (p.force_order >= 0 && order != static_cast<uint32_t>(p.force_order)) continue;
-            Conv2dPlan c;
-            c.texel = texel && cc % 4 == 0;
-            c.ns = ns;
-            c.nc = group_size(ns);
-            c.r = r;
-            c.kyc = static_cast<uint32_t>(kyc);
-            c.cc = static_cast<uint32_t>(cc);
-            c.chunks = static_cast<uint32_t>((p.kh / kyc) * (p.Cin / cc));
-            c.order = order;
-            if (!within_jit_budget(p, c) && !(p.force_ns || p.force_r || p.force_kyc || p.force_cc)) continue;
-            c.est_ms = estimate_ms(p, ho, wo, c, vec_out(p, c));
-            if (!found || c.est_ms < best.est_ms) best = c;
-            found = true;
-          }
+          Conv2dPlan c;
+          c.texel = texel && cc % 4 == 0;
+          c.ns = ns;
+          c.r = r;
+          c.kyc = static_cast<uint32_t>(kyc);
+          c.cc = static_cast<uint32_t>(cc);
+          c.chunks = static_cast<uint32_t>((p.kh / kyc) * (p.Cin / cc));
+          if (!within_budget(p, c) && !(p.force_ns || p.force_r || p.force_kyc || p.force_cc)) continue;
+          c.est_ms = estimate_ms(p, ho, wo, c, vec_out(p, c));
+          if (!found || c.est_ms < best.est_ms) best = c;
+          found = true;
         }
       }
     }
   }
   require(found, kOp,
-          p.force_ns || p.force_r || p.force_kyc || p.force_cc || p.force_order >= 0
+          p.force_ns || p.force_r || p.force_kyc || p.force_cc
               ? "the forced plan (ns " + std::to_string(p.force_ns) + ", r " + std::to_string(p.force_r) + ", kyc " +
                     std::to_string(p.force_kyc) + ", cc " + std::to_string(p.force_cc) +
                     ") is invalid for this shape or exceeds shared memory"
@@ -183,7 +176,7 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
                         uint32_t(p.pw), uint32_t(p.pad_h), uint32_t(p.pad_w), uint32_t(p.upsample), plan_.ns,
                         plan_.r,        plan_.kyc,      uint32_t(round_up(plan_.cc, 4)), plan_.cc,
                         uint32_t(p.act), p.bias ? 1u : 0u, uint32_t(p.ldc), vec_out(p, plan_) ? 1u : 0u,
-                        uint32_t(p.Cout), plan_.nc, plan_.order};
+                        uint32_t(p.Cout)};
   for (uint32_t i = 0; i < sizeof(v) / sizeof(v[0]); ++i) desc.constant(i, v[i]);
   pipeline_ = &ctx.pipeline(desc);
 }
@@ -192,7 +185,7 @@ std::string Conv2d::plan_str() const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return "depthwise";
   return std::string(plan_.texel ? "dense texel" : "dense ssbo") + " ns" + std::to_string(plan_.ns) + " r" +
          std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) + " (kyc" + std::to_string(plan_.kyc) +
-         " cc" + std::to_string(plan_.cc) + ") order" + std::to_string(plan_.order);
+         " cc" + std::to_string(plan_.cc) + ")";
 }
 
 std::vector<int64_t> Conv2d::packed_weight_shape() const {

@@ -32,12 +32,10 @@ struct Conv2dPlan {
   bool texel = false;   // Dense: input read as vec4 texels
   uint32_t wg = 64;     // invocations per workgroup
   uint32_t ns = 1;      // output channels per workgroup (Dense)
-  uint32_t nc = 1;      // accumulators per unrolled group (divides ns)
   uint32_t r = 1;       // output pixels per invocation (Dense)
   uint32_t kyc = 1;     // kernel rows per chunk (Dense; divides kh)
   uint32_t cc = 1;      // input channels per chunk (Dense; divides Cin)
   uint32_t chunks = 1;  // dispatches: (kh / kyc)·(Cin / cc)
-  uint32_t order = 0;   // Dense: 0 output groups outer (nc accumulators live), 1 reduction outer
   double est_ms = 0;    // the cost model's estimate (lavapipe-calibrated)
 };
 
@@ -55,7 +53,6 @@ class Conv2d {
     int64_t ldc = 0, c_offset = 0;   // output pixel stride (0 = Cout) and channel offset
     // Plan overrides for tests (0 = the cost model's choice): see Conv2dPlan.
     uint32_t force_ns = 0, force_r = 0, force_kyc = 0, force_cc = 0;
-    int force_order = -1;
   };
 
   Conv2d(Context& ctx, const Params& params);

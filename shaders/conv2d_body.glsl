@@ -2,11 +2,12 @@
 // conv2d_ssbo.comp (scalar SSBO input). The including file defines binding 0 and
 //   vec4 load_x(int pixel, uint c)   // channels c … c+3 of the current chunk at input `pixel`
 // One dispatch handles one chunk of the reduction: kernel rows [ky0, ky0 + KYC) × input channels
-// [in_off, in_off + CC). Invocation = R adjacent output pixels of one row; workgroup z = NS output
-// channels. Everything below is unrolled over specialization constants, so each shared-memory
-// weight read has a constant address (lavapipe: a broadcast operand folded into the multiply)
-// and identical input loads of different output groups are one value (the body is free of
-// control flow, so NIR's CSE merges them).
+// [in_off, in_off + CC). Invocation = R adjacent output pixels of one row × NS output channels
+// (workgroup z), R·NS accumulators. Everything is unrolled over specialization constants, so each
+// shared-memory weight read has a constant address (lavapipe: a broadcast operand folded into the
+// multiply), and each input vec4 is loaded once and used for every (pixel, kernel column) that
+// needs it. The reduction runs outside any branch: lavapipe loads even constant-address shared
+// memory per lane inside divergent control flow.
 #extension GL_EXT_control_flow_attributes : require
 #include "activation.glsl"
 
@@ -32,12 +33,10 @@ layout(constant_id = 18) const uint CC = 4;   // real chunk channels
 layout(constant_id = 19) const uint ACT = 0;
 layout(constant_id = 20) const uint HAS_BIAS = 0;
 layout(constant_id = 21) const uint LDC = 1;
-layout(constant_id = 22) const uint VEC_OUT = 0;  // LDC, c_off, COUT multiples of 4: vec4 stores
+layout(constant_id = 22) const uint VEC_OUT = 0;  // LDC, c_off, COUT, NS multiples of 4: vec4 stores
 layout(constant_id = 23) const uint COUT = 1;
-layout(constant_id = 24) const uint NC = 1;  // accumulators per unrolled group, divides NS
-layout(constant_id = 25) const uint ORDER = 0;  // 0: output groups outer, 1: reduction outer
 const uint STEP = VEC_OUT != 0u ? 4u : 1u;  // channels per store
-const uint ACC = ORDER == 0u ? NC : R * NS;  // accumulators live at once
+const uint ACC = R * NS;                     // accumulators, all live through the reduction
 
 layout(binding = 1) uniform samplerBuffer Wt;  // packed weights (Conv2d::pack_weights)
 layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
@@ -116,8 +115,12 @@ void main() {
   barrier();
 
   const uint XG = (WO + R - 1u) / R;
-  const uint g = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * WG * gl_WorkGroupID.y;
-  if (g >= HO * XG) return;
+  // No early return for the idle invocations of the last workgroup: lavapipe runs everything
+  // after a divergent branch under an execution mask and then loads even constant-address shared
+  // memory per lane instead of as one broadcast. They compute a duplicate and store nothing.
+  const uint g0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * WG * gl_WorkGroupID.y;
+  const bool live = g0 < HO * XG;
+  const uint g = min(g0, HO * XG - 1u);
   const uint oy = g / XG, ox0 = (g % XG) * R;
 
   // Source rows and columns (clamped when they are zero padding, so every load is in range).
@@ -150,63 +153,30 @@ void main() {
   }
 
   const bool first = (p.flags & 1u) != 0u, last = (p.flags & 2u) != 0u;
-  if (ORDER == 0u) {
-    // Output groups outer: NC accumulators live at a time; the input loads of later groups are
-    // the (CSE-merged) values of the first.
-    [[unroll]] for (uint r = 0u; r < R; ++r) {
-      const uint ox = ox0 + r;
-      const uint pix = oy * WO + min(ox, WO - 1u);
-      [[unroll]] for (uint gj = 0u; gj < NS / NC; ++gj) {
-        float acc[ACC];
-        [[unroll]] for (uint j = 0u; j < NC; j += STEP) start(acc, j, first, pix, gj * NC + j);
-        [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
-          [[unroll]] for (uint c4 = 0u; c4 < CCP / 4u; ++c4) {
-            [[unroll]] for (uint kx = 0u; kx < KW; ++kx) {
-              const uint s = slot(r * SW + kx);
-              const vec4 v = load_x(int(prow[ky] * W + pcol[s]), 4u * c4);
-              const vec4 a = mix(vec4(0.0), v, bvec4(vrow[ky] && vcol[s]));
-              const uint wb = gj * NC * KCP + (ky * KW + kx) * CCP + 4u * c4;
-              [[unroll]] for (uint j = 0u; j < NC; ++j) {
-                acc[j] += a.x * Ws[wb + j * KCP];
-                acc[j] += a.y * Ws[wb + j * KCP + 1u];
-                acc[j] += a.z * Ws[wb + j * KCP + 2u];
-                acc[j] += a.w * Ws[wb + j * KCP + 3u];
-              }
-            }
-          }
-        }
-        if (ox < WO) {
-          [[unroll]] for (uint j = 0u; j < NC; j += STEP) store(acc, j, last, pix, gj * NC + j);
-        }
-      }
-    }
-  } else {
-    // Reduction outer: all R·NS accumulators live; each input vec4 is used right after its load.
-    float acc[ACC];
-    [[unroll]] for (uint r = 0u; r < R; ++r)
-      [[unroll]] for (uint j = 0u; j < NS; j += STEP) start(acc, r * NS + j, first, oy * WO + min(ox0 + r, WO - 1u), j);
-    [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
-      [[unroll]] for (uint c4 = 0u; c4 < CCP / 4u; ++c4) {
-        vec4 a[SLOTS];
-        [[unroll]] for (uint s = 0u; s < SLOTS; ++s)
-          a[s] = mix(vec4(0.0), load_x(int(prow[ky] * W + pcol[s]), 4u * c4), bvec4(vrow[ky] && vcol[s]));
-        [[unroll]] for (uint r = 0u; r < R; ++r) {
-          [[unroll]] for (uint kx = 0u; kx < KW; ++kx) {
-            const vec4 v = a[slot(r * SW + kx)];
-            const uint wb = (ky * KW + kx) * CCP + 4u * c4;
-            [[unroll]] for (uint j = 0u; j < NS; ++j) {
-              acc[r * NS + j] += v.x * Ws[wb + j * KCP];
-              acc[r * NS + j] += v.y * Ws[wb + j * KCP + 1u];
-              acc[r * NS + j] += v.z * Ws[wb + j * KCP + 2u];
-              acc[r * NS + j] += v.w * Ws[wb + j * KCP + 3u];
-            }
+  float acc[ACC];
+  [[unroll]] for (uint r = 0u; r < R; ++r)
+    [[unroll]] for (uint j = 0u; j < NS; j += STEP) start(acc, r * NS + j, first, oy * WO + min(ox0 + r, WO - 1u), j);
+  [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
+    [[unroll]] for (uint c4 = 0u; c4 < CCP / 4u; ++c4) {
+      vec4 a[SLOTS];
+      [[unroll]] for (uint s = 0u; s < SLOTS; ++s)
+        a[s] = mix(vec4(0.0), load_x(int(prow[ky] * W + pcol[s]), 4u * c4), bvec4(vrow[ky] && vcol[s]));
+      [[unroll]] for (uint r = 0u; r < R; ++r) {
+        [[unroll]] for (uint kx = 0u; kx < KW; ++kx) {
+          const vec4 v = a[slot(r * SW + kx)];
+          const uint wb = (ky * KW + kx) * CCP + 4u * c4;
+          [[unroll]] for (uint j = 0u; j < NS; ++j) {
+            acc[r * NS + j] += v.x * Ws[wb + j * KCP];
+            acc[r * NS + j] += v.y * Ws[wb + j * KCP + 1u];
+            acc[r * NS + j] += v.z * Ws[wb + j * KCP + 2u];
+            acc[r * NS + j] += v.w * Ws[wb + j * KCP + 3u];
           }
         }
       }
     }
-    [[unroll]] for (uint r = 0u; r < R; ++r)
-      if (ox0 + r < WO) {
-        [[unroll]] for (uint j = 0u; j < NS; j += STEP) store(acc, r * NS + j, last, oy * WO + ox0 + r, j);
-      }
   }
+  [[unroll]] for (uint r = 0u; r < R; ++r)
+    if (live && ox0 + r < WO) {
+      [[unroll]] for (uint j = 0u; j < NS; j += STEP) store(acc, r * NS + j, last, oy * WO + ox0 + r, j);
+    }
 }
