@@ -9,12 +9,28 @@ target_include_directories(pagc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 
 # One executable per tests/test_*.cpp (one test file per op or component), one CTest entry each.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# A test file may hold cases whose first run costs many minutes of lavapipe JIT (every new
+# specialisation of the unrolled conv/GEMM kernels is compiled by LLVM on first use). Such a file
+# names them with a line `// pagc-heavy-filter: <gtest negative filter>`: the default suite runs
+# the file without them and says so; -DPAGC_HEAVY_TESTS=ON adds a `<name>_heavy` entry that runs
+# only them.
+option(PAGC_HEAVY_TESTS "Also run the JIT-heavy test cases" OFF)
+set(PAGC_TEST_ENV "LP_NUM_THREADS=2;PAGC_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;PAGC_SOURCE_DIR=${CMAKE_SOURCE_DIR};PAGC_BINARY_DIR=${CMAKE_BINARY_DIR}")
 foreach(SRC ${TEST_SOURCES})
   get_filename_component(NAME ${SRC} NAME_WE)
   add_executable(${NAME} ${SRC})
   target_link_libraries(${NAME} PRIVATE pagc_test_support)
-  add_test(NAME ${NAME} COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(${NAME} PROPERTIES
-    ENVIRONMENT "LP_NUM_THREADS=2;PAGC_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;PAGC_SOURCE_DIR=${CMAKE_SOURCE_DIR};PAGC_BINARY_DIR=${CMAKE_BINARY_DIR}"
-    TIMEOUT 1800)
+  file(STRINGS ${SRC} HEAVY REGEX "^// pagc-heavy-filter: ")
+  if(HEAVY)
+    string(REGEX REPLACE "^// pagc-heavy-filter: " "" HEAVY "${HEAVY}")
+    add_test(NAME ${NAME} COMMAND ${NAME} --gtest_filter=-${HEAVY} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    message(STATUS "${NAME}: JIT-heavy cases '${HEAVY}' run only with -DPAGC_HEAVY_TESTS=ON")
+    if(PAGC_HEAVY_TESTS)
+      add_test(NAME ${NAME}_heavy COMMAND ${NAME} --gtest_filter=${HEAVY} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+      set_tests_properties(${NAME}_heavy PROPERTIES ENVIRONMENT "${PAGC_TEST_ENV}" TIMEOUT 7200)
+    endif()
+  else()
+    add_test(NAME ${NAME} COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  endif()
+  set_tests_properties(${NAME} PROPERTIES ENVIRONMENT "${PAGC_TEST_ENV}" TIMEOUT 1800)
 endforeach()
