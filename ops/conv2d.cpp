@@ -32,19 +32,21 @@ int64_t slots(const Conv2d::Params& p, int64_t r) {
 // Estimated time of a dense plan on lavapipe (2 cores at ~2.6 GHz, 8-wide lanes). Costs per
 // invocation in core cycles, from LAVAPIPE.md §3: a mul+add on 8 lanes ≈ 1 cycle; a texel-fetched
 // float ≈ 1.3 cycles per lane, an SSBO float ≈ 2.3; a stored float 2.6 (vec4) or 7.3 (scalar);
-// ~0.1 µs per workgroup and ~10 µs per dispatch.
+// ~0.1 µs per workgroup and ~10 µs per dispatch. vec_out: the stores are vec4.
 double estimate_ms(const Conv2d::Params& p, int64_t ho, int64_t wo, const Conv2dPlan& c, bool vec_out) {
   const int64_t ccp = round_up(c.cc, 4), kcp = c.kyc * p.kw * ccp;
   const double lanes = static_cast<double>(ho) * ((wo + c.r - 1) / c.r);
   const double lanes_padded = std::ceil(lanes / c.wg) * c.wg;
   const double blocks = static_cast<double>((p.Cout + c.ns - 1) / c.ns);
-  const double out = c.r * c.ns * (vec_out ? 2.6 : 7.3);
+  const double out = c.r * c.ns * 2.6;
   const double per_lane_chunk = c.r * c.ns * kcp / 8.0 +                                   // multiply-adds
                                 c.kyc * slots(p, c.r) * ccp * (c.texel ? 1.3 : 2.3) +        // input loads
                                 out * (1.0 + (c.chunks - 1.0) / c.chunks * 1.1) +             // stores (+ partial reads)
                                 3.0 * c.ns * kcp / c.wg +                                   // shared tile copy
                                 30.0;                                                        // index math
-  const double cycles = lanes_padded * blocks * c.chunks * per_lane_chunk;
+  // Scalar SSBO stores slow the whole kernel down 4–6× on lavapipe 22.3 (measured at 512×1024×64
+  // → 4 channels: 153 ms with vec4 stores, 985 ms with scalar ones), not just the stores.
+  const double cycles = lanes_padded * blocks * c.chunks * per_lane_chunk * (vec_out ? 1.0 : 5.0);
   const double groups = lanes_padded / c.wg * blocks * c.chunks;
   return cycles / (2 * 2.6e9) * 1e3 + groups * 1e-4 + c.chunks * 1e-2;
 }
@@ -100,6 +102,11 @@ bool vec_out(const Conv2d::Params& p, const Conv2dPlan& c) {
   return p.ldc % 4 == 0 && p.c_offset % 4 == 0 && p.Cout % 4 == 0 && c.ns % 4 == 0;
 }
 
+// A single-channel output (output_proj, the Segmenters' last conv) stored 4 pixels per vec4.
+bool pix_vec(const Conv2d::Params& p, const Conv2dPlan& c, int64_t wo) {
+  return p.Cout == 1 && p.ldc == 1 && p.c_offset == 0 && c.ns == 1 && c.r % 4 == 0 && wo % 4 == 0;
+}
+
 }  // namespace
 
 Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps) {
@@ -133,7 +140,7 @@ Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps) {
           c.cc = static_cast<uint32_t>(cc);
           c.chunks = static_cast<uint32_t>((p.kh / kyc) * (p.Cin / cc));
           if (!within_budget(p, c) && !(p.force_ns || p.force_r || p.force_kyc || p.force_cc)) continue;
-          c.est_ms = estimate_ms(p, ho, wo, c, vec_out(p, c));
+          c.est_ms = estimate_ms(p, ho, wo, c, vec_out(p, c) || pix_vec(p, c, wo));
           if (!found || c.est_ms < best.est_ms) best = c;
           found = true;
         }
@@ -176,14 +183,14 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
                         uint32_t(p.pw), uint32_t(p.pad_h), uint32_t(p.pad_w), uint32_t(p.upsample), plan_.ns,
                         plan_.r,        plan_.kyc,      uint32_t(round_up(plan_.cc, 4)), plan_.cc,
                         uint32_t(p.act), p.bias ? 1u : 0u, uint32_t(p.ldc), vec_out(p, plan_) ? 1u : 0u,
-                        uint32_t(p.Cout)};
+                        uint32_t(p.Cout), pix_vec(p, plan_, wo_) ? 1u : 0u};
   for (uint32_t i = 0; i < sizeof(v) / sizeof(v[0]); ++i) desc.constant(i, v[i]);
   pipeline_ = &ctx.pipeline(desc);
 }
 
 std::string Conv2d::plan_str() const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return "depthwise";
-  return std::string(plan_.texel ? "dense texel" : "dense ssbo") + " ns" + std::to_string(plan_.ns) + " r" +
+  return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (pix_vec(params_, plan_, wo_) ? " pixvec" : "") + " ns" + std::to_string(plan_.ns) + " r" +
          std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) + " (kyc" + std::to_string(plan_.kyc) +
          " cc" + std::to_string(plan_.cc) + ")";
 }

@@ -35,7 +35,7 @@ layout(constant_id = 20) const uint HAS_BIAS = 0;
 layout(constant_id = 21) const uint LDC = 1;
 layout(constant_id = 22) const uint VEC_OUT = 0;  // LDC, c_off, COUT, NS multiples of 4: vec4 stores
 layout(constant_id = 23) const uint COUT = 1;
-const uint STEP = VEC_OUT != 0u ? 4u : 1u;  // channels per store
+layout(constant_id = 24) const uint PIX_VEC = 0;  // COUT = LDC = NS = 1, R and WO multiples of 4
 const uint ACC = R * NS;                     // accumulators, all live through the reduction
 
 layout(binding = 1) uniform samplerBuffer Wt;  // packed weights (Conv2d::pack_weights)
@@ -66,34 +66,30 @@ shared float Bs[NS];
 
 uint slot(uint u) { return (u + PWU) / UP - PWU / UP; }
 
-// Start value of output channels n0 + jl … (+STEP) of pixel `pix`: the bias on the first chunk,
-// else the partial sum already in Y (zero past Cout).
-void start(inout float acc[ACC], uint i, bool first, uint pix, uint jl) {
-  const uint n = gl_WorkGroupID.z * NS + jl, o = pix * LDC + p.c_off + n;
-  if (first) {
-    [[unroll]] for (uint t = 0u; t < STEP; ++t) acc[i + t] = Bs[jl + t];
-  } else if (STEP == 4u) {
-    const vec4 v = n < COUT ? Y4[o / 4u] : vec4(0.0);
-    acc[i] = v.x;
-    acc[i + 1u] = v.y;
-    acc[i + 2u] = v.z;
-    acc[i + 3u] = v.w;
-  } else {
-    acc[i] = n < COUT ? Y[o] : 0.0;
-  }
+// Start value of output channel n0 + jl of pixel `pix`: the bias on the first chunk, else the
+// partial sum already in Y (zero past Cout). Values, not the accumulator array, cross the
+// function boundary so the accumulators stay SSA values.
+float start1(bool first, uint pix, uint jl) {
+  const uint n = gl_WorkGroupID.z * NS + jl;
+  if (first) return Bs[jl];
+  return n < COUT ? Y[pix * LDC + p.c_off + n] : 0.0;
+}
+vec4 start4(bool first, uint pix, uint jl) {
+  const uint n = gl_WorkGroupID.z * NS + jl;
+  if (first) return vec4(Bs[jl], Bs[jl + 1u], Bs[jl + 2u], Bs[jl + 3u]);
+  return n < COUT ? Y4[(pix * LDC + p.c_off + n) / 4u] : vec4(0.0);
 }
 
-// Stores STEP accumulators (activation applied on the last chunk); channels past Cout are dropped.
-void store(inout float acc[ACC], uint i, bool last, uint pix, uint jl) {
-  const uint n = gl_WorkGroupID.z * NS + jl, o = pix * LDC + p.c_off + n;
-  if (last) {
-    [[unroll]] for (uint t = 0u; t < STEP; ++t) acc[i + t] = pagc_act(acc[i + t], ACT);
-  }
-  if (STEP == 4u) {
-    if (n < COUT) Y4[o / 4u] = vec4(acc[i], acc[i + 1u], acc[i + 2u], acc[i + 3u]);
-  } else if (n < COUT) {
-    Y[o] = acc[i];
-  }
+// Stores output channel(s) n0 + jl … of pixel `pix` (activation on the last chunk); channels
+// past Cout are dropped.
+void store1(float v, bool last, uint pix, uint jl) {
+  const uint n = gl_WorkGroupID.z * NS + jl;
+  if (n < COUT) Y[pix * LDC + p.c_off + n] = last ? pagc_act(v, ACT) : v;
+}
+void store4(vec4 v, bool last, uint pix, uint jl) {
+  const uint n = gl_WorkGroupID.z * NS + jl;
+  if (last) v = vec4(pagc_act(v.x, ACT), pagc_act(v.y, ACT), pagc_act(v.z, ACT), pagc_act(v.w, ACT));
+  if (n < COUT) Y4[(pix * LDC + p.c_off + n) / 4u] = v;
 }
 
 void main() {
@@ -154,8 +150,20 @@ void main() {
 
   const bool first = (p.flags & 1u) != 0u, last = (p.flags & 2u) != 0u;
   float acc[ACC];
-  [[unroll]] for (uint r = 0u; r < R; ++r)
-    [[unroll]] for (uint j = 0u; j < NS; j += STEP) start(acc, r * NS + j, first, oy * WO + min(ox0 + r, WO - 1u), j);
+  [[unroll]] for (uint r = 0u; r < R; ++r) {
+    const uint pix = oy * WO + min(ox0 + r, WO - 1u);
+    if (VEC_OUT != 0u) {
+      [[unroll]] for (uint j = 0u; j < NS; j += 4u) {
+        const vec4 v = start4(first, pix, j);
+        acc[r * NS + j] = v.x;
+        acc[r * NS + j + 1u] = v.y;
+        acc[r * NS + j + 2u] = v.z;
+        acc[r * NS + j + 3u] = v.w;
+      }
+    } else {
+      [[unroll]] for (uint j = 0u; j < NS; ++j) acc[r * NS + j] = start1(first, pix, j);
+    }
+  }
   [[unroll]] for (uint ky = 0u; ky < KYC; ++ky) {
     [[unroll]] for (uint c4 = 0u; c4 < CCP / 4u; ++c4) {
       vec4 a[SLOTS];
@@ -175,8 +183,22 @@ void main() {
       }
     }
   }
+  if (PIX_VEC != 0u) {
+    // One output channel per pixel (ldc 1): the invocation's R pixels are contiguous, so they go
+    // out as R/4 vec4 stores (scalar SSBO stores slow the whole kernel several-fold on lavapipe).
+    [[unroll]] for (uint q = 0u; q < R / 4u; ++q)
+      if (live && ox0 + 4u * q < WO)
+        store4(vec4(acc[4u * q], acc[4u * q + 1u], acc[4u * q + 2u], acc[4u * q + 3u]), last, oy * WO + ox0 + 4u * q, 0u);
+    return;
+  }
   [[unroll]] for (uint r = 0u; r < R; ++r)
     if (live && ox0 + r < WO) {
-      [[unroll]] for (uint j = 0u; j < NS; j += STEP) store(acc, r * NS + j, last, oy * WO + ox0 + r, j);
+      const uint pix = oy * WO + ox0 + r;
+      if (VEC_OUT != 0u) {
+        [[unroll]] for (uint j = 0u; j < NS; j += 4u)
+          store4(vec4(acc[r * NS + j], acc[r * NS + j + 1u], acc[r * NS + j + 2u], acc[r * NS + j + 3u]), last, pix, j);
+      } else {
+        [[unroll]] for (uint j = 0u; j < NS; ++j) store1(acc[r * NS + j], last, pix, j);
+      }
     }
 }

@@ -152,6 +152,9 @@ std::vector<Named> model_cases() {
       with("forced_r8_ns2", conv(5, 19, 12, 3, 3, 1, 1, Z, Z), [](auto& p) { p.force_r = 8; p.force_ns = 2; }),
       with("forced_ssbo_chunks", conv(6, 7, 6, 10, 3, 2, 1, Z, O),
            [](auto& p) { p.force_cc = 3; p.force_kyc = 1; p.force_r = 2; }),
+      with("forced_pixvec_chunks", conv(6, 16, 8, 1, 3, 1, 1, Z, O, A::Relu),
+           [](auto& p) { p.force_r = 4; p.force_kyc = 1; p.force_cc = 4; }),
+      with("pixvec_partial_row", conv(5, 6, 8, 1, 3, 1, 1, Z, Z), [](auto& p) { p.upsample = 2; p.force_r = 8; }),
       with("forced_up2_r4_chunks", conv(5, 6, 8, 16, 3, 1, 1, Z, O, A::Relu),
            [](auto& p) { p.upsample = 2; p.force_r = 4; p.force_kyc = 3; p.force_cc = 4; }),
   };
@@ -252,6 +255,10 @@ TEST(Conv2d, PanoFormerOutputSizes) {
   EXPECT_EQ(c.out_w(), 256);
   EXPECT_EQ(c.plan().kind, ops::Conv2dPlan::Kind::Depthwise);
   EXPECT_EQ(in.flops(), 2ull * 256 * 512 * 32 * 3 * 9);
+  // Single-channel outputs are stored 4 pixels per vec4.
+  Conv2d::Params out = conv(256, 512, 64, 1, 3, 1, 1, Z, Z);
+  out.upsample = 2;
+  EXPECT_NE(Conv2d(ctx, out).plan_str().find("pixvec"), std::string::npos);
 }
 
 namespace {
