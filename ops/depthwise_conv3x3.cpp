@@ -12,15 +12,14 @@ DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params) : params_
   require(p.C % 4 == 0, op,
           "C = " + std::to_string(p.C) + " is not a multiple of 4 (use Conv2d with groups = C)");
   require(p.H * p.W * p.C < (int64_t(1) << 32), op, "H·W·C exceeds 2^32 elements");
-  // 4 rows per invocation: (4 + 2)·3 = 18 fetches per 36 vec4 multiply-adds (vs 9 per 9).
-  rows_per_lane_ = static_cast<uint32_t>(p.H < 4 ? p.H : 4);
-  channels_per_group_ = p.C % 8 == 0 ? 8 : 4;
+  // 8 rows per invocation: (8 + 2)·3 input + 10 weight/bias fetches per 72 vec4 multiply-adds.
+  rows_per_lane_ = static_cast<uint32_t>(p.H < 8 ? p.H : 8);
   PipelineDesc desc;
   desc.shader = "depthwise_conv3x3";
-  desc.bindings = {BindKind::UniformTexel, BindKind::Storage, BindKind::Storage, BindKind::Storage};
+  desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage};
   desc.constant(0, static_cast<uint32_t>(p.H)).constant(1, static_cast<uint32_t>(p.W));
   desc.constant(2, static_cast<uint32_t>(p.C)).constant(3, static_cast<uint32_t>(p.act));
-  desc.constant(4, p.bias ? 1 : 0).constant(5, rows_per_lane_).constant(6, channels_per_group_);
+  desc.constant(4, p.bias ? 1 : 0).constant(5, rows_per_lane_);
   pipeline_ = &ctx.pipeline(desc);
 }
 
@@ -48,8 +47,7 @@ void DepthwiseConv3x3::record(Recording& rec, const Tensor& x, const Tensor& w, 
                 {p.bias ? bias->range.sub(0, bias->bytes()) : w_r, Access::Read},
                 {y_r, Access::Write}};
   const uint64_t lanes = static_cast<uint64_t>(p.W) * div_up(p.H, rows_per_lane_);
-  set_groups_1d(d, div_up(lanes, 64));
-  d.groups[2] = static_cast<uint32_t>(p.C / channels_per_group_);
+  set_groups_1d(d, div_up(lanes * (p.C / 4), 64));
   d.op = op;
   d.stage = stage;
   d.flops = flops();

@@ -35,7 +35,7 @@ class DepthwiseConv3x3 {
 
  private:
   Params params_;
-  uint32_t rows_per_lane_ = 1, channels_per_group_ = 4;
+  uint32_t rows_per_lane_ = 1;
   const Pipeline* pipeline_;
 };
 

@@ -2,10 +2,14 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // Depthwise 3×3 conv, W circular / H zero padding, + bias, + activation, on {H, W, C} (C % 4 == 0).
-// One invocation computes RB vertically adjacent pixels of one column for the CB channels of
-// its workgroup (gl_WorkGroupID.z), so each input texel it loads serves up to 3 output rows:
-// (RB + 2)·3 texel fetches per RB·9 vec4 multiply-adds. The block's 9·CB weights sit in shared
-// memory and, with every loop unrolled, are read at constant offsets (broadcasts on lavapipe).
+// One invocation computes 4 channels (one vec4) of RB (8) vertically adjacent pixels, so each input
+// texel it loads serves up to 3 output rows: (RB + 2)·3 input fetches per RB·9 vec4 multiply-adds.
+// Channels are the fastest-varying index across invocations: neighbouring invocations read
+// neighbouring texels, so every fetched cache line is fully used (a channel-block-per-workgroup
+// layout read 32 B of each 512 B pixel per pass and was 5–10× slower on lavapipe at C ≥ 128).
+// The invocation's 36 weights come from the PyTorch layout as 9 texels (channels c … c+3 of
+// [C][3][3] are 36 consecutive floats) and are regrouped per tap in registers. No shared memory,
+// no barrier, no divergent branch around the arithmetic.
 #include "activation.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint H = 1;
@@ -14,58 +18,46 @@ layout(constant_id = 2) const uint C = 4;
 layout(constant_id = 3) const uint ACT = 0;
 layout(constant_id = 4) const uint HAS_BIAS = 0;
 layout(constant_id = 5) const uint RB = 1;  // output rows per invocation
-layout(constant_id = 6) const uint CB = 4;  // channels per workgroup, divides C, multiple of 4
 const uint C4 = C / 4u;
-const uint CB4 = CB / 4u;
 const uint STRIPS = (H + RB - 1u) / RB;
 
 layout(binding = 0) uniform samplerBuffer X;
-layout(std430, binding = 1) readonly buffer W_ { float wt[]; };  // [C][3][3]
-layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
+layout(binding = 1) uniform samplerBuffer Wt;  // [C][3][3] as given
+layout(binding = 2) uniform samplerBuffer Bias;
 layout(std430, binding = 3) writeonly buffer Y_ { vec4 Y[]; };
 
-shared vec4 ws[9u * CB4];  // ws[tap·CB4 + j]: channels c0 + 4j … c0 + 4j + 3 of tap (ky·3 + kx)
-shared vec4 bs[CB4];
+float component(vec4 v, uint i) { return i == 0u ? v.x : i == 1u ? v.y : i == 2u ? v.z : v.w; }
 
 void main() {
-  const uint lid = gl_LocalInvocationID.x;
-  const uint c0 = gl_WorkGroupID.z * CB;
-  for (uint i = lid; i < 9u * CB4; i += 64u) {
-    const uint tap = i / CB4, c = c0 + (i % CB4) * 4u;
-    ws[i] = vec4(wt[c * 9u + tap], wt[c * 9u + 9u + tap], wt[c * 9u + 18u + tap], wt[c * 9u + 27u + tap]);
-  }
-  for (uint i = lid; i < CB4; i += 64u)
-    bs[i] = HAS_BIAS != 0u ? vec4(bias[c0 + 4u * i], bias[c0 + 4u * i + 1u], bias[c0 + 4u * i + 2u],
-                                  bias[c0 + 4u * i + 3u])
-                           : vec4(0.0);
-  barrier();
-
-  // Idle invocations of the last workgroup compute a duplicate and store nothing: an early return
-  // would put the rest under an execution mask, where lavapipe loads shared memory per lane.
   const uint g0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
-  const bool live = g0 < W * STRIPS;
-  const uint g = min(g0, W * STRIPS - 1u);
-  const uint x = g % W, y0 = (g / W) * RB;
+  const bool live = g0 < W * STRIPS * C4;
+  const uint g = min(g0, W * STRIPS * C4 - 1u);
+  const uint c4 = g % C4, q = g / C4;
+  const uint x = q % W, y0 = (q / W) * RB;
   const uint cols[3] = uint[3](x == 0u ? W - 1u : x - 1u, x, x == W - 1u ? 0u : x + 1u);
 
-  vec4 acc[RB * CB4];
-  [[unroll]] for (uint r = 0u; r < RB; ++r)
-    [[unroll]] for (uint j = 0u; j < CB4; ++j) acc[r * CB4 + j] = bs[j];
+  // w[tap] = (weight of channel 4c4 + k at tap) for k = 0..3.
+  vec4 raw[9];
+  [[unroll]] for (uint i = 0u; i < 9u; ++i) raw[i] = texelFetch(Wt, int(c4 * 9u + i));
+  vec4 w[9];
+  [[unroll]] for (uint tap = 0u; tap < 9u; ++tap)
+    w[tap] = vec4(component(raw[tap / 4u], tap % 4u), component(raw[(9u + tap) / 4u], (9u + tap) % 4u),
+                  component(raw[(18u + tap) / 4u], (18u + tap) % 4u), component(raw[(27u + tap) / 4u], (27u + tap) % 4u));
+  const vec4 b = HAS_BIAS != 0u ? texelFetch(Bias, int(c4)) : vec4(0.0);
 
-  // Input rows y0 − 1 … y0 + RB; rows outside [0, H) are the zero padding (clamped load, then
-  // a select: no branch).
+  vec4 acc[RB];
+  [[unroll]] for (uint r = 0u; r < RB; ++r) acc[r] = b;
+  // Input rows y0 − 1 … y0 + RB; rows outside [0, H) are the zero padding (clamped load, then a
+  // select).
   [[unroll]] for (uint rr = 0u; rr < RB + 2u; ++rr) {
     const int iy = int(y0 + rr) - 1;
     const bvec4 valid = bvec4(iy >= 0 && iy < int(H));
     const uint row = uint(clamp(iy, 0, int(H) - 1));
     [[unroll]] for (uint kx = 0u; kx < 3u; ++kx) {
-      const int base = int((row * W + cols[kx]) * C4 + c0 / 4u);
-      [[unroll]] for (uint j = 0u; j < CB4; ++j) {
-        const vec4 a = mix(vec4(0.0), texelFetch(X, base + int(j)), valid);
-        [[unroll]] for (uint r = 0u; r < RB; ++r) {
-          const uint ky = rr - r;  // output row y0 + r uses input row y0 + r − 1 + ky
-          if (ky < 3u) acc[r * CB4 + j] += a * ws[(ky * 3u + kx) * CB4 + j];
-        }
+      const vec4 a = mix(vec4(0.0), texelFetch(X, int((row * W + cols[kx]) * C4 + c4)), valid);
+      [[unroll]] for (uint r = 0u; r < RB; ++r) {
+        const uint ky = rr - r;  // output row y0 + r uses input row y0 + r − 1 + ky
+        if (ky < 3u) acc[r] += a * w[ky * 3u + kx];
       }
     }
   }
@@ -73,10 +65,7 @@ void main() {
   [[unroll]] for (uint r = 0u; r < RB; ++r) {
     const uint oy = y0 + r;
     if (!live || oy >= H) break;
-    const uint o = (oy * W + x) * C4 + c0 / 4u;
-    [[unroll]] for (uint j = 0u; j < CB4; ++j) {
-      const vec4 v = acc[r * CB4 + j];
-      Y[o + j] = vec4(pagc_act(v.x, ACT), pagc_act(v.y, ACT), pagc_act(v.z, ACT), pagc_act(v.w, ACT));
-    }
+    const vec4 v = acc[r];
+    Y[(oy * W + x) * C4 + c4] = vec4(pagc_act(v.x, ACT), pagc_act(v.y, ACT), pagc_act(v.z, ACT), pagc_act(v.w, ACT));
   }
 }

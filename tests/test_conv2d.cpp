@@ -261,6 +261,15 @@ TEST(Conv2d, PanoFormerOutputSizes) {
   EXPECT_NE(Conv2d(ctx, out).plan_str().find("pixvec"), std::string::npos);
 }
 
+TEST(Conv2d, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
+  // 1×1 conv over 4,194,340 pixels, one pixel per invocation: 65,537 workgroups of 64.
+  Conv2d::Params p = conv(1, 65535 * 64 + 100, 4, 4, 1, 1, 0, Z, Z, Activation::Relu);
+  p.force_r = 1;
+  p.force_ns = 4;
+  Result r = run(p, random_conv_data(p, 3));
+  EXPECT_LE(test::rel_l2(r.out, r.ref), 1e-5) << r.plan;
+}
+
 namespace {
 std::string error_of(const std::function<void()>& f) {
   try {

@@ -105,6 +105,14 @@ TEST(DepthwiseConv3x3, OneHotTapsShowPaddingAndSeam) {
     }
 }
 
+TEST(DepthwiseConv3x3, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
+  // 1 × 1,048,600 pixels × 4 channel groups: 65,538 workgroups of 64.
+  DepthwiseConv3x3::Params p{1, 1048600, 16, Activation::Relu, true};
+  auto [out, ref] = run(p, test::random_vector(p.H * p.W * p.C, 3), test::random_vector(9 * p.C, 4),
+                        test::random_vector(p.C, 5));
+  EXPECT_LE(test::rel_l2(out, ref), 1e-5);
+}
+
 namespace {
 std::string error_of(const std::function<void()>& f) {
   try {
