@@ -183,7 +183,8 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
                         uint32_t(p.pw), uint32_t(p.pad_h), uint32_t(p.pad_w), uint32_t(p.upsample), plan_.ns,
                         plan_.r,        plan_.kyc,      uint32_t(round_up(plan_.cc, 4)), plan_.cc,
                         uint32_t(p.act), p.bias ? 1u : 0u, uint32_t(p.ldc), vec_out(p, plan_) ? 1u : 0u,
-                        uint32_t(p.Cout), pix_vec(p, plan_, wo_) ? 1u : 0u};
+                        uint32_t(p.Cout), pix_vec(p, plan_, wo_) ? 1u : 0u,
+                        uint32_t((p.Cout + plan_.ns - 1) / plan_.ns)};
   for (uint32_t i = 0; i < sizeof(v) / sizeof(v[0]); ++i) desc.constant(i, v[i]);
   pipeline_ = &ctx.pipeline(desc);
 }
@@ -284,8 +285,7 @@ void Conv2d::record(Recording& rec, const Tensor& x, const Tensor& packed_w, con
                   {w_r, Access::Read},
                   {b_r, Access::Read},
                   {y_r, first ? Access::Write : Access::ReadWrite}};
-    set_groups_1d(d, div_up(lanes, plan_.wg));
-    d.groups[2] = static_cast<uint32_t>(cout_pad / plan_.ns);
+    set_groups_1d(d, static_cast<uint64_t>(div_up(lanes, plan_.wg)) * (cout_pad / plan_.ns));
     d.push_constants(push);
     d.flops = flops() / plan_.chunks;
     d.bytes = 4ull * (p.H * p.W * plan_.cc + cout_pad * kcp + ho_ * wo_ * p.Cout * (first ? 1 : 2));

@@ -36,6 +36,7 @@ layout(constant_id = 21) const uint LDC = 1;
 layout(constant_id = 22) const uint VEC_OUT = 0;  // LDC, c_off, COUT, NS multiples of 4: vec4 stores
 layout(constant_id = 23) const uint COUT = 1;
 layout(constant_id = 24) const uint PIX_VEC = 0;  // COUT = LDC = NS = 1, R and WO multiples of 4
+layout(constant_id = 25) const uint BLOCKS = 1;   // output-channel blocks of NS
 const uint ACC = R * NS;                     // accumulators, all live through the reduction
 
 layout(binding = 1) uniform samplerBuffer Wt;  // packed weights (Conv2d::pack_weights)
@@ -64,18 +65,23 @@ const uint SLOTS = ((R - 1u) * SW + KW - 1u + PWU) / UP - PWU / UP + 1u;
 shared float Ws[TILE];
 shared float Bs[NS];
 
+// Workgroup order: output-channel block fastest, so all blocks of one group of pixels run back
+// to back while its input is in cache.
+uint wg_linear() { return gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.y; }
+uint block() { return wg_linear() % BLOCKS; }
+
 uint slot(uint u) { return (u + PWU) / UP - PWU / UP; }
 
 // Start value of output channel n0 + jl of pixel `pix`: the bias on the first chunk, else the
 // partial sum already in Y (zero past Cout). Values, not the accumulator array, cross the
 // function boundary so the accumulators stay SSA values.
 float start1(bool first, uint pix, uint jl) {
-  const uint n = gl_WorkGroupID.z * NS + jl;
+  const uint n = block() * NS + jl;
   if (first) return Bs[jl];
   return n < COUT ? Y[pix * LDC + p.c_off + n] : 0.0;
 }
 vec4 start4(bool first, uint pix, uint jl) {
-  const uint n = gl_WorkGroupID.z * NS + jl;
+  const uint n = block() * NS + jl;
   if (first) return vec4(Bs[jl], Bs[jl + 1u], Bs[jl + 2u], Bs[jl + 3u]);
   return n < COUT ? Y4[(pix * LDC + p.c_off + n) / 4u] : vec4(0.0);
 }
@@ -83,11 +89,11 @@ vec4 start4(bool first, uint pix, uint jl) {
 // Stores output channel(s) n0 + jl … of pixel `pix` (activation on the last chunk); channels
 // past Cout are dropped.
 void store1(float v, bool last, uint pix, uint jl) {
-  const uint n = gl_WorkGroupID.z * NS + jl;
+  const uint n = block() * NS + jl;
   if (n < COUT) Y[pix * LDC + p.c_off + n] = last ? pagc_act(v, ACT) : v;
 }
 void store4(vec4 v, bool last, uint pix, uint jl) {
-  const uint n = gl_WorkGroupID.z * NS + jl;
+  const uint n = block() * NS + jl;
   if (last) v = vec4(pagc_act(v.x, ACT), pagc_act(v.y, ACT), pagc_act(v.z, ACT), pagc_act(v.w, ACT));
   if (n < COUT) Y4[(pix * LDC + p.c_off + n) / 4u] = v;
 }
@@ -95,8 +101,8 @@ void store4(vec4 v, bool last, uint pix, uint jl) {
 void main() {
   const uint WG = gl_WorkGroupSize.x;
   const uint lid = gl_LocalInvocationID.x;
-  const uint n0 = gl_WorkGroupID.z * NS;
-  const int wbase = int(p.w_off4 + gl_WorkGroupID.z * TILE4);
+  const uint n0 = block() * NS;
+  const int wbase = int(p.w_off4 + block() * TILE4);
   [[unroll]] for (uint t = 0u; t < (TILE4 + WG - 1u) / WG; ++t) {
     const uint i = lid + t * WG;
     if (i < TILE4) {
@@ -114,7 +120,7 @@ void main() {
   // No early return for the idle invocations of the last workgroup: lavapipe runs everything
   // after a divergent branch under an execution mask and then loads even constant-address shared
   // memory per lane instead of as one broadcast. They compute a duplicate and store nothing.
-  const uint g0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * WG * gl_WorkGroupID.y;
+  const uint g0 = (wg_linear() / BLOCKS) * WG + lid;
   const bool live = g0 < HO * XG;
   const uint g = min(g0, HO * XG - 1u);
   const uint oy = g / XG, ox0 = (g % XG) * R;
