@@ -1,11 +1,7 @@
 #include "ops/conv2d.h"
 
 #include <algorithm>
-#include <cstdlib>
-
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <tuple>
 
 #include "ops/elementwise.h"
@@ -31,8 +27,9 @@ int64_t slots(const Conv2d::Params& p, int64_t r) {
 
 // Estimated time of a dense plan on lavapipe (2 cores at ~2.6 GHz, 8-wide lanes). Costs per
 // invocation in core cycles, from LAVAPIPE.md §3: a mul+add on 8 lanes ≈ 1 cycle; a texel-fetched
-// float ≈ 1.3 cycles per lane, an SSBO float ≈ 2.3; a stored float 2.6 (vec4) or 7.3 (scalar);
-// ~0.1 µs per workgroup and ~10 µs per dispatch. vec_out: the stores are vec4.
+// float ≈ 1.3 cycles per lane, an SSBO float ≈ 2.3; a stored float 2.6 (vec4); ~0.1 µs per
+// workgroup and ~10 µs per dispatch. vec_out: the stores are vec4. Measured times were ~2× these
+// estimates on a loaded host, but the ranking held within ~20 %.
 double estimate_ms(const Conv2d::Params& p, int64_t ho, int64_t wo, const Conv2dPlan& c, bool vec_out) {
   const int64_t ccp = round_up(c.cc, 4), kcp = c.kyc * p.kw * ccp;
   const double lanes = static_cast<double>(ho) * ((wo + c.r - 1) / c.r);
@@ -123,7 +120,9 @@ Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps) {
   bool found = false;
   for (uint32_t ns = 1; ns <= 64; ns *= 2) {
     if (p.force_ns ? ns != p.force_ns : ns > 1 && ns / 2 >= p.Cout) continue;
-    for (uint32_t r : {1u, 2u, 3u, 4u, 6u, 8u}) {
+    std::vector<uint32_t> rs = {1, 2, 3, 4, 6, 8};
+    if (p.upsample > 1) rs.push_back(static_cast<uint32_t>(p.upsample));  // R·SW must be a multiple of it
+    for (uint32_t r : rs) {
       if (p.force_r ? r != p.force_r : (r > 1 && r > std::max<int64_t>(wo, p.upsample))) continue;
       if ((r * p.sw) % p.upsample != 0) continue;
       for (int64_t kyc : divisors(p.kh)) {
@@ -191,9 +190,9 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
 
 std::string Conv2d::plan_str() const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return "depthwise";
-  return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (pix_vec(params_, plan_, wo_) ? " pixvec" : "") + " ns" + std::to_string(plan_.ns) + " r" +
-         std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) + " (kyc" + std::to_string(plan_.kyc) +
-         " cc" + std::to_string(plan_.cc) + ")";
+  return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (pix_vec(params_, plan_, wo_) ? " pixvec" : "") +
+         " ns" + std::to_string(plan_.ns) + " r" + std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) +
+         " (kyc" + std::to_string(plan_.kyc) + " cc" + std::to_string(plan_.cc) + ")";
 }
 
 std::vector<int64_t> Conv2d::packed_weight_shape() const {

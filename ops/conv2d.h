@@ -6,15 +6,17 @@
 // upsample before their conv, never materialised), an input channel slice (ldi/in_offset) and an
 // output channel slice (ldc/c_offset: concatenation without a copy pass).
 //
-// Dense convs run as an implicit GEMM built for lavapipe's cost model (docs: LAVAPIPE.md): one
+// Dense convs run as an implicit GEMM built for lavapipe's costs (shared/spec/LAVAPIPE.md): one
 // invocation computes R horizontally adjacent output pixels × NS output channels; the NS
 // channels' weights for a chunk of the Cin·kh·kw reduction sit in shared memory and, with the
 // whole body unrolled, are read at compile-time-constant offsets (broadcast operands); input
 // vec4s come through an RGBA32F texel buffer (Cin % 4 == 0, else scalar SSBO loads), each loaded
 // once and reused for every kernel column and output pixel that needs it. A reduction too long
 // for one shared tile is split into chunks (kernel rows × input-channel blocks), one dispatch
-// each, accumulating in the destination. The plan (R, NS, chunking) comes from a cost model of
-// that hardware and can be forced for tests.
+// each, accumulating in the destination. Outputs go out as vec4 stores (channels, or 4 pixels of
+// a single-channel map); other slices fall back to scalar stores, which lavapipe runs several
+// times slower. The plan (R, NS, chunking) comes from a cost model of lavapipe and can be forced
+// for tests. Real GPUs run the same kernel (correct, not tuned for them).
 #include <vector>
 
 #include "engine/context.h"

@@ -138,6 +138,7 @@ std::vector<Named> model_cases() {
       with("h_circular", conv(6, 8, 8, 8, 3, 1, 1, O, O, A::Relu)),
       with("k5_pad2", conv(10, 12, 4, 4, 5, 1, 2, Z, O)),
       with("up3", conv(3, 5, 8, 8, 3, 1, 1, Z, O), [](auto& p) { p.upsample = 3; }),
+      with("up5", conv(2, 3, 4, 4, 3, 1, 1, Z, O), [](auto& p) { p.upsample = 5; }),
       with("dw3x3_s2", conv(9, 10, 6, 6, 3, 2, 1, Z, O, A::Gelu), [](auto& p) { p.groups = 6; }),
       with("dw_up2_circ", conv(4, 6, 8, 8, 3, 1, 1, O, O), [](auto& p) { p.groups = 8; p.upsample = 2; }),
       // channel slices of wider maps (texel path and SSBO path in; vec4 and scalar stores out)
