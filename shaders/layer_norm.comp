@@ -53,8 +53,8 @@ void main() {
       [[unroll]] for (uint i = 0u; i < C4; ++i) Y[row * C4 + i] = v[i];
     }
   } else {
-    // Long rows: three rolled passes re-reading x (the unrolled form's JIT time grows
-    // super-linearly: about 6 s at C = 512, 2 min at C = 1024).
+    // Long rows: three rolled passes re-reading x (keeping them in registers measured no faster
+    // at C = 256 / 512, and the unrolled code grows with C).
     vec4 s = vec4(0.0);
     [[dont_unroll]] for (uint i = 0u; i < C4; ++i) s += texelFetch(X, base + int(i)) - x0;
     const float m = (s.x + s.y + s.z + s.w) / float(C);
