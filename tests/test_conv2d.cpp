@@ -2,7 +2,6 @@
 // levels of a 64×128 image, awkward shapes and forced plans (chunked reductions, pixel blocks,
 // channel groups), channel slices in and out; exact small-integer and one-hot cases (padding
 // modes, strides, upsampling, the seam) that must match bit for bit; and clear errors.
-// pagc-heavy-filter: Shapes/ConvModel.*
 #include <gtest/gtest.h>
 
 #include <cmath>
