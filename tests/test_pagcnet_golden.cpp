@@ -1,13 +1,16 @@
-// pagc-heavy-filter: *
 // The whole network against the project's PyTorch reference (tests/data, made by
 // tools/reference/make_goldens.py), stage by stage: relative L2 ≤ 1e-4 per stage.
+// tiny: every stage in full, weights from the file. small: seeded weights regenerated here
+// (digest checked), the two finest levels as 8×8-pooled fingerprints.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <cstdio>
 
+#include "golden_support.h"
 #include "pipeline/image_input.h"
 #include "pipeline/pagcnet_model.h"
 #include "pipeline/safetensors.h"
+#include "pipeline/seeded_weights.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -16,20 +19,38 @@ namespace {
 
 constexpr double kStageTol = 1e-4;
 
-struct Golden {
-  std::string dir;
-  SafeTensors stages;
-};
+// Prints every comparison so a passing run still shows how close each stage is.
+void expect_close(const std::string& name, const std::vector<float>& got, const std::vector<float>& ref) {
+  SCOPED_TRACE(name);
+  ASSERT_EQ(got.size(), ref.size());
+  const double e = test::rel_l2(got, ref);
+  std::printf("  %-22s rel L2 %.3g\n", name.c_str(), e);
+  EXPECT_LE(e, kStageTol);
+}
 
-std::vector<float> golden(const SafeTensors& st, const std::string& name) { return st.float32(name); }
+NetworkOutputs run_on_png(PagcnetModel& model, const std::string& png) {
+  model.prepare(0, ModelOptions{true, false});
+  return model.run(normalise_rgb(load_panorama(png), model.config().input_norm));
+}
 
-// Runs the model on the golden image with every stage kept.
-std::unique_ptr<PagcnetModel> run_model(std::unique_ptr<PagcnetModel> model, const std::string& dir,
-                                        NetworkOutputs* out) {
-  const RgbImage img = load_panorama(dir + "/image.png");
-  model->prepare(0, ModelOptions{true, false});
-  *out = model->run(normalise_rgb(img, model->config().input_norm));
-  return model;
+// The decoder outputs and the 1-D intermediates both golden sets store in full.
+void expect_decoders(const PagcnetModel& model, const NetworkOutputs& out, const SafeTensors& st) {
+  expect_close("depth", out.depth, st.float32("depth"));
+  expect_close("seg_bg", out.seg_bg, st.float32("seg_bg"));
+  expect_close("seg_ir", out.seg_ir, st.float32("seg_ir"));
+  expect_close("layout", out.layout, st.float32("layout"));  // 3×W both
+  ASSERT_TRUE(out.has_pose);
+  expect_close("pose", {out.pose[0], out.pose[1]}, st.float32("pose"));
+  // 1-D intermediates: the golden is channel-major (C×L), the engine token-major (L×C).
+  for (const char* dec : {"layout", "pose"}) {
+    std::vector<std::string> names;
+    for (int i = 0; i < 4; ++i) names.push_back(std::string(dec) + "_ehc_branch" + std::to_string(i));
+    names.push_back(std::string(dec) + "_ehc");
+    names.push_back(std::string(dec) + "_transen");
+    for (const auto& n : names)
+      expect_close(n, test::transpose_lc(model.stage(n), st.info(n).shape[0]), st.float32(n));
+  }
+  expect_close("pose_pooled", model.stage("pose_pooled"), st.float32("pose_pooled"));
 }
 
 }  // namespace
@@ -38,54 +59,48 @@ TEST(PagcnetGolden, TinyEveryStageAndAllFourDecoders) {
   const std::string dir = test::source_dir() + "/tests/data/golden_tiny";
   auto st = SafeTensors::open(dir + "/stages.safetensors");
   auto model = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors");
-  NetworkOutputs out;
-  model = run_model(std::move(model), dir, &out);
+  const NetworkOutputs out = run_on_png(*model, dir + "/image.png");
   ASSERT_EQ(out.H, 64);
   ASSERT_EQ(out.W, 128);
 
   const RgbImage img = load_panorama(dir + "/image.png");
-  EXPECT_LE(test::rel_l2(normalise_rgb(img, InputNorm::ImageNet), golden(st, "input")), 1e-7);
+  EXPECT_LE(test::rel_l2(normalise_rgb(img, InputNorm::ImageNet), st.float32("input")), 1e-7);
 
   std::vector<std::string> names = {"input_proj", "enc0_blk0_norm1", "enc0_blk0_psa", "enc0_blk0_norm2",
                                     "enc0_blk0_leff", "enc0_blk0_out", "conv"};
   for (int i = 0; i < 4; ++i)
     for (const char* s : {"encoderlayer_", "dowsample_", "upsample_", "decoderlayer_"})
       names.push_back(s + std::to_string(i));
-  for (const auto& n : names) {
-    SCOPED_TRACE(n);
-    const auto ref = golden(st, n);
-    const auto got = model->stage(n);
-    ASSERT_EQ(got.size(), ref.size());
-    EXPECT_LE(test::rel_l2(got, ref), kStageTol);
+  for (const auto& n : names) expect_close(n, model->stage(n), st.float32(n));
+  expect_decoders(*model, out, st);
+  expect_close("layout_upsample1d", test::transpose_lc(model->stage("layout_upsample1d"), 256),
+               st.float32("layout_upsample1d"));
+}
+
+TEST(PagcnetGolden, SmallSeededTwoBlocksPerStage) {
+  const std::string dir = test::source_dir() + "/tests/data/golden_small";
+  auto st = SafeTensors::open(dir + "/stages.safetensors");
+  const ModelConfig cfg = parse_model_config(st.metadata().at("pagc.config"));
+  const uint64_t seed = std::stoull(st.metadata().at("pagc.seed"));
+  HostWeights w = seeded_weights(cfg, seed);
+  ASSERT_EQ(weights_digest(w), test::parse_hex_u64(st.metadata().at("pagc.weights_digest")))
+      << "the C++ seeded init no longer reproduces the reference's weights";
+  PagcnetModel model(test::context(), cfg, std::move(w));
+  const NetworkOutputs out = run_on_png(model, dir + "/image.png");
+  ASSERT_EQ(out.H, 128);
+  ASSERT_EQ(out.W, 256);
+
+  for (const std::string n : {"dowsample_0", "dowsample_1", "dowsample_2", "dowsample_3", "encoderlayer_1",
+                              "encoderlayer_2", "encoderlayer_3", "conv", "upsample_0", "upsample_1",
+                              "upsample_2", "decoderlayer_0", "decoderlayer_1"})
+    expect_close(n, model.stage(n), st.float32(n));
+  for (const std::string n : {"input_proj", "enc0_blk0_norm1", "enc0_blk0_psa", "enc0_blk0_norm2",
+                              "enc0_blk0_leff", "enc0_blk0_out", "encoderlayer_0", "upsample_3",
+                              "decoderlayer_2", "decoderlayer_3"}) {
+    const auto& shape = st.info(n + "_pool8").shape;  // (H/8, W/8, C)
+    const int H = static_cast<int>(shape[0]) * 8, W = static_cast<int>(shape[1]) * 8;
+    const int C = static_cast<int>(shape[2]);
+    expect_close(n + "_pool8", test::avg_pool_hwc(model.stage(n), H, W, C, 8), st.float32(n + "_pool8"));
   }
-  EXPECT_LE(test::rel_l2(out.depth, golden(st, "depth")), kStageTol);
-  EXPECT_LE(test::rel_l2(out.seg_bg, golden(st, "seg_bg")), kStageTol);
-  EXPECT_LE(test::rel_l2(out.seg_ir, golden(st, "seg_ir")), kStageTol);
-  EXPECT_LE(test::rel_l2(out.layout, golden(st, "layout")), kStageTol);  // 3×W both
-  ASSERT_TRUE(out.has_pose);
-  EXPECT_LE(test::rel_l2({out.pose[0], out.pose[1]}, golden(st, "pose")), kStageTol);
-  // 1-D decoder intermediates: the golden is channel-major (C×L), the engine token-major (L×C).
-  auto transpose = [](const std::vector<float>& lc, size_t C) {
-    const size_t L = lc.size() / C;
-    std::vector<float> cl(lc.size());
-    for (size_t l = 0; l < L; ++l)
-      for (size_t c = 0; c < C; ++c) cl[c * L + l] = lc[l * C + c];
-    return cl;
-  };
-  for (const char* dec : {"layout", "pose"}) {
-    for (int i = 0; i < 4; ++i) {
-      const std::string n = std::string(dec) + "_ehc_branch" + std::to_string(i);
-      SCOPED_TRACE(n);
-      const auto& shape = st.info(n).shape;  // (C, L)
-      EXPECT_LE(test::rel_l2(transpose(model->stage(n), shape[0]), golden(st, n)), kStageTol);
-    }
-    for (const char* part : {"_ehc", "_transen"}) {
-      const std::string n = std::string(dec) + part;
-      SCOPED_TRACE(n);
-      EXPECT_LE(test::rel_l2(transpose(model->stage(n), st.info(n).shape[0]), golden(st, n)), kStageTol);
-    }
-  }
-  EXPECT_LE(test::rel_l2(transpose(model->stage("layout_upsample1d"), 256), golden(st, "layout_upsample1d")),
-            kStageTol);
-  EXPECT_LE(test::rel_l2(model->stage("pose_pooled"), golden(st, "pose_pooled")), kStageTol);
+  expect_decoders(model, out, st);
 }
