@@ -28,22 +28,28 @@ PagcnetModel::PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights
 
 PagcnetModel::~PagcnetModel() {
   recording_.reset();
+  fusion_.reset();
   if (graph_) graph_->graph.release(activations_);
 }
 
 void PagcnetModel::prepare(int H, const ModelOptions& options) {
   if (H == 0) H = config_.img_h;
   recording_.reset();
+  fusion_.reset();
   if (graph_) graph_->graph.release(activations_);
   graph_.reset();
   GraphOptions go;
   go.keep_stages = options.keep_stages;
   auto g = build_pagcnet_graph(ctx_, config_, host_, device_, H, go);
+  std::unique_ptr<RoomFusionStage> fusion;
+  if (options.fusion && g->layout >= 0) fusion = std::make_unique<RoomFusionStage>(ctx_, *g, options.fusion_options);
   g->graph.allocate(activations_);
+  if (fusion) fusion->record_second_pass(options.profile);
   auto rec = std::make_unique<Recording>(ctx_, RecordingOptions{options.profile});
   g->graph.record(*rec);
   rec->finish();
   graph_ = std::move(g);
+  fusion_ = std::move(fusion);
   recording_ = std::move(rec);
 }
 
@@ -78,6 +84,7 @@ NetworkOutputs PagcnetModel::run(const std::vector<float>& input) {
     out.has_pose = true;
     out.pose = {p[0], p[1]};
   }
+  if (fusion_) out.fusion = fusion_->finish(out.layout);
   return out;
 }
 

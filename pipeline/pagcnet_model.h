@@ -4,6 +4,7 @@
 // set of activations); use one model per thread, sharing the Context.
 #include <array>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "engine/recording.h"
 #include "pipeline/model_config.h"
 #include "pipeline/pagcnet_graph.h"
+#include "pipeline/room_fusion_stage.h"
 #include "pipeline/weight_store.h"
 
 namespace pagc {
@@ -25,11 +27,17 @@ struct NetworkOutputs {
   bool has_pose = false;
   std::array<float, 2> pose = {0, 0};  // ĥ_c, ĥ_u
   double gpu_ms = 0;                   // submit-to-fence wall time of the command buffer
+  // PA-BDR + FMG + fusion (D_b, w, D_f, h_c and its parts, h_u, decoded corners); absent
+  // without the layout decoder or with ModelOptions::fusion off, where D_f is D_p.
+  std::optional<RoomFusionResult> fusion;
+  const std::vector<float>& fused_depth() const { return fusion ? fusion->fused_depth : depth; }
 };
 
 struct ModelOptions {
   bool keep_stages = false;  // every stage tensor readable after run() (debug, golden tests)
   bool profile = false;      // timestamps around every dispatch
+  bool fusion = true;        // run PA-BDR/FMG/fusion when the model has a layout decoder
+  RoomFusionOptions fusion_options;
 };
 
 class PagcnetModel {
@@ -57,6 +65,8 @@ class PagcnetModel {
   std::vector<std::string> stage_names() const;
   const PagcnetGraph& graph() const { return *graph_; }
   const Recording& recording() const { return *recording_; }
+  // The fusion stage (null without the layout decoder or with fusion off).
+  const RoomFusionStage* fusion_stage() const { return fusion_.get(); }
 
   uint64_t flops() const { return graph_ ? graph_->flops : 0; }
   uint64_t weight_bytes() const { return device_.bytes(); }
@@ -71,6 +81,7 @@ class PagcnetModel {
   DeviceWeights device_;
   Arena activations_;
   std::unique_ptr<PagcnetGraph> graph_;
+  std::unique_ptr<RoomFusionStage> fusion_;  // refers to *graph_: destroyed before it
   std::unique_ptr<Recording> recording_;
 };
 
