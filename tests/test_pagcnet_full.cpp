@@ -10,6 +10,7 @@
 #include "pipeline/pagcnet_model.h"
 #include "pipeline/safetensors.h"
 #include "pipeline/seeded_weights.h"
+#include "pipeline/test_pattern.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -35,7 +36,7 @@ TEST(PagcnetFull, DefaultConfigMatchesReferenceFingerprint) {
   HostWeights w = seeded_weights(cfg, std::stoull(st.metadata().at("pagc.seed")));
   ASSERT_EQ(weights_digest(w), test::parse_hex_u64(st.metadata().at("pagc.weights_digest")));
 
-  const RgbImage img = test::synthetic_panorama(512);
+  const RgbImage img = synthetic_test_panorama(512);
   ASSERT_EQ(test::fnv1a64(img.rgb), test::parse_hex_u64(st.metadata().at("pagc.image_fnv1a64")))
       << "the C++ synthetic panorama differs from make_goldens.synthetic_panorama";
 

@@ -1,6 +1,5 @@
 #include "golden_support.h"
 
-#include <cstdlib>
 #include <stdexcept>
 
 namespace pagc::test {
@@ -26,23 +25,6 @@ std::vector<float> transpose_lc(const std::vector<float>& lc, size_t C) {
   for (size_t l = 0; l < L; ++l)
     for (size_t c = 0; c < C; ++c) cl[c * L + l] = lc[l * C + c];
   return cl;
-}
-
-RgbImage synthetic_panorama(int h) {
-  const int64_t H = h, W = 2 * h;
-  auto tri = [](int64_t n, int64_t p) { return std::llabs(2 * (n % p) - p); };
-  RgbImage img;
-  img.height = h;
-  img.width = static_cast<int>(W);
-  img.rgb.resize(static_cast<size_t>(H * W * 3));
-  for (int64_t y = 0; y < H; ++y)
-    for (int64_t x = 0; x < W; ++x) {
-      uint8_t* p = &img.rgb[static_cast<size_t>((y * W + x) * 3)];
-      p[0] = static_cast<uint8_t>(16 + tri(x, W) * 160 / W + tri(y, H / 2) * 64 / (H / 2));
-      p[1] = static_cast<uint8_t>(24 + tri(x + 3 * y, W / 8) * 192 / (W / 8));
-      p[2] = static_cast<uint8_t>(32 + tri(2 * x + y, W / 4) * 96 / (W / 4) + y * 96 / H);
-    }
-  return img;
 }
 
 uint64_t fnv1a64(const std::vector<uint8_t>& bytes) {

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers for the network golden tests (tests/data/README.md): pooled fingerprints, the
-// 1-D decoder layout change and the integer-only synthetic panorama of make_goldens.py.
+// 1-D decoder layout change, digests (the input image is pipeline/test_pattern.h).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -13,8 +13,6 @@ namespace pagc::test {
 std::vector<float> avg_pool_hwc(const std::vector<float>& x, int H, int W, int C, int k);
 // L×C (the engine's token-major 1-D tensors) → C×L (the golden files' layout).
 std::vector<float> transpose_lc(const std::vector<float>& lc, size_t C);
-// make_goldens.synthetic_panorama(h): H×2H RGB from integer arithmetic only.
-RgbImage synthetic_panorama(int h);
 // FNV-1a 64 of bytes (the image digest stored as pagc.image_fnv1a64).
 uint64_t fnv1a64(const std::vector<uint8_t>& bytes);
 // "0x…" metadata value → number; throws std::invalid_argument on anything else.

@@ -21,6 +21,7 @@
 #include "engine/error.h"
 #include "engine/recording.h"
 #include "tools/bench/bench_registry.h"
+#include "tools/bench/network_bench.h"
 
 namespace {
 
@@ -178,7 +179,7 @@ int cmd_ops(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"pagc-bench: op micro-benchmarks (GPU timestamps)"};
+  CLI::App app{"pagc-bench: op and network benchmarks (GPU timestamps, wall time, RSS)"};
   app.require_subcommand(1);
   Options o;
   auto* ops = app.add_subcommand("ops", "time single ops at real shapes");
@@ -188,6 +189,23 @@ int main(int argc, char** argv) {
   ops->add_option("--rounds", o.rounds, "passes over all selected cases, interleaved")->capture_default_str();
   ops->add_option("--device", o.device, "device index or name substring (default: $PAGC_DEVICE / best)");
   ops->add_flag("--list", o.list, "list the selected cases and exit");
+  bench::NetworkBenchOptions n;
+  auto* net = app.add_subcommand("network", "time the whole PAGCNet end to end (optionally vs PyTorch)");
+  net->add_option("--model", n.model, "a .safetensors model (default: seeded weights of the default config)")
+      ->check(CLI::ExistingFile);
+  net->add_option("--size", n.size, "input height H of a seeded model (W = 2H)")->capture_default_str();
+  net->add_option("--embed-dim", n.embed_dim, "embed_dim of a seeded model")->capture_default_str();
+  net->add_option("--seed", n.seed, "seed of the seeded weights")->capture_default_str();
+  net->add_option("--runs", n.runs, "timed runs per round")->capture_default_str();
+  net->add_option("--warmup", n.warmup, "untimed runs first (the first pays the shader compile)")
+      ->capture_default_str();
+  net->add_option("--rounds", n.rounds, "rounds of engine runs, each followed by a reference run")
+      ->capture_default_str();
+  net->add_flag("--profile", n.profile, "per-dispatch timestamps: GPU time by op and by stage");
+  net->add_flag("--reference", n.reference,
+                "also run tools/reference/bench_reference.py (/usr/bin/python3 + python3-torch) each round");
+  net->add_option("--threads", n.threads, "torch threads of the reference")->capture_default_str();
+  net->add_option("--device", n.device, "device index or name substring (default: $PAGC_DEVICE / best)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -195,6 +213,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*ops) return cmd_ops(o);
+    if (*net) return bench::cmd_network(n);
   } catch (const Error& e) {
     std::fprintf(stderr, "pagc-bench: %s\n", e.what());
     return 3;

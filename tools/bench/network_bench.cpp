@@ -1,0 +1,190 @@
+#include "tools/bench/network_bench.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <regex>
+#include <vector>
+
+#include "engine/context.h"
+#include "engine/error.h"
+#include "engine/profile_report.h"
+#include "pipeline/pagcnet_model.h"
+#include "pipeline/test_pattern.h"
+
+#ifndef PAGC_SOURCE_DIR
+#define PAGC_SOURCE_DIR "."
+#endif
+
+namespace pagc::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peak_rss_gib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / double(1 << 20);  // ru_maxrss is KiB on Linux
+}
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
+struct ReferenceRun {
+  std::vector<double> forward_s;
+  double rss_gib = 0;
+  bool ok = false;
+  std::string error;
+};
+
+// One subprocess of the reference; its printed lines are parsed (bench_reference.py's format).
+ReferenceRun run_reference(const NetworkBenchOptions& o) {
+  ReferenceRun r;
+  const std::string cmd = "/usr/bin/python3 " + std::string(PAGC_SOURCE_DIR) +
+                          "/tools/reference/bench_reference.py --size " + std::to_string(o.size) + " --seed " +
+                          std::to_string(o.seed) + " --runs " + std::to_string(o.runs) + " --threads " +
+                          std::to_string(o.threads) + " --embed-dim " + std::to_string(o.embed_dim) + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) {
+    r.error = "cannot start: " + cmd;
+    return r;
+  }
+  std::string text;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+  const int rc = pclose(p);
+  std::smatch m;
+  if (std::regex_search(text, m, std::regex("forward runs: ([0-9., ]+) s"))) {
+    const std::string list = m[1];
+    static const std::regex number("[0-9.]+");
+    for (auto it = std::sregex_iterator(list.begin(), list.end(), number);
+         it != std::sregex_iterator(); ++it)
+      r.forward_s.push_back(std::stod(it->str()));
+  }
+  if (std::regex_search(text, m, std::regex("peak RSS: ([0-9.]+) GiB"))) r.rss_gib = std::stod(m[1]);
+  r.ok = rc == 0 && !r.forward_s.empty() && r.rss_gib > 0;
+  if (!r.ok) r.error = "reference failed (exit " + std::to_string(rc) + "):\n" + text;
+  return r;
+}
+
+void print_groups(const char* title, std::vector<ProfileGroup> groups, double total_ms, size_t top) {
+  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.gpu_ms > b.gpu_ms; });
+  std::printf("\n%s\n| %-28s | dispatches | GPU ms | share | GFLOP/s | GB/s |\n|---|---|---|---|---|---|\n", title,
+              "name");
+  for (size_t i = 0; i < groups.size() && i < top; ++i) {
+    const auto& g = groups[i];
+    std::printf("| %-28s | %d | %.1f | %.1f %% | %.1f | %.1f |\n", g.name.c_str(), g.dispatches, g.gpu_ms,
+                100.0 * g.gpu_ms / total_ms, g.gflops(), g.gbps());
+  }
+}
+
+}  // namespace
+
+int cmd_network(const NetworkBenchOptions& o) {
+  ContextOptions co;
+  co.device = o.device;
+  Context ctx(co);
+  const double rss_context = peak_rss_gib();
+  auto t0 = Clock::now();
+  std::unique_ptr<PagcnetModel> model;
+  if (!o.model.empty()) {
+    model = PagcnetModel::from_file(ctx, o.model);
+  } else {
+    ModelConfig cfg;
+    cfg.img_h = o.size;
+    cfg.embed_dim = o.embed_dim;
+    model = PagcnetModel::seeded(ctx, cfg, o.seed);
+  }
+  const double load_s = seconds_since(t0);
+  const int H = model->config().img_h, W = 2 * H;
+  t0 = Clock::now();
+  const double c0 = cpu_seconds();
+  model->prepare(0, ModelOptions{false, o.profile});
+  const double prepare_s = seconds_since(t0), prepare_cpu = cpu_seconds() - c0;
+  const auto input = normalise_rgb(synthetic_test_panorama(H), model->config().input_norm);
+
+  std::printf("device: %s\n", ctx.caps().banner().c_str());
+  std::printf("model: %s\n", describe(model->config()).c_str());
+  std::printf("weights %.1f MiB, activations %.1f MiB (planned, peak), %.2f GFLOP per inference, %u dispatches, "
+              "%u barriers\n",
+              model->weight_bytes() / 1048576.0, model->activation_bytes() / 1048576.0, model->flops() * 1e-9,
+              model->recording().dispatch_count(), model->recording().barrier_count());
+  std::printf("load %.2f s, prepare (graph, pipelines, record) %.2f s wall / %.2f s CPU\n", load_s, prepare_s,
+              prepare_cpu);
+
+  t0 = Clock::now();
+  NetworkOutputs out = model->run(input);
+  std::printf("first run (includes lavapipe's first-use shader compile): %.2f s\n", seconds_since(t0));
+  for (int i = 1; i < o.warmup; ++i) model->run(input);
+
+  std::vector<double> engine_s, engine_cpu, ref_s;
+  ReferenceRun ref;
+  double ref_rss = 0;
+  for (int round = 0; round < o.rounds; ++round) {
+    for (int i = 0; i < o.runs; ++i) {
+      const auto t = Clock::now();
+      const double c = cpu_seconds();
+      out = model->run(input);
+      engine_s.push_back(seconds_since(t));
+      engine_cpu.push_back(cpu_seconds() - c);
+    }
+    if (o.reference) {
+      ref = run_reference(o);
+      if (!ref.ok) {
+        std::fprintf(stderr, "pagc-bench: %s\n", ref.error.c_str());
+        return 1;
+      }
+      ref_s.insert(ref_s.end(), ref.forward_s.begin(), ref.forward_s.end());
+      ref_rss = std::max(ref_rss, ref.rss_gib);
+    }
+  }
+  const double rss = peak_rss_gib();
+  std::printf("\nengine runs (s):");
+  for (double s : engine_s) std::printf(" %.2f", s);
+  const double med = median(engine_s);
+  std::printf("\nengine median %.3f s (%.1f GFLOP/s effective), CPU time per run %.2f s; peak RSS %.2f GiB "
+              "(%.2f GiB after creating the Vulkan context)\n",
+              med, model->flops() * 1e-9 / med, median(engine_cpu), rss, rss_context);
+  double dsum = 0;
+  for (float d : out.depth) dsum += d;
+  std::printf("D_p mean %.4f m over %d×%d", dsum / out.depth.size(), H, W);
+  if (out.fusion) std::printf("; h_c %.4f m, h_u %.4f m", out.fusion->room.h_c, out.fusion->room.h_u);
+  std::printf("\n");
+  if (o.reference) {
+    std::printf("reference runs (s):");
+    for (double s : ref_s) std::printf(" %.2f", s);
+    const double rmed = median(ref_s);
+    std::printf("\nPyTorch reference median %.3f s, peak RSS %.2f GiB (%d threads)\n", rmed, ref_rss, o.threads);
+    std::printf("ratio engine / PyTorch: time %.2f, peak RSS %.2f\n", med / rmed, rss / ref_rss);
+  }
+  double la[3] = {0, 0, 0};
+  if (getloadavg(la, 3) == 3) std::printf("load average at the end: %.2f %.2f %.2f\n", la[0], la[1], la[2]);
+
+  if (o.profile) {
+    const auto& recs = model->recording().records();
+    double total = 0;
+    for (const auto& r : recs) total += std::max(0.0, r.gpu_ms);
+    std::printf("\nlast run: %.1f ms in %zu dispatches (sum of timestamp intervals)\n", total, recs.size());
+    print_groups("by op", group_records(recs, GroupBy::Op), total, 40);
+    print_groups("by stage", group_records(recs, GroupBy::TopStage), total, 40);
+  }
+  return 0;
+}
+
+}  // namespace pagc::bench
