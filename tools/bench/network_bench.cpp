@@ -40,6 +40,18 @@ double peak_rss_gib() {
   return u.ru_maxrss / double(1 << 20);  // ru_maxrss is KiB on Linux
 }
 
+// Current resident set (VmRSS), to show where the peak comes from.
+double current_rss_gib() {
+  FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0;
+  char line[256];
+  double kib = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmRSS: %lf kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib / double(1 << 20);
+}
+
 double cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -97,10 +109,11 @@ void print_groups(const char* title, std::vector<ProfileGroup> groups, double to
 }  // namespace
 
 int cmd_network(const NetworkBenchOptions& o) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they happen, also into a file
   ContextOptions co;
   co.device = o.device;
   Context ctx(co);
-  const double rss_context = peak_rss_gib();
+  const double rss_context = current_rss_gib();
   auto t0 = Clock::now();
   std::unique_ptr<PagcnetModel> model;
   if (!o.model.empty()) {
@@ -112,11 +125,13 @@ int cmd_network(const NetworkBenchOptions& o) {
     model = PagcnetModel::seeded(ctx, cfg, o.seed);
   }
   const double load_s = seconds_since(t0);
+  const double rss_loaded = current_rss_gib();
   const int H = model->config().img_h, W = 2 * H;
   t0 = Clock::now();
   const double c0 = cpu_seconds();
   model->prepare(0, ModelOptions{false, o.profile});
   const double prepare_s = seconds_since(t0), prepare_cpu = cpu_seconds() - c0;
+  const double rss_prepared = current_rss_gib();
   const auto input = normalise_rgb(synthetic_test_panorama(H), model->config().input_norm);
 
   std::printf("device: %s\n", ctx.caps().banner().c_str());
@@ -130,7 +145,11 @@ int cmd_network(const NetworkBenchOptions& o) {
 
   t0 = Clock::now();
   NetworkOutputs out = model->run(input);
+  std::fflush(stdout);
   std::printf("first run (includes lavapipe's first-use shader compile): %.2f s\n", seconds_since(t0));
+  std::printf("resident memory: %.2f GiB with the context, %.2f after loading weights, %.2f after prepare, "
+              "%.2f after the first run\n",
+              rss_context, rss_loaded, rss_prepared, current_rss_gib());
   for (int i = 1; i < o.warmup; ++i) model->run(input);
 
   std::vector<double> engine_s, engine_cpu, ref_s;
@@ -159,8 +178,8 @@ int cmd_network(const NetworkBenchOptions& o) {
   for (double s : engine_s) std::printf(" %.2f", s);
   const double med = median(engine_s);
   std::printf("\nengine median %.3f s (%.1f GFLOP/s effective), CPU time per run %.2f s; peak RSS %.2f GiB "
-              "(%.2f GiB after creating the Vulkan context)\n",
-              med, model->flops() * 1e-9 / med, median(engine_cpu), rss, rss_context);
+              "\n",
+              med, model->flops() * 1e-9 / med, median(engine_cpu), rss);
   double dsum = 0;
   for (float d : out.depth) dsum += d;
   std::printf("D_p mean %.4f m over %d×%d", dsum / out.depth.size(), H, W);

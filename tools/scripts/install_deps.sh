@@ -7,7 +7,8 @@ pkgs=(cmake g++ make pkg-config mesa-vulkan-drivers libvulkan-dev libvulkan-volk
       spirv-tools vulkan-tools vulkan-validationlayers libeigen3-dev libopencv-dev nlohmann-json3-dev
       libcli11-dev libgtest-dev)
 if [[ "${1:-}" == "--test" ]]; then
-  pkgs+=(libbenchmark-dev clang-14 libfuzzer-14-dev libclang-rt-14-dev)
+  # python3-torch + OpenBLAS: the converter round-trip test runs the Python converter/reference.
+  pkgs+=(libbenchmark-dev clang-14 libfuzzer-14-dev libclang-rt-14-dev python3-torch libopenblas0-pthread)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

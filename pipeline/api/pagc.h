@@ -1,0 +1,120 @@
+#pragma once
+// The pagc C++ API for applications (the one header to include):
+//
+//   pagc::Engine engine;                                   // a Vulkan device
+//   pagc::Model model(engine, "pagcnet.safetensors");      // weights uploaded, graph recorded
+//   pagc::Result r = model.run(pagc::load_panorama("room.jpg"));
+//   r.fused_depth  // H×W metres;  r.camera_height, r.layout.corners, r.timings ...
+//
+// Threads: an Engine may be shared by any number of Models and threads. A Model runs one
+// inference at a time: concurrent run() calls on one Model are serialised by its own lock (safe,
+// not parallel); use one Model per thread to run in parallel. Results are plain values.
+// Errors are pagc::Error (engine/error.h) with one line naming the problem.
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/context.h"
+#include "engine/error.h"
+#include "pipeline/geometry/layout_decode.h"
+#include "pipeline/image_input.h"
+#include "pipeline/model_config.h"
+#include "pipeline/room_fusion_stage.h"
+
+namespace pagc {
+
+class PagcnetModel;
+
+struct EngineOptions {
+  std::string device;   // index or name substring; empty: $PAGC_DEVICE, else the best device
+  int validation = -1;  // -1: $PAGC_VALIDATION; 0 off; 1 on (Khronos validation layer)
+  bool quiet = true;    // no device banner on stderr
+};
+
+class Engine {
+ public:
+  explicit Engine(const EngineOptions& options = {});
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  const DeviceCaps& device() const;
+  static std::vector<DeviceSummary> list_devices();
+  Context& context() { return *ctx_; }
+
+ private:
+  std::unique_ptr<Context> ctx_;
+};
+
+struct ModelLoadOptions {
+  int input_height = 0;       // 0: the model's img_h (fixed when it has layout/pose decoders)
+  FusionMode mode = FusionMode::Raw;
+  geometry::BackgroundDepthOptions background;  // PA-BDR/fusion options (GEOMETRY.md defaults)
+  geometry::LayoutDecodeOptions decode;
+  bool profile = false;       // per-dispatch GPU timestamps (Result::dispatches)
+  ImageLoadOptions image;     // for run(path)
+};
+
+struct Timings {
+  double preprocess_ms = 0;   // resize + normalise on the host
+  double upload_ms = 0, gpu_ms = 0, download_ms = 0;  // gpu: the command buffer, submit to fence
+  double geometry_ms = 0;     // manhattan: host decoding + the second submission
+  double total_ms = 0;
+};
+
+struct LayoutResult {
+  std::vector<float> corner_logit, phi_ceil, phi_floor;  // per column (W), radians
+  geometry::LayoutDecodeResult decoded;                  // corners (HorizonNet cor_id order), polygon
+};
+
+struct Result {
+  int height = 0, width = 0;
+  std::vector<float> predicted_depth;   // D_p, metres
+  std::vector<float> fused_depth;       // D_f = w·D_b + (1 − w)·D_p (D_p without the layout decoder)
+  std::vector<float> background_depth;  // D_b (empty without the layout decoder)
+  std::vector<float> background_valid;  // 0/1
+  std::vector<float> fusion_weight;     // w
+  std::vector<float> background_prob, irregular_prob;  // σ(z_bg), σ(z_ir); empty without the region decoder
+  std::optional<LayoutResult> layout;
+  // Camera height h_c and its parts (PA-BDR), ceiling distance h_u; NaN when undefined.
+  double camera_height = NAN, ceiling_distance = NAN;
+  std::optional<double> pose_camera_height, pose_ceiling_distance;  // ĥ_c, ĥ_u
+  std::optional<double> geometric_camera_height;                   // h_geo
+  int columns_used = 0;                                             // |V|
+  geometry::HeightSource height_source = geometry::HeightSource::None;
+  bool used_polygon = false;  // manhattan mode with a valid polygon
+  Timings timings;
+  std::vector<DispatchRecord> dispatches;  // with ModelLoadOptions::profile
+};
+
+class Model {
+ public:
+  Model(Engine& engine, const std::string& path, const ModelLoadOptions& options = {});
+  // The project's seeded weights (docs/SEEDED_WEIGHTS.md) for a config: tests and benchmarks.
+  Model(Engine& engine, const ModelConfig& config, uint64_t seed, const ModelLoadOptions& options = {});
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  // Any 2:1 RGB image; resized (bicubic) to the model's input size.
+  Result run(const RgbImage& image);
+  Result run(const std::string& image_path);
+
+  const ModelConfig& config() const;
+  int input_height() const;
+  int input_width() const { return 2 * input_height(); }
+  uint64_t flops() const;
+  uint64_t parameters() const;
+  uint64_t device_bytes() const;  // weights + planned activations
+  const ModelLoadOptions& options() const { return options_; }
+
+ private:
+  void prepare();
+  ModelLoadOptions options_;
+  std::unique_ptr<PagcnetModel> model_;
+  std::mutex mutex_;
+};
+
+}  // namespace pagc

@@ -1,0 +1,119 @@
+// The public C++ API (pipeline/api/pagc.h) on the tiny golden model: what a run returns, that it
+// agrees with the lower-level PagcnetModel, and the documented thread rules: one Engine shared by
+// Models on several threads (parallel), and one Model called from several threads (serialised).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "pipeline/api/pagc.h"
+#include "pipeline/pagcnet_model.h"
+#include "test_support.h"
+
+using namespace pagc;
+
+namespace {
+
+std::string tiny_dir() { return test::source_dir() + "/tests/data/golden_tiny"; }
+
+Engine& engine() {
+  static Engine e;  // validation follows $PAGC_VALIDATION, which the test harness sets
+  return e;
+}
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+}  // namespace
+
+TEST(Api, RunReturnsEveryOutputOfTheFullModel) {
+  Model model(engine(), tiny_dir() + "/weights.safetensors");
+  EXPECT_EQ(model.input_height(), 64);
+  EXPECT_EQ(model.input_width(), 128);
+  EXPECT_GT(model.flops(), 0u);
+  EXPECT_GT(model.parameters(), 100000u);
+  EXPECT_GT(model.device_bytes(), model.parameters() * 4);
+  const Result r = model.run(tiny_dir() + "/image.png");
+  const size_t n = 64 * 128;
+  ASSERT_EQ(r.height, 64);
+  ASSERT_EQ(r.width, 128);
+  for (const auto* v : {&r.predicted_depth, &r.fused_depth, &r.background_depth, &r.background_valid,
+                        &r.fusion_weight, &r.background_prob, &r.irregular_prob})
+    ASSERT_EQ(v->size(), n);
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_TRUE(std::isfinite(r.fused_depth[i]));
+    ASSERT_GE(r.fusion_weight[i], 0.0f);
+    ASSERT_LE(r.fusion_weight[i], 1.0f);
+    ASSERT_GT(r.background_prob[i], 0.0f);
+    ASSERT_LT(r.background_prob[i], 1.0f);
+    // D_f = w·D_b + (1 − w)·D_p, fp32 (GEOMETRY.md §5.2).
+    const double want = r.fusion_weight[i] * double(r.background_depth[i]) +
+                        (1.0 - r.fusion_weight[i]) * double(r.predicted_depth[i]);
+    ASSERT_NEAR(r.fused_depth[i], want, 1e-5 * std::abs(want) + 1e-6) << i;
+  }
+  ASSERT_TRUE(r.layout.has_value());
+  EXPECT_EQ(r.layout->phi_ceil.size(), 128u);
+  ASSERT_TRUE(r.pose_camera_height.has_value());
+  EXPECT_TRUE(std::isfinite(r.camera_height));
+  EXPECT_GT(r.timings.gpu_ms, 0.0);
+  EXPECT_GE(r.timings.total_ms, r.timings.gpu_ms);
+
+  // The same numbers as the lower layer, bit for bit.
+  auto low = PagcnetModel::from_file(engine().context(), tiny_dir() + "/weights.safetensors");
+  low->prepare();
+  const NetworkOutputs o = low->run(normalise_rgb(load_panorama(tiny_dir() + "/image.png"), InputNorm::ImageNet));
+  EXPECT_TRUE(same_bits(r.predicted_depth, o.depth));
+  EXPECT_TRUE(same_bits(r.fused_depth, o.fused_depth()));
+  EXPECT_EQ(r.camera_height, o.fusion->room.h_c);
+}
+
+TEST(Api, AnyTwoToOneSizeIsResizedAndOtherShapesAreRefused) {
+  Model model(engine(), tiny_dir() + "/weights.safetensors");
+  RgbImage big = resize_rgb(load_panorama(tiny_dir() + "/image.png"), 256, 128);
+  const Result r = model.run(big);
+  EXPECT_EQ(r.width, 128);
+  RgbImage broken = big;
+  broken.rgb.resize(10);
+  try {
+    model.run(broken);
+    FAIL() << "a truncated image was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("not 8-bit RGB"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(model.run(std::string("/nonexistent/room.png")), Error);
+}
+
+TEST(Api, ModelsOnOneEngineRunInParallelThreads) {
+  const RgbImage img = load_panorama(tiny_dir() + "/image.png");
+  Model a(engine(), tiny_dir() + "/weights.safetensors");
+  Model b(engine(), tiny_dir() + "/weights.safetensors");
+  const Result want = a.run(img);
+  Result ra, rb;
+  std::thread ta([&] {
+    for (int i = 0; i < 3; ++i) ra = a.run(img);
+  });
+  std::thread tb([&] {
+    for (int i = 0; i < 3; ++i) rb = b.run(img);
+  });
+  ta.join();
+  tb.join();
+  EXPECT_TRUE(same_bits(ra.fused_depth, want.fused_depth));
+  EXPECT_TRUE(same_bits(rb.fused_depth, want.fused_depth));
+}
+
+TEST(Api, OneModelCalledFromSeveralThreadsIsSerialised) {
+  const RgbImage img = load_panorama(tiny_dir() + "/image.png");
+  Model m(engine(), tiny_dir() + "/weights.safetensors");
+  const Result want = m.run(img);
+  std::vector<Result> got(4);
+  std::vector<std::thread> ts;
+  for (int t = 0; t < 4; ++t) ts.emplace_back([&, t] { got[t] = m.run(img); });
+  for (auto& t : ts) t.join();
+  for (const auto& r : got) {
+    EXPECT_TRUE(same_bits(r.fused_depth, want.fused_depth));
+    EXPECT_TRUE(same_bits(r.predicted_depth, want.predicted_depth));
+  }
+}
