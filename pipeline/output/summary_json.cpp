@@ -1,0 +1,108 @@
+#include "pipeline/output/summary_json.h"
+
+#include <cmath>
+
+#include "engine/error.h"
+#include "pipeline/output/atomic_file.h"
+
+namespace pagc::output {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+void put(ojson& j, const char* key, const std::string& v) {
+  if (!v.empty()) j[key] = v;
+}
+void put(ojson& j, const char* key, const std::optional<int>& v) {
+  if (v) j[key] = *v;
+}
+void put(ojson& j, const char* key, const std::optional<bool>& v) {
+  if (v) j[key] = *v;
+}
+void put(ojson& j, const char* key, const std::optional<double>& v) {
+  if (v) j[key] = std::isfinite(*v) ? ojson(*v) : ojson(nullptr);
+}
+void put_group(ojson& j, const char* key, ojson group) {
+  if (!group.empty()) j[key] = std::move(group);
+}
+
+}  // namespace
+
+nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
+  ojson j;
+  j["format"] = "pagc-summary/1";
+  {
+    ojson g = ojson::object();
+    put(g, "path", s.image_path);
+    put(g, "width", s.image_width);
+    put(g, "height", s.image_height);
+    put_group(j, "image", g);
+  }
+  {
+    ojson g = ojson::object();
+    put(g, "width", s.input_width);
+    put(g, "height", s.input_height);
+    put_group(j, "input", g);
+  }
+  {
+    ojson g = ojson::object();
+    put(g, "path", s.model_path);
+    put(g, "name", s.model_name);
+    put(g, "variant", s.model_variant);
+    put_group(j, "model", g);
+  }
+  put(j, "device", s.device);
+  {
+    ojson g = ojson::object();
+    put(g, "value", s.camera_height_m);
+    put(g, "pose", s.camera_height_pose_m);
+    put(g, "geometry", s.camera_height_geo_m);
+    put(g, "source", s.camera_height_source);
+    put(g, "valid_columns", s.valid_columns);
+    put_group(j, "camera_height_m", g);
+  }
+  {
+    ojson g = ojson::object();
+    put(g, "value", s.ceiling_distance_m);
+    put(g, "pose", s.ceiling_distance_pose_m);
+    put(g, "geometry", s.ceiling_distance_geo_m);
+    put(g, "kappa", s.kappa);
+    put(g, "source", s.ceiling_source);
+    put_group(j, "ceiling_distance_m", g);
+  }
+  {
+    ojson g = ojson::object();
+    put(g, "mode", s.layout_mode);
+    put(g, "valid", s.layout_valid);
+    put(g, "corners", s.layout_corners);
+    put(g, "note", s.layout_note);
+    put_group(j, "layout", g);
+  }
+  {
+    ojson g = ojson::object();
+    for (const auto& [stage, ms] : s.timings_ms) put(g, stage.c_str(), std::optional<double>(ms));
+    put(g, "total", s.total_ms);
+    put_group(j, "timings_ms", g);
+  }
+  {
+    ojson g = ojson::object();
+    for (const auto& [kind, path] : s.outputs) g[kind] = path;
+    put_group(j, "outputs", g);
+  }
+  if (!s.warnings.empty()) j["warnings"] = s.warnings;
+  if (!s.extra.is_null()) j["extra"] = ojson::parse(s.extra.dump());
+  return j;
+}
+
+void write_summary_json(const std::string& path, const InferenceSummary& s) {
+  std::string text;
+  try {
+    text = make_summary_json(s).dump(2) + "\n";
+  } catch (const nlohmann::json::exception& e) {  // invalid UTF-8 in a string field
+    throw Error(ErrorKind::InvalidArgument, "summary JSON '" + path + "': cannot encode: " + e.what());
+  }
+  write_file_atomic(path, text);
+}
+
+}  // namespace pagc::output

@@ -1,0 +1,68 @@
+#pragma once
+// The per-image summary of `pagc infer` as JSON. The CLI fills a plain struct; every optional
+// field that is unset is left out of the file, one that is set but not finite is written as null
+// (computed but undefined, e.g. no valid column for h_geo).
+//
+// {
+//   "format": "pagc-summary/1",
+//   "image":  {"path", "width", "height"},            original image
+//   "input":  {"width", "height"},                    the network's grid
+//   "model":  {"path", "name", "variant"},
+//   "device": "...",
+//   "camera_height_m":    {"value", "pose", "geometry", "source", "valid_columns"},
+//   "ceiling_distance_m": {"value", "pose", "geometry", "kappa", "source"},
+//   "layout": {"mode", "valid", "corners", "note"},
+//   "timings_ms": {"<stage>": ms, ..., "total": ms},   in the order given
+//   "outputs": {"<kind>": "<path>", ...},              in the order given
+//   "warnings": ["...", ...],
+//   "extra": {...}                                     anything else, as given
+// }
+// Empty strings, empty lists and empty groups are left out too.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace pagc::output {
+
+struct InferenceSummary {
+  std::string image_path;
+  std::optional<int> image_width, image_height;  // as read
+  std::optional<int> input_width, input_height;  // as fed to the network
+
+  std::string model_path, model_name, model_variant;
+  std::string device;  // e.g. the device banner
+
+  // Camera height (GEOMETRY.md §3.1): h_c = ½(h_pose + h_geo) or whichever is defined.
+  std::optional<double> camera_height_m;       // h_c used
+  std::optional<double> camera_height_pose_m;  // ĥ_c of the pose decoder
+  std::optional<double> camera_height_geo_m;   // h_geo from D_p at the floor boundary
+  std::string camera_height_source;            // "fused", "pose", "geometry", "none"
+  std::optional<int> valid_columns;            // |V|
+  // Ceiling distance h_u above the camera (§3.2).
+  std::optional<double> ceiling_distance_m;
+  std::optional<double> ceiling_distance_pose_m;
+  std::optional<double> ceiling_distance_geo_m;
+  std::optional<double> kappa;  // h_u / h_c from the layout
+  std::string ceiling_source;   // "kappa", "depth", "pose", "none"
+
+  std::string layout_mode;            // "raw", "manhattan", ...
+  std::optional<bool> layout_valid;
+  std::optional<int> layout_corners;
+  std::string layout_note;
+
+  std::vector<std::pair<std::string, double>> timings_ms;  // stage → milliseconds
+  std::optional<double> total_ms;
+  std::vector<std::pair<std::string, std::string>> outputs;  // kind → path written
+  std::vector<std::string> warnings;
+  nlohmann::json extra;  // null: left out
+};
+
+nlohmann::ordered_json make_summary_json(const InferenceSummary& s);
+// Atomic (atomic_file.h), indented by 2.
+void write_summary_json(const std::string& path, const InferenceSummary& s);
+
+}  // namespace pagc::output
