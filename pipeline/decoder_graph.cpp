@@ -40,13 +40,15 @@ Id ehc(GraphBuilder& b, const ModelConfig& cfg, const std::string& p, const std:
   }
   // pos: the file's table if present, else the sinusoidal one; stored (1, D, L) → token-major {L, D}.
   const std::string pos_name = p + ".horizon_refine.pos";
-  const Tensor& pos = b.derived(p + ".pos_tokens", {L, D}, [&] {
-    std::vector<float> dl = b.host().has(pos_name) ? b.host().get(pos_name).data : ops::sinusoidal_table(D, L);
+  // By value: the fuse GEMM's check computes it again when it runs.
+  const GraphBuilder::HostFn pos_tokens = [h = &b.host(), pos_name, L, D] {
+    std::vector<float> dl = h->has(pos_name) ? h->get(pos_name).data : ops::sinusoidal_table(D, L);
     std::vector<float> ld(static_cast<size_t>(L * D));
     for (int64_t d = 0; d < D; ++d)
       for (int64_t l = 0; l < L; ++l) ld[l * D + d] = dl[d * L + l];
     return ld;
-  });
+  };
+  const Tensor& pos = b.derived(p + ".pos_tokens", {L, D}, pos_tokens);
   if (b.keeping_stages()) {
     // `*_ehc` is the EHC output before the table is added, which the fused GEMM never stores:
     // compute it separately, only in this debug mode.
@@ -55,7 +57,7 @@ Id ehc(GraphBuilder& b, const ModelConfig& cfg, const std::string& p, const std:
     b.stage(p + "_ehc", plain);
   }
   const Id e = g.add_tensor(p + ".ehc", {L, D});
-  b.linear_bn(p + ".decoder.fuse.0", p + ".decoder.fuse.1", cat, e, L, total, D, Activation::Relu, &pos);
+  b.linear_bn(p + ".decoder.fuse.0", p + ".decoder.fuse.1", cat, e, L, total, D, Activation::Relu, &pos, pos_tokens);
   return e;
 }
 

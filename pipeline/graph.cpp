@@ -1,5 +1,7 @@
 #include "pipeline/graph.h"
 
+#include <algorithm>
+
 #include "engine/error.h"
 
 namespace pagc {
@@ -19,11 +21,37 @@ Graph::TensorId Graph::add_tensor(const std::string& name, std::vector<int64_t> 
 void Graph::keep(TensorId id) { tensors_.at(id).kept = true; }
 void Graph::mark_input(TensorId id) { tensors_.at(id).input = true; }
 
-void Graph::add_node(const std::string& name, std::vector<TensorId> uses, RecordFn record) {
+void Graph::add_node(const std::string& name, std::vector<TensorId> uses, RecordFn record, NodeCheck check) {
   for (TensorId id : uses)
     if (id < 0 || static_cast<size_t>(id) >= tensors_.size())
       throw Error(ErrorKind::Internal, "graph: node '" + name + "' uses an undeclared tensor");
-  nodes_.push_back({name, std::move(uses), std::move(record)});
+  validate_check(name, uses, check);
+  nodes_.push_back({name, std::move(uses), std::move(record), std::move(check)});
+}
+
+void Graph::set_check(size_t node, NodeCheck check) {
+  Node& n = nodes_.at(node);
+  validate_check(n.name, n.uses, check);
+  n.check = std::move(check);
+}
+
+void Graph::validate_check(const std::string& node, const std::vector<TensorId>& uses, const NodeCheck& c) const {
+  if (!c.defined()) return;
+  auto used = [&](TensorId id) { return std::find(uses.begin(), uses.end(), id) != uses.end(); };
+  for (TensorId id : c.inputs)
+    if (!used(id)) throw Error(ErrorKind::Internal, "graph: node '" + node + "' checks an input it does not use");
+  if (c.outputs.empty()) throw Error(ErrorKind::Internal, "graph: node '" + node + "' has a check without outputs");
+  for (const CheckRegion& r : c.outputs) {
+    if (!used(r.tensor))
+      throw Error(ErrorKind::Internal, "graph: node '" + node + "' checks an output it does not use");
+    const int64_t numel = tensors_.at(r.tensor).tensor.numel();
+    const int64_t ld = r.ld ? r.ld : numel;
+    const int64_t rows = r.rows ? r.rows : (ld ? numel / ld : 0);
+    const int64_t channels = r.channels ? r.channels : ld;
+    if (ld <= 0 || r.offset < 0 || r.offset + channels > ld || rows * ld > numel)
+      throw Error(ErrorKind::Internal, "graph: node '" + node + "' checks a region outside tensor '" +
+                                           tensors_.at(r.tensor).name + "' " + shape_str(tensors_.at(r.tensor).shape));
+  }
 }
 
 Graph::TensorId Graph::find(const std::string& name) const {

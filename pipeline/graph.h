@@ -13,6 +13,7 @@
 #include "engine/recording.h"
 #include "engine/tensor.h"
 #include "pipeline/memory_plan.h"
+#include "pipeline/node_check.h"
 
 namespace pagc {
 
@@ -26,8 +27,11 @@ class Graph {
   void keep(TensorId id);
   // The host writes it before each submission: it lives from the start.
   void mark_input(TensorId id);
-  // `uses`: every tensor the node reads or writes (for lifetimes).
-  void add_node(const std::string& name, std::vector<TensorId> uses, RecordFn record);
+  // `uses`: every tensor the node reads or writes (for lifetimes). `check` (optional): how check
+  // mode verifies the node; its tensors must be among `uses`.
+  void add_node(const std::string& name, std::vector<TensorId> uses, RecordFn record, NodeCheck check = {});
+  // Replaces a node's check (tests inject a wrong one to see check mode catch it).
+  void set_check(size_t node, NodeCheck check);
 
   // Plans and allocates all activations in one allocation of `arena`.
   void allocate(Arena& arena);
@@ -42,6 +46,7 @@ class Graph {
   const std::string& node_name(size_t i) const { return nodes_.at(i).name; }
   const std::vector<TensorId>& node_uses(size_t i) const { return nodes_.at(i).uses; }
   void record_node(size_t i, Recording& rec) const { nodes_.at(i).record(rec); }
+  const NodeCheck& node_check(size_t i) const { return nodes_.at(i).check; }
   const MemoryPlan& plan() const { return plan_; }
 
  private:
@@ -56,7 +61,9 @@ class Graph {
     std::string name;
     std::vector<TensorId> uses;
     RecordFn record;
+    NodeCheck check;
   };
+  void validate_check(const std::string& node, const std::vector<TensorId>& uses, const NodeCheck& check) const;
   std::vector<TensorInfo> tensors_;
   std::map<std::string, TensorId> by_name_;
   std::vector<Node> nodes_;

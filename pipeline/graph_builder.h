@@ -1,8 +1,12 @@
 #pragma once
 // Appends op nodes to a Graph by weight-name prefix: looks the weights up, derives what the
 // kernels want (BatchNorm folded, projections concatenated, layouts repacked), uploads each once,
-// creates the op and adds a node that records it. The PAGCNet graph and its decoders are written
-// in terms of these calls.
+// creates the op and adds a node that records it, with a check (pipeline/node_check.h): the op's
+// CPU reference on the host weights in PyTorch layout (BatchNorm folded again on the host where
+// the device has it folded), so check mode also verifies the derived and repacked uploads. The
+// checks read the HostWeights given here when they run: those must outlive the graph. The PAGCNet
+// graph and its decoders are written in terms of these calls.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -17,6 +21,8 @@ namespace pagc {
 class GraphBuilder {
  public:
   using Id = Graph::TensorId;
+  // A host copy of a weight, computed when a check runs (nothing kept on the host until then).
+  using HostFn = std::function<std::vector<float>()>;
 
   GraphBuilder(Context& ctx, Graph& graph, const HostWeights& host, DeviceWeights& device, bool keep_stages,
                std::map<std::string, Id>& stages);
@@ -31,6 +37,8 @@ class GraphBuilder {
   // A derived weight, computed by `make` and uploaded on first use.
   const Tensor& derived(const std::string& name, const std::vector<int64_t>& shape,
                         const std::function<std::vector<float>()>& make);
+  // The host copy of a state-dict weight, for checks.
+  HostFn host_fn(const std::string& name) const;
 
   // Snapshot of a tensor (or a channel slice) under a stage name, when stages are kept.
   void stage(const std::string& name, Id t, int64_t offset = 0, int64_t channels = -1);
@@ -46,10 +54,13 @@ class GraphBuilder {
   // One GEMM over the row-concatenation of several linears' weights and biases.
   void linear_concat(const std::string& name, const std::vector<std::string>& prefixes, Id x, Id y, int64_t rows,
                      int64_t K);
-  // A linear whose weight/bias are given tensors (already derived).
+  // A linear whose weight/bias are given tensors (already derived). host_*: their host copies
+  // ([Nout, K], [Nout], and the residual tensor's) for the check; without host_w the node is
+  // unchecked.
   void gemm(const std::string& name, const Tensor& w, const Tensor* bias, Id x, Id y, int64_t rows, int64_t K,
             int64_t Nout, ops::Activation act, Id residual = -1, int64_t out_ldc = 0, int64_t out_offset = 0,
-            int64_t in_ld = 0, int64_t in_offset = 0, const Tensor* residual_tensor = nullptr);
+            int64_t in_ld = 0, int64_t in_offset = 0, const Tensor* residual_tensor = nullptr, HostFn host_w = {},
+            HostFn host_b = {}, HostFn host_residual = {});
   void layer_norm(const std::string& prefix, Id x, Id y, int64_t rows, int64_t C);
   void sampling_attention(const std::string& prefix, Id v, Id offsets_logits, Id out, int64_t H, int64_t W,
                           int64_t C, int64_t heads);
@@ -86,17 +97,19 @@ class GraphBuilder {
   void transen_layer(const std::string& prefix, Id x, int64_t L, int64_t d, int64_t heads, int64_t ffn);
   // y {C} = mean over the L rows of x {L, C}.
   void mean_rows(const std::string& name, Id x, Id y, int64_t L, int64_t C);
-  // A linear (or 1×1 conv) followed by an eval BatchNorm, folded; optional residual weight tensor.
+  // A linear (or 1×1 conv) followed by an eval BatchNorm, folded; optional residual weight tensor
+  // (residual_host: its host copy, for the check).
   void linear_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y, int64_t rows, int64_t K,
-                 int64_t Nout, ops::Activation act, const Tensor* residual);
+                 int64_t Nout, ops::Activation act, const Tensor* residual, HostFn residual_host = {});
   // Several k=1 Conv1d heads over the same input as one GEMM (missing biases are zeros).
   void conv1x1_concat(const std::string& name, const std::vector<std::string>& prefixes, Id x, Id y, int64_t rows,
                       int64_t K);
 
   void add_flops(uint64_t f) { flops_ += f; }
-  // A node whose recording is `fn`; `uses` as in Graph::add_node.
-  void node(const std::string& name, std::vector<Id> uses, Graph::RecordFn fn) {
-    graph_.add_node(name, std::move(uses), std::move(fn));
+  // A node whose recording is `fn`; `uses` and `check` as in Graph::add_node. Every op node the
+  // builder adds comes with a check.
+  void node(const std::string& name, std::vector<Id> uses, Graph::RecordFn fn, NodeCheck check = {}) {
+    graph_.add_node(name, std::move(uses), std::move(fn), std::move(check));
   }
 
  private:

@@ -39,6 +39,16 @@ ops::Conv2d::Params conv_params(const ConvSpec& s, bool bias) {
   return p;
 }
 
+// The eval BatchNorm under `prefix` from the host weights.
+ops::BatchNormStats batchnorm_stats(const HostWeights& host, const std::string& prefix) {
+  ops::BatchNormStats bn;
+  bn.weight = host.get(prefix + ".weight").data;
+  bn.bias = host.get(prefix + ".bias").data;
+  bn.running_mean = host.get(prefix + ".running_mean").data;
+  bn.running_var = host.get(prefix + ".running_var").data;
+  return bn;
+}
+
 }  // namespace
 
 // Shared by every conv node: packs (and optionally BN-folds) the weights once, adds the node.
@@ -55,31 +65,41 @@ static void add_conv_node(GraphBuilder& b, const std::string& name, const std::s
   const std::string packed_name = name + ".packed";
   const Tensor& pw = b.derived(packed_name, op.packed_weight_shape(), [&] {
     if (bn_prefix.empty()) return op.pack_weights(w.data);
-    ops::BatchNormStats bn;
-    bn.weight = host.get(bn_prefix + ".weight").data;
-    bn.bias = host.get(bn_prefix + ".bias").data;
-    bn.running_mean = host.get(bn_prefix + ".running_mean").data;
-    bn.running_var = host.get(bn_prefix + ".running_var").data;
-    auto folded = ops::fold_batchnorm(w.data, conv_bias ? &host.get(prefix + ".bias").data : nullptr, s.Cout, bn);
+    auto folded = ops::fold_batchnorm(w.data, conv_bias ? &host.get(prefix + ".bias").data : nullptr, s.Cout,
+                                      batchnorm_stats(host, bn_prefix));
     return op.pack_weights(folded.weight);
   });
   Tensor bias{};
   if (has_bias) {
     bias = b.derived(name + ".bias_final", {s.Cout}, [&] {
       if (bn_prefix.empty()) return host.get(prefix + ".bias").data;
-      ops::BatchNormStats bn;
-      bn.weight = host.get(bn_prefix + ".weight").data;
-      bn.bias = host.get(bn_prefix + ".bias").data;
-      bn.running_mean = host.get(bn_prefix + ".running_mean").data;
-      bn.running_var = host.get(bn_prefix + ".running_var").data;
-      return ops::fold_batchnorm(w.data, conv_bias ? &host.get(prefix + ".bias").data : nullptr, s.Cout, bn).bias;
+      return ops::fold_batchnorm(w.data, conv_bias ? &host.get(prefix + ".bias").data : nullptr, s.Cout,
+                                 batchnorm_stats(host, bn_prefix))
+          .bias;
     });
   }
   const Tensor packed = pw;
+  // The check: Conv2d::reference on the PyTorch-layout weight (folded again on the host), so the
+  // packing and the fold on the device side are verified too.
+  NodeCheck check;
+  check.op = s.groups > 1 ? "conv2d_depthwise" : "conv2d";
+  check.inputs = {x};
+  check.outputs = {{y, s.ldc ? s.ldc : s.Cout, s.c_offset, s.Cout, op.out_h() * op.out_w()}};
+  check.expected = [p = op.params(), h = &host, prefix, bn_prefix, conv_bias, Cout = s.Cout](
+                       const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+    const std::vector<float>& w = h->get(prefix + ".weight").data;
+    const std::vector<float>* cb = conv_bias ? &h->get(prefix + ".bias").data : nullptr;
+    if (bn_prefix.empty()) {
+      ops::Conv2d::reference(p, in[0], w, cb, out[0]);
+    } else {
+      const ops::FoldedConv f = ops::fold_batchnorm(w, cb, Cout, batchnorm_stats(*h, bn_prefix));
+      ops::Conv2d::reference(p, in[0], f.weight, &f.bias, out[0]);
+    }
+  };
   Graph& g = b.graph();
   b.node(name, {x, y}, [&g, op, packed, bias, has_bias, x, y, name](Recording& rec) {
     op.record(rec, g.tensor(x), packed, has_bias ? &bias : nullptr, g.tensor(y), name);
-  });
+  }, std::move(check));
 }
 
 void GraphBuilder::conv2d(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin, int64_t Cout,
@@ -141,10 +161,19 @@ void GraphBuilder::conv_transpose(const std::string& prefix, Id x, Id y, int64_t
   });
   const Tensor bias = p.bias ? weight(prefix + ".bias") : Tensor{};
   const Id scratch = graph_.add_tensor(prefix + ".scratch", {op.scratch_floats()});
+  NodeCheck check;  // against the PyTorch [Cin, Cout, 2, 2] weight: verifies pack_weight too
+  check.op = "conv_transpose2x2";
+  check.inputs = {x};
+  check.outputs = {{y, ldc ? ldc : Cout, c_offset, Cout, 4 * H * W}};
+  check.expected = [p, hw = host_fn(prefix + ".weight"), hb = p.bias ? host_fn(prefix + ".bias") : HostFn{}](
+                       const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+    const std::vector<float> b = hb ? hb() : std::vector<float>{};
+    ops::ConvTranspose2x2::reference(p, in[0], hw(), p.bias ? &b : nullptr, out[0]);
+  };
   Graph& g = graph_;
   node(prefix, {x, scratch, y}, [&g, op, w, bias, x, scratch, y, prefix](Recording& rec) {
     op.record(rec, g.tensor(x), w, bias.range.valid() ? &bias : nullptr, g.tensor(scratch), g.tensor(y), prefix);
-  });
+  }, std::move(check));
 }
 
 }  // namespace pagc

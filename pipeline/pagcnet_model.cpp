@@ -62,7 +62,7 @@ NetworkOutputs PagcnetModel::run(const std::vector<float>& input) {
   const Graph& g = graph_->graph;
   upload(ctx_, g.tensor(graph_->input), input);
   const auto t0 = std::chrono::steady_clock::now();
-  recording_->submit();
+  submit_graph();
   const auto t1 = std::chrono::steady_clock::now();
   NetworkOutputs out;
   out.H = H;
@@ -101,6 +101,34 @@ std::vector<std::string> PagcnetModel::stage_names() const {
   if (graph_)
     for (const auto& [k, v] : graph_->stages) names.push_back(k);
   return names;
+}
+
+// ---- check mode ----
+
+CheckReport PagcnetModel::run_checked(const std::vector<float>& input, const CheckOptions& options,
+                                      NetworkOutputs* outputs) {
+  struct Reset {
+    const CheckOptions*& p;
+    ~Reset() { p = nullptr; }
+  } reset{check_request_};
+  check_request_ = &options;
+  check_report_ = {};
+  NetworkOutputs out = run(input);
+  if (outputs) *outputs = std::move(out);
+  return std::move(check_report_);
+}
+
+void PagcnetModel::submit_graph() {
+  const int level = check_request_ ? 0 : check_level_from_env();
+  if (!check_request_ && level <= 0) {
+    recording_->submit();
+    return;
+  }
+  check_report_ = check_graph(ctx_, graph_->graph, check_request_ ? *check_request_ : check_options_from_env());
+  if (check_request_) return;
+  if (level >= 2) log_info("check mode, per node:\n" + check_report_.table());
+  log_info(check_report_.summary());
+  if (!check_report_.ok()) throw Error(ErrorKind::Internal, check_report_.failure_message());
 }
 
 }  // namespace pagc

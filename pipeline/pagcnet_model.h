@@ -12,6 +12,7 @@
 #include "engine/arena.h"
 #include "engine/context.h"
 #include "engine/recording.h"
+#include "pipeline/check_run.h"
 #include "pipeline/model_config.h"
 #include "pipeline/pagcnet_graph.h"
 #include "pipeline/room_fusion_stage.h"
@@ -74,6 +75,15 @@ class PagcnetModel {
   // Everything this model holds in device memory.
   uint64_t device_bytes() const { return weight_bytes() + activation_bytes(); }
 
+  // Check mode (pipeline/check_run.h): run() with every graph node beside its CPU reference, node
+  // by node. A failed check does not throw here: the report says. With $PAGC_CHECK=1 (2: also a
+  // per-node table) a plain run() does the same, logs the summary (log_info) and throws on a
+  // failure. NetworkOutputs::gpu_ms then is the whole check's wall time.
+  CheckReport run_checked(const std::vector<float>& input_hwc, const CheckOptions& options = {},
+                          NetworkOutputs* outputs = nullptr);
+  // The uploaded weights (a test corrupts one to see check mode name its node).
+  const DeviceWeights& device_weights() const { return device_; }
+
  private:
   Context& ctx_;
   ModelConfig config_;
@@ -83,6 +93,11 @@ class PagcnetModel {
   std::unique_ptr<PagcnetGraph> graph_;
   std::unique_ptr<RoomFusionStage> fusion_;  // refers to *graph_: destroyed before it
   std::unique_ptr<Recording> recording_;
+
+  // Check mode: run()'s submission, the recording or the node-by-node check.
+  void submit_graph();
+  const CheckOptions* check_request_ = nullptr;  // set by run_checked()
+  CheckReport check_report_;
 };
 
 }  // namespace pagc

@@ -7,6 +7,53 @@
 
 namespace pagc {
 
+namespace {
+
+// Check mode (pipeline/node_check.h) for the raw-mode node: compute_background_depth() in double
+// on host copies of the network outputs it reads. The scalars buffer is not compared (its
+// per-column parts are what the per-pixel outputs are made of).
+NodeCheck pa_bdr_check(const PagcnetGraph& g, const geometry::BackgroundDepthOptions& options,
+                       const std::vector<Graph::TensorId>& outputs) {
+  NodeCheck c;
+  c.op = "pa_bdr";
+  c.inputs = {g.layout, g.depth};
+  for (Graph::TensorId t : {g.seg_bg, g.seg_ir, g.pose})
+    if (t >= 0) c.inputs.push_back(t);
+  for (Graph::TensorId t : outputs) c.outputs.push_back({t});
+  c.expected = [options, H = g.H, W = g.W, bg = g.seg_bg >= 0, ir = g.seg_ir >= 0, pose = g.pose >= 0](
+                   const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+    std::vector<float> corner(W), ceil(W), floor(W);  // the layout tensor is {W, 3}
+    for (int x = 0; x < W; ++x) {
+      corner[x] = in[0][3 * x];
+      ceil[x] = in[0][3 * x + 1];
+      floor[x] = in[0][3 * x + 2];
+    }
+    geometry::BackgroundDepthInputs<float> ri;
+    ri.width = W;
+    ri.height = H;
+    ri.corner_logit = corner.data();
+    ri.phi_ceil = ceil.data();
+    ri.phi_floor = floor.data();
+    ri.depth = in[1].data();
+    size_t k = 2;
+    if (bg) ri.z_bg = in[k++].data();
+    if (ir) ri.z_ir = in[k++].data();
+    if (pose) {
+      ri.h_pose = in[k][0];
+      ri.h_u_pose = in[k][1];
+    }
+    const geometry::BackgroundDepthResult r = geometry::compute_background_depth(ri, options);
+    auto put = [](std::vector<float>& dst, const auto& src) { dst.assign(src.begin(), src.end()); };
+    put(out[0], r.background_depth);
+    put(out[1], r.weight);
+    put(out[2], r.fused_depth);
+    put(out[3], r.background_valid);
+  };
+  return c;
+}
+
+}  // namespace
+
 const char* fusion_mode_name(FusionMode m) { return m == FusionMode::Manhattan ? "manhattan" : "raw"; }
 
 RoomFusionStage::RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options)
@@ -29,7 +76,8 @@ RoomFusionStage::RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusion
   std::vector<Graph::TensorId> uses = {g.layout, g.depth, db_, w_, df_, valid_, scalars_};
   for (Graph::TensorId t : {g.seg_bg, g.seg_ir, g.pose})
     if (t >= 0) uses.push_back(t);
-  graph.add_node("pa_bdr", uses, [this](Recording& rec) { geo_->record(rec, inputs(false), outputs(), "pa_bdr"); });
+  graph.add_node("pa_bdr", uses, [this](Recording& rec) { geo_->record(rec, inputs(false), outputs(), "pa_bdr"); },
+                 pa_bdr_check(g, options.background, {db_, w_, df_, valid_}));
 }
 
 geometry::GeometryInputs RoomFusionStage::inputs(bool with_host_wall) const {
