@@ -132,6 +132,7 @@ int cmd_network(const NetworkBenchOptions& o) {
   model->prepare(0, ModelOptions{false, o.profile});
   const double prepare_s = seconds_since(t0), prepare_cpu = cpu_seconds() - c0;
   const double rss_prepared = current_rss_gib();
+
   const auto input = normalise_rgb(synthetic_test_panorama(H), model->config().input_norm);
 
   std::printf("device: %s\n", ctx.caps().banner().c_str());
@@ -147,6 +148,8 @@ int cmd_network(const NetworkBenchOptions& o) {
   NetworkOutputs out = model->run(input);
   std::fflush(stdout);
   std::printf("first run (includes lavapipe's first-use shader compile): %.2f s\n", seconds_since(t0));
+  // On a CPU driver device memory and compiled pipelines are process memory too; malloc_trim
+  // after prepare gave back only 0.05 GiB (measured), so these are live, not fragmentation.
   std::printf("resident memory: %.2f GiB with the context, %.2f after loading weights, %.2f after prepare, "
               "%.2f after the first run\n",
               rss_context, rss_loaded, rss_prepared, current_rss_gib());
