@@ -38,9 +38,9 @@ add_library(pagc STATIC ${PAGC_ENGINE_SOURCES} ${PAGC_OPS_SOURCES} ${PAGC_PIPELI
 add_library(pagc::pagc ALIAS pagc)
 target_include_directories(pagc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:include/pagc>)
-target_include_directories(pagc SYSTEM PUBLIC ${VOLK_INCLUDE_DIR})
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)  # installed: include/pagc (cmake/PagcInstall.cmake)
+# volk's header dir is found again by pagcConfig.cmake on the consumer's side.
+target_include_directories(pagc SYSTEM PUBLIC $<BUILD_INTERFACE:${VOLK_INCLUDE_DIR}>)
 target_link_libraries(pagc PUBLIC Vulkan::Headers Eigen3::Eigen nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
 target_compile_definitions(pagc PUBLIC VK_NO_PROTOTYPES)
@@ -48,6 +48,7 @@ target_compile_options(pagc PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(pagc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(tools)
+include(cmake/PagcInstall.cmake)
 
 if(PAGC_BUILD_TESTS)
   enable_testing()

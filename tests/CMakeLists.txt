@@ -37,3 +37,15 @@ foreach(SRC ${TEST_SOURCES})
     set_tests_properties(${NAME} PROPERTIES ENVIRONMENT "${PAGC_TEST_ENV}" TIMEOUT 1800)
   endif()
 endforeach()
+
+# test_install_consumer installs this build (so the binaries it installs must be built first) and
+# builds tests/consumer against the install with this build's cmake, generator and compiler.
+if(TARGET test_install_consumer)
+  add_dependencies(test_install_consumer pagc_cli)
+  if(TARGET pagc_bench)
+    add_dependencies(test_install_consumer pagc_bench)
+  endif()
+  target_compile_definitions(test_install_consumer PRIVATE
+    PAGC_CMAKE_COMMAND="${CMAKE_COMMAND}" PAGC_CMAKE_GENERATOR="${CMAKE_GENERATOR}"
+    PAGC_CXX_COMPILER="${CMAKE_CXX_COMPILER}" PAGC_BUILD_CONFIG="$<CONFIG>")
+endif()

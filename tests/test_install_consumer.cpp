@@ -1,0 +1,130 @@
+// Packaging: `cmake --install` of this build into a temporary prefix, then tests/consumer (a
+// separate project: find_package(pagc REQUIRED), links pagc::pagc) configured, built against that
+// prefix and run on the tiny golden model with the validation layer on when it is installed.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Command {
+  int rc = -1;
+  std::string output;  // stdout and stderr
+  double seconds = 0;
+};
+
+// Prints the command, runs it through the shell, and prints what it wrote.
+Command run(const std::string& cmd) {
+  std::printf("$ %s\n", cmd.c_str());
+  std::fflush(stdout);
+  Command r;
+  const auto t0 = std::chrono::steady_clock::now();
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s[exit %d, %.1f s]\n", r.output.c_str(), r.rc, r.seconds);
+  std::fflush(stdout);
+  return r;
+}
+
+std::string cache_value(const fs::path& cache, const std::string& key) {
+  std::ifstream in(cache);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key + ":", 0) == 0) return line.substr(line.find('=') + 1);
+  return "";
+}
+
+bool under(const fs::path& p, const fs::path& dir) {
+  const std::string a = fs::weakly_canonical(p).string(), b = fs::weakly_canonical(dir).string();
+  return a.rfind(b + "/", 0) == 0;
+}
+
+}  // namespace
+
+TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
+  const char* bin = std::getenv("PAGC_BINARY_DIR");
+  const char* src = std::getenv("PAGC_SOURCE_DIR");
+  if (!bin || !src) GTEST_SKIP() << "PAGC_BINARY_DIR/PAGC_SOURCE_DIR not set (run it under CTest)";
+  const std::string cmake = PAGC_CMAKE_COMMAND, config = PAGC_BUILD_CONFIG;
+
+  std::string tmpl = (fs::temp_directory_path() / "pagc-install-XXXXXX").string();
+  ASSERT_NE(mkdtemp(tmpl.data()), nullptr) << "mkdtemp " << tmpl;
+  const fs::path tmp = tmpl, prefix = tmp / "prefix", build = tmp / "consumer";
+
+  const Command install = run(quote(cmake) + " --install " + quote(bin) + " --prefix " + quote(prefix) +
+                          (config.empty() ? "" : " --config " + quote(config)));
+  ASSERT_EQ(install.rc, 0) << "cmake --install failed";
+  for (const char* f : {"include/pagc/pipeline/api/pagc.h", "include/pagc/engine/context.h",
+                        "include/pagc/ops/gemm.h", "include/pagc/pipeline/geometry/layout_decode.h",
+                        "bin/pagc", "bin/pagc-bench"})
+    EXPECT_TRUE(fs::exists(prefix / f)) << "not installed: " << f;
+  fs::path lib, config_file;
+  for (const auto& e : fs::recursive_directory_iterator(prefix)) {
+    if (e.path().filename() == "libpagc.a") lib = e.path();
+    if (e.path().filename() == "pagcConfig.cmake") config_file = e.path();
+  }
+  EXPECT_FALSE(lib.empty()) << "libpagc.a not installed";
+  ASSERT_FALSE(config_file.empty()) << "pagcConfig.cmake not installed";
+  for (const char* f : {"pagcConfigVersion.cmake", "pagcTargets.cmake"})
+    EXPECT_TRUE(fs::exists(config_file.parent_path() / f)) << "not installed: " << f;
+
+  const Command configure = run(quote(cmake) + " -S " + quote(std::string(src) + "/tests/consumer") +
+                            " -B " + quote(build) + " -G " + quote(PAGC_CMAKE_GENERATOR) +
+                            " -DCMAKE_CXX_COMPILER=" + quote(PAGC_CXX_COMPILER) +
+                            (config.empty() ? "" : " -DCMAKE_BUILD_TYPE=" + quote(config)) +
+                            " -DCMAKE_PREFIX_PATH=" + quote(prefix));
+  ASSERT_EQ(configure.rc, 0) << "configuring tests/consumer failed";
+  const std::string found = cache_value(build / "CMakeCache.txt", "pagc_DIR");
+  EXPECT_TRUE(under(found, prefix)) << "find_package(pagc) used " << found << ", not the install in " << prefix;
+
+  const Command compile = run(quote(cmake) + " --build " + quote(build) +
+                          (config.empty() ? "" : " --config " + quote(config)));
+  ASSERT_EQ(compile.rc, 0) << "building tests/consumer failed";
+  fs::path exe = build / "pagc_consumer";
+  if (!fs::exists(exe) && !config.empty()) exe = build / config / "pagc_consumer";  // multi-config
+  ASSERT_TRUE(fs::exists(exe));
+
+  // The test main sets PAGC_VALIDATION=1 when the layer is installed; the child inherits it.
+  const char* v = std::getenv("PAGC_VALIDATION");
+  const bool validation = v && v[0] == '1';
+  const std::string data = std::string(src) + "/tests/data/golden_tiny/";
+  const Command consumer = run(quote(exe) + " " + quote(data + "weights.safetensors") + " " + quote(data + "image.png"));
+  EXPECT_EQ(consumer.rc, 0);
+  EXPECT_NE(consumer.output.find("fused depth: 64x128, 8192 values, 8192 finite"), std::string::npos);
+  EXPECT_NE(consumer.output.find("consumer ok"), std::string::npos);
+  const std::string clean = std::string("validation: ") + (validation ? "on" : "off") + ", 0 errors, 0 warnings";
+  EXPECT_NE(consumer.output.find(clean), std::string::npos) << "expected the line '" << clean << "'";
+
+  // A pagc::Error reaches the application as its one-line message and a nonzero exit.
+  const Command missing = run(quote(exe) + " " + quote(data + "no_such_model.safetensors") + " " + quote(data + "image.png"));
+  EXPECT_NE(missing.rc, 0);
+  EXPECT_NE(missing.output.find("pagc error: "), std::string::npos);
+  EXPECT_NE(missing.output.find("no_such_model.safetensors"), std::string::npos);
+
+  std::printf("install %.1f s, consumer configure %.1f s, build %.1f s, run %.1f s\n", install.seconds,
+              configure.seconds, compile.seconds, consumer.seconds);
+  if (!HasFailure()) fs::remove_all(tmp);
+  else std::printf("kept %s for inspection\n", tmp.c_str());
+}
