@@ -49,3 +49,8 @@ if(TARGET test_install_consumer)
     PAGC_CMAKE_COMMAND="${CMAKE_COMMAND}" PAGC_CMAKE_GENERATOR="${CMAKE_GENERATOR}"
     PAGC_CXX_COMPILER="${CMAKE_CXX_COMPILER}" PAGC_BUILD_CONFIG="$<CONFIG>")
 endif()
+
+# test_cli runs the built pagc binary ($PAGC_BINARY_DIR/bin/pagc) as a child process.
+if(TARGET test_cli)
+  add_dependencies(test_cli pagc_cli)
+endif()

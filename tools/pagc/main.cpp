@@ -1,39 +1,42 @@
-// The pagc command line.
+// The pagc command line: wiring only. Each subcommand lives in its own cmd_*.cpp; exit codes in
+// exit_codes.h; shared helpers in cli_common.h.
 #include <CLI/CLI.hpp>
+
 #include <cstdio>
+#include <vector>
 
-#include "engine/context.h"
-#include "engine/error.h"
-
-namespace {
-
-int cmd_info() {
-  auto devices = pagc::Context::list_devices();
-  std::printf("%zu Vulkan device(s)\n", devices.size());
-  for (const auto& d : devices) std::printf("  [%u] %s\n", d.index, d.caps.banner().c_str());
-  pagc::ContextOptions o;
-  o.quiet = true;
-  pagc::Context ctx(o);
-  std::printf("selected: %s\n", ctx.caps().name.c_str());
-  return 0;
-}
-
-}  // namespace
+#include "tools/pagc/cli_common.h"
 
 int main(int argc, char** argv) {
+  using namespace pagc::cli;
   CLI::App app{"pagc: PAGCNet panoramic depth on Vulkan compute"};
+  app.name("pagc");
   app.require_subcommand(1);
-  auto* info = app.add_subcommand("info", "list Vulkan devices and their capabilities");
+  app.footer(std::string("Run 'pagc <command> --help' for a command's options.\n\n") + exit_code_help());
+  std::vector<Command> commands = {add_infer_command(app), add_eval_command(app), add_profile_command(app),
+                                   add_info_command(app)};
+  // CLI11 would say "a subcommand is required" for a misspelt one; name it instead.
+  bool known = argc < 2 || argv[1][0] == '-';
+  for (const auto& c : commands) known = known || c.app->get_name() == argv[1];
+  if (!known) {
+    print_error(std::string("unknown command '") + argv[1] + "'; commands are infer, eval, profile, info (see 'pagc --help')");
+    return report_validation(kUsage);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return report_validation(app.exit(e));  // --help, --help-all
+    std::string help = "pagc --help";
+    for (const auto& c : commands)
+      if (c.app->parsed()) help = "pagc " + c.app->get_name() + " --help";
+    print_error(std::string(e.what()) + " (see '" + help + "')");
+    return report_validation(kUsage);
   }
-  try {
-    if (*info) return cmd_info();
-  } catch (const pagc::Error& e) {
-    std::fprintf(stderr, "pagc: %s\n", e.what());
-    return 3;
-  }
-  return 0;
+  int rc = kOk;
+  for (const auto& c : commands)
+    if (c.app->parsed()) {
+      rc = run_guarded(c.run);
+      break;
+    }
+  return report_validation(rc);
 }

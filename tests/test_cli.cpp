@@ -1,0 +1,675 @@
+// The `pagc` command line end to end on the tiny golden model (64×128, all four decoders): the
+// built binary ($PAGC_BINARY_DIR/bin/pagc) runs as a child process with its stdout and stderr in
+// files. Every output file of `infer` is opened with an independent reader (OpenCV, the .npy
+// reader, a PLY header parse, nlohmann::json) and checked for size, bit depth and fields; bad
+// command lines and bad files give the documented exit codes with one-line errors; `eval` on a
+// three-line list built here (GT depth written here from the CLI's own predictions, perturbed)
+// gives the numbers pipeline/metrics computes in this process. With the validation layer
+// installed every child runs with PAGC_VALIDATION=1 and must report 0 errors and 0 warnings.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/api/pagc.h"
+#include "pipeline/geometry/layout_corners.h"
+#include "pipeline/metrics/depth_metrics.h"
+#include "pipeline/metrics/layout_metrics.h"
+#include "pipeline/output/npy_writer.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+using namespace pagc;
+
+namespace {
+
+constexpr int kH = 64, kW = 128;
+
+std::string binary() {
+  const char* b = std::getenv("PAGC_BINARY_DIR");
+  return std::string(b ? b : "build") + "/bin/pagc";
+}
+std::string tiny_model() { return test::source_dir() + "/tests/data/golden_tiny/weights.safetensors"; }
+std::string tiny_image() { return test::source_dir() + "/tests/data/golden_tiny/image.png"; }
+
+bool validation_on() {
+  const char* v = std::getenv("PAGC_VALIDATION");  // set by the test harness when the layer is installed
+  return v && v[0] == '1';
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct CliRun {
+  int rc = -1;
+  std::string out, err;
+  std::vector<std::string> err_lines;  // stderr without the validation report line
+};
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "pagc_cli_XXXXXX").string();
+    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = t;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+// Runs `pagc <args>`; checks the validation report when the layer is on.
+CliRun pagc_cli(const std::string& args, const TempDir& dir) {
+  static int counter = 0;
+  const std::string tag = std::to_string(++counter);
+  const std::string out = dir.file("stdout" + tag), err = dir.file("stderr" + tag);
+  const std::string cmd = quote(binary()) + " " + args + " > " + quote(out) + " 2> " + quote(err);
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = read_text(out);
+  r.err = read_text(err);
+  std::istringstream ss(r.err);
+  bool reported = false;
+  for (std::string line; std::getline(ss, line);) {
+    std::smatch m;
+    if (std::regex_match(line, m, std::regex("pagc: validation: (\\d+) errors, (\\d+) warnings"))) {
+      reported = true;
+      EXPECT_EQ(m[1], "0") << "validation errors in: pagc " << args << "\n" << r.err;
+      EXPECT_EQ(m[2], "0") << "validation warnings in: pagc " << args << "\n" << r.err;
+    } else {
+      r.err_lines.push_back(line);
+    }
+  }
+  if (validation_on()) EXPECT_TRUE(reported) << "no validation report from: pagc " << args << "\n" << r.err;
+  return r;
+}
+
+// A failing command: the documented code and exactly one "pagc: ..." line, no stack trace.
+void expect_failure(const CliRun& r, int code, const std::string& needle, const std::string& what) {
+  EXPECT_EQ(r.rc, code) << what << "\nstderr:\n" << r.err;
+  ASSERT_EQ(r.err_lines.size(), 1u) << what << "\nstderr:\n" << r.err;
+  EXPECT_EQ(r.err_lines[0].rfind("pagc: ", 0), 0u) << r.err_lines[0];
+  EXPECT_NE(r.err_lines[0].find(needle), std::string::npos) << what << ": '" << needle << "' not in " << r.err_lines[0];
+}
+
+nlohmann::json read_json(const std::string& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+// PLY header: vertex count, header bytes; checks the property list.
+std::pair<int64_t, size_t> read_ply_header(const std::string& p) {
+  const std::string bytes = read_text(p);
+  const size_t end = bytes.find("end_header\n");
+  if (end == std::string::npos) return {-1, 0};
+  std::istringstream h(bytes.substr(0, end));
+  int64_t n = -1;
+  std::vector<std::string> props;
+  for (std::string line; std::getline(h, line);) {
+    std::istringstream ls(line);
+    std::string a, b, c, d;
+    ls >> a >> b >> c >> d;
+    if (a == "element" && b == "vertex") n = std::stoll(c);
+    if (a == "property") props.push_back(b + " " + c);
+    if (a == "format") EXPECT_EQ(b, "binary_little_endian");
+  }
+  EXPECT_EQ(props, (std::vector<std::string>{"float x", "float y", "float z", "uchar red", "uchar green",
+                                             "uchar blue"}));
+  EXPECT_EQ(bytes.size(), end + 11 + 15 * static_cast<size_t>(std::max<int64_t>(n, 0)));
+  return {n, end + 11};
+}
+
+// CSV → rows of name → field (the CLI writes no quoted fields for these paths).
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& p) {
+  std::istringstream in(read_text(p));
+  std::vector<std::map<std::string, std::string>> rows;
+  std::vector<std::string> header;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    if (header.empty()) {
+      header = f;
+      continue;
+    }
+    EXPECT_EQ(f.size(), header.size()) << line;
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The panoramas of the infer run: the golden image as it is, 16-bit grey and RGBA at twice its
+// size, and a 3:1 image that needs --force-resize.
+struct Inputs {
+  std::vector<std::string> names = {"rgb8", "grey16", "rgba", "wide"};
+  std::map<std::string, std::string> path;
+  std::map<std::string, cv::Size> size;
+};
+
+Inputs make_inputs(const TempDir& dir) {
+  Inputs in;
+  const cv::Mat bgr = cv::imread(tiny_image(), cv::IMREAD_COLOR);
+  cv::Mat big, grey, grey16, rgba, wide;
+  cv::resize(bgr, big, cv::Size(2 * kW, 2 * kH), 0, 0, cv::INTER_CUBIC);
+  cv::cvtColor(big, grey, cv::COLOR_BGR2GRAY);
+  grey.convertTo(grey16, CV_16U, 257.0);
+  cv::cvtColor(big, rgba, cv::COLOR_BGR2BGRA);
+  cv::resize(bgr, wide, cv::Size(3 * kH, kH), 0, 0, cv::INTER_AREA);
+  const std::map<std::string, cv::Mat> mats = {{"rgb8", bgr}, {"grey16", grey16}, {"rgba", rgba}, {"wide", wide}};
+  for (const auto& [name, m] : mats) {
+    in.path[name] = dir.file(name + ".png");
+    in.size[name] = m.size();
+    cv::imwrite(in.path[name], m);
+  }
+  return in;
+}
+
+Engine& engine() {
+  static Engine e;  // validation follows $PAGC_VALIDATION, as in the children
+  return e;
+}
+
+const std::vector<std::string> kFiles = {".depth.png",  ".depth.npy",   ".depth_pred.png", ".depth_pred.npy",
+                                         ".preview.png", ".points.ply", ".layout.json",    ".layout.png",
+                                         ".mask_bg.png", ".mask_ir.png", ".weight.png",     ".summary.json"};
+
+// One infer run over all four inputs, shared by the tests of this file (the model's first run
+// in a process costs most of the time).
+class Cli : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    inputs_ = new Inputs(make_inputs(*dir_));
+    std::string args = "infer " + quote(tiny_model());
+    for (const auto& n : inputs_->names) args += " " + quote(inputs_->path[n]);
+    args += " -o " + quote(dir_->file("out")) + " --force-resize --progress";
+    const auto t0 = std::chrono::steady_clock::now();
+    infer_ = new CliRun(pagc_cli(args, *dir_));
+    infer_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  static void TearDownTestSuite() {
+    delete infer_;
+    delete inputs_;
+    delete dir_;
+  }
+  static std::string out(const std::string& name, const std::string& suffix) {
+    return dir_->file("out/" + name + suffix);
+  }
+  static TempDir* dir_;
+  static Inputs* inputs_;
+  static CliRun* infer_;
+  static double infer_seconds_;
+};
+TempDir* Cli::dir_ = nullptr;
+Inputs* Cli::inputs_ = nullptr;
+CliRun* Cli::infer_ = nullptr;
+double Cli::infer_seconds_ = 0;
+
+}  // namespace
+
+TEST_F(Cli, HelpForEveryCommandAndBadCommandLinesExitTwo) {
+  TempDir dir;
+  CliRun r = pagc_cli("--help", dir);
+  EXPECT_EQ(r.rc, 0);
+  for (const char* s : {"infer", "eval", "profile", "info", "Exit codes:", "5  output not writable"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << " not in\n" << r.out;
+  const std::map<std::string, std::vector<std::string>> flags = {
+      {"infer", {"--output", "--mode", "--device", "--force-resize", "--progress", "Exit codes:"}},
+      {"eval", {"--csv", "--depth-scale", "--max-depth", "--mode", "camera_height=", "Exit codes:"}},
+      {"profile", {"--runs", "--trace", "--warmup", "--mode", "Exit codes:"}},
+      {"info", {"MODEL", "--device", "Exit codes:"}}};
+  for (const auto& [cmd, want] : flags) {
+    r = pagc_cli(cmd + " --help", dir);
+    EXPECT_EQ(r.rc, 0) << cmd;
+    for (const auto& s : want) EXPECT_NE(r.out.find(s), std::string::npos) << cmd << ": " << s << " not in\n" << r.out;
+  }
+  const std::string m = quote(tiny_model()), img = quote(tiny_image());
+  expect_failure(pagc_cli("", dir), 2, "subcommand", "no subcommand");
+  expect_failure(pagc_cli("frobnicate", dir), 2, "frobnicate", "unknown subcommand");
+  expect_failure(pagc_cli("infer " + m, dir), 2, "IMAGE", "missing image");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --mode cubist", dir), 2, "cubist", "bad --mode");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --no-such-flag", dir), 2, "--no-such-flag", "unknown flag");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --ply-stride 0", dir), 2, "ply-stride", "bad stride");
+  expect_failure(pagc_cli("profile " + m + " --runs 0", dir), 2, "runs", "zero runs");
+  expect_failure(pagc_cli("profile " + m + " --runs many", dir), 2, "runs", "non-numeric runs");
+  expect_failure(pagc_cli("eval " + m, dir), 2, "LIST", "missing list");
+  expect_failure(pagc_cli("eval " + m + " x.txt --depth-scale -3", dir), 2, "depth-scale", "negative scale");
+}
+
+TEST_F(Cli, BadFilesDevicesAndOutputsGiveTheirExitCodes) {
+  TempDir dir;
+  const std::string m = quote(tiny_model()), img = quote(tiny_image());
+  expect_failure(pagc_cli("infer " + quote(dir.file("none.safetensors")) + " " + img, dir), 3, "none.safetensors",
+                 "missing model");
+  {
+    std::ofstream(dir.file("junk.safetensors")) << "this is not a safetensors file";
+    expect_failure(pagc_cli("info " + quote(dir.file("junk.safetensors")), dir), 3, "junk.safetensors",
+                   "junk model");
+  }
+  std::ofstream(dir.file("a_file")) << "x";
+  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + quote(dir.file("a_file/sub")), dir), 5, "a_file",
+                 "output under a regular file");
+  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + quote(dir.file("out")) + " --device 99", dir), 4,
+                 "99", "absent device");
+  expect_failure(pagc_cli("profile " + m + " --image " + quote(dir.file("none.png")), dir), 3, "none.png",
+                 "missing profile image");
+  {
+    std::ofstream(dir.file("bad.txt")) << "# a comment\n\nonly_one_column.png\n";
+    expect_failure(pagc_cli("eval " + m + " " + quote(dir.file("bad.txt")) + " --csv " + quote(dir.file("e.csv")), dir),
+                   3, "bad.txt:3", "malformed list");
+    std::ofstream(dir.file("empty.txt")) << "# nothing\n";
+    expect_failure(pagc_cli("eval " + m + " " + quote(dir.file("empty.txt")), dir), 3, "no entries", "empty list");
+  }
+  // A batch goes on past a failing image: the 3:1 image without --force-resize fails (exit 1),
+  // the good one is still written completely.
+  const Inputs in = make_inputs(dir);
+  const CliRun r = pagc_cli("infer " + m + " " + quote(in.path.at("wide")) + " " + quote(in.path.at("rgb8")) + " -o " +
+                             quote(dir.file("batch")),
+                         dir);
+  EXPECT_EQ(r.rc, 1) << r.err;
+  ASSERT_EQ(r.err_lines.size(), 2u) << r.err;  // the image's error, then the count
+  EXPECT_NE(r.err_lines[0].find("wide.png"), std::string::npos) << r.err_lines[0];
+  EXPECT_NE(r.err_lines[1].find("1 of 2 images failed"), std::string::npos) << r.err_lines[1];
+  for (const auto& s : kFiles) EXPECT_TRUE(fs::is_regular_file(dir.file("batch/rgb8" + s))) << s;
+  EXPECT_FALSE(fs::exists(dir.file("batch/wide.summary.json")));
+}
+
+TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
+  ASSERT_EQ(infer_->rc, 0) << infer_->err;
+  std::printf("[cli] infer of 4 images (model load, first-use pipelines, writes): %.1f s\n", infer_seconds_);
+  // --progress onto a file: one plain line per image, no carriage returns or escapes.
+  EXPECT_EQ(infer_->err.find('\r'), std::string::npos);
+  EXPECT_EQ(infer_->err.find('\033'), std::string::npos);
+  for (int i = 1; i <= 4; ++i)
+    EXPECT_NE(infer_->err.find("[" + std::to_string(i) + "/4]"), std::string::npos) << infer_->err;
+  for (const auto& name : inputs_->names) {
+    SCOPED_TRACE(name);
+    for (const auto& s : kFiles) ASSERT_TRUE(fs::is_regular_file(out(name, s))) << s;
+    // Depth PNGs: 16-bit, the grid's size, millimetres of the .npy metres (round half up, 0 invalid).
+    for (const std::string kind : {".depth", ".depth_pred"}) {
+      const cv::Mat png = cv::imread(out(name, kind + ".png"), cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(png.type(), CV_16UC1);
+      ASSERT_EQ(png.cols, kW);
+      ASSERT_EQ(png.rows, kH);
+      const auto npy = output::read_npy_f32(out(name, kind + ".npy"));
+      ASSERT_EQ(npy.shape, (std::vector<int64_t>{kH, kW}));
+      int mismatches = 0;
+      for (int i = 0; i < kH * kW; ++i) {
+        const float d = npy.values[i];
+        ASSERT_TRUE(std::isfinite(d)) << i;
+        const double want = d > 0 ? std::clamp(std::floor(double(d) * 1000.0 + 0.5), 1.0, 65535.0) : 0.0;
+        mismatches += png.ptr<uint16_t>()[i] != want;
+      }
+      EXPECT_EQ(mismatches, 0) << kind;
+    }
+    for (const char* s : {".preview.png"}) {
+      const cv::Mat p = cv::imread(out(name, s), cv::IMREAD_UNCHANGED);
+      EXPECT_EQ(p.type(), CV_8UC3) << s;
+      EXPECT_EQ(p.size(), cv::Size(kW, kH)) << s;
+    }
+    for (const char* s : {".mask_bg.png", ".mask_ir.png", ".weight.png"}) {
+      const cv::Mat p = cv::imread(out(name, s), cv::IMREAD_UNCHANGED);
+      EXPECT_EQ(p.type(), CV_8UC1) << s;
+      EXPECT_EQ(p.size(), cv::Size(kW, kH)) << s;
+    }
+    const cv::Mat overlay = cv::imread(out(name, ".layout.png"), cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(overlay.type(), CV_8UC3);
+    EXPECT_EQ(overlay.size(), inputs_->size.at(name));  // drawn on the image as given
+    // PLY: one vertex per valid pixel of D_f (stride 1).
+    const auto fused = output::read_npy_f32(out(name, ".depth.npy"));
+    int64_t valid = 0;
+    for (float d : fused.values) valid += std::isfinite(d) && d > 0;
+    EXPECT_EQ(read_ply_header(out(name, ".points.ply")).first, valid);
+    // Layout JSON.
+    const auto lj = read_json(out(name, ".layout.json"));
+    EXPECT_EQ(lj.at("format"), "pagc-layout/1");
+    EXPECT_EQ(lj.at("width"), kW);
+    EXPECT_EQ(lj.at("height"), kH);
+    for (const char* k : {"phi_ceil_rad", "phi_floor_rad", "ceil_row", "floor_row", "corner_prob"})
+      EXPECT_EQ(lj.at("columns").at(k).size(), static_cast<size_t>(kW)) << k;
+    ASSERT_TRUE(lj.contains("decode"));
+    if (lj["decode"].at("valid").get<bool>()) {
+      EXPECT_TRUE(lj.contains("uv"));
+      EXPECT_EQ(lj.at("uv").size(), 2 * lj["decode"].at("corners").size());
+    }
+    // Summary.
+    const auto sj = read_json(out(name, ".summary.json"));
+    EXPECT_EQ(sj.at("format"), "pagc-summary/1");
+    EXPECT_EQ(sj.at("image").at("width"), inputs_->size.at(name).width);
+    EXPECT_EQ(sj.at("image").at("height"), inputs_->size.at(name).height);
+    EXPECT_EQ(sj.at("input").at("width"), kW);
+    EXPECT_EQ(sj.at("input").at("height"), kH);
+    EXPECT_FALSE(sj.at("device").get<std::string>().empty());
+    for (const char* k : {"value", "pose", "source"}) EXPECT_TRUE(sj.at("camera_height_m").contains(k)) << k;
+    EXPECT_TRUE(sj.at("ceiling_distance_m").contains("value"));
+    EXPECT_EQ(sj.at("layout").at("mode"), "raw");
+    for (const char* k : {"decode", "preprocess", "gpu", "write", "total"})
+      EXPECT_TRUE(sj.at("timings_ms").contains(k)) << k;
+    EXPECT_EQ(sj.at("outputs").size(), kFiles.size() - 1);  // every file but the summary itself
+    for (const auto& [kind, path] : sj.at("outputs").items()) EXPECT_TRUE(fs::is_regular_file(path.get<std::string>())) << kind;
+    const bool warned_stretch = sj.contains("warnings") && sj["warnings"].dump().find("not 2:1") != std::string::npos;
+    EXPECT_EQ(warned_stretch, name == "wide");
+  }
+}
+
+TEST_F(Cli, ProfilePrintsGroupedTimesAndWritesAChromeTrace) {
+  TempDir dir;
+  const CliRun r = pagc_cli("profile " + quote(tiny_model()) + " --runs 2 --warmup 1 --mode manhattan --trace " +
+                             quote(dir.file("t/trace.json")),
+                         dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* s : {"by op", "by network stage", "by sub-stage", "GFLOP/s", "GB/s", "| gemm", "trace:"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << " not in\n" << r.out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("sum of the (\\d+) dispatch intervals ([0-9.]+) ms"))) << r.out;
+  const size_t dispatches = std::stoul(m[1]);
+  EXPECT_GT(std::stod(m[2]), 0.0);
+  const auto trace = read_json(dir.file("t/trace.json"));
+  ASSERT_EQ(trace.at("traceEvents").size(), dispatches);
+  double last_end = 0;
+  for (const auto& e : trace["traceEvents"]) {
+    EXPECT_EQ(e.at("ph"), "X");
+    EXPECT_GE(e.at("dur").get<double>(), 0.0);
+    EXPECT_GE(e.at("ts").get<double>() + 1e-3, last_end - 1e-3);  // in submission order, no overlap
+    last_end = e["ts"].get<double>() + e["dur"].get<double>();
+    EXPECT_FALSE(e.at("name").get<std::string>().empty());
+  }
+}
+
+TEST_F(Cli, InfoListsDevicesAndDescribesTheModel) {
+  TempDir dir;
+  CliRun r = pagc_cli("info", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("Vulkan device(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("selected: ["), std::string::npos) << r.out;
+  r = pagc_cli("info " + quote(tiny_model()), dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("decoders: depth, region, layout, pose"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("input: 128x64"), std::string::npos) << r.out;
+  // The numbers the API gives in this process.
+  Model model(engine(), tiny_model());
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("parameters: (\\d+)"))) << r.out;
+  EXPECT_EQ(std::stoull(m[1]), model.parameters());
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("FLOPs per inference: ([0-9.]+) GFLOP"))) << r.out;
+  EXPECT_NEAR(std::stod(m[1]), model.flops() * 1e-9, 0.0005 + 1e-9);
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("peak device memory: ([0-9.]+) MiB"))) << r.out;
+  EXPECT_NEAR(std::stod(m[1]), model.device_bytes() / 1048576.0, 0.005);
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("file: ([0-9.]+) MiB"))) << r.out;
+  EXPECT_NEAR(std::stod(m[1]), fs::file_size(tiny_model()) / 1048576.0, 0.005);
+}
+
+// GT depth written here from the CLI's own D_p (so the metrics are neither 0 nor saturated):
+// D_p·(1 + 0.15·u), u uniform in [−1, 1], a band of invalid pixels (0) and some beyond 10 m
+// (outside the mask). Three lines: 16-bit PNG at the default scale 1000 with a HorizonNet
+// corner layout and a GT camera height; 16-bit PNG at twice the grid size, scale 4000; float32
+// .npy in metres with a HorizonNet JSON layout. Expected values: pipeline/metrics called here on
+// the CLI's .npy predictions and the GT as the CLI reads it (value/scale in double, to float32).
+// Tolerance: 1e-6 relative + 1e-9 (the CSV has 10 significant digits; the inference is the same
+// deterministic computation in both processes); layout IoU 1e-5 absolute (the corners come from
+// the layout JSON's float32 values here, doubles in the CLI).
+TEST_F(Cli, EvalMatchesMetricsComputedInProcess) {
+  ASSERT_EQ(infer_->rc, 0) << infer_->err;
+  TempDir dir;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto noisy_gt = [&](const std::vector<float>& dp) {
+    std::vector<double> g(dp.size());
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        const size_t i = size_t(y) * kW + x;
+        g[i] = dp[i] * (1.0 + 0.15 * u(rng));
+        if (y < 4) g[i] = 0;                      // invalid band (e.g. the tripod)
+        if (x % 17 == 3 && y % 5 == 0) g[i] = 12;  // beyond max_depth
+      }
+    return g;
+  };
+  struct Line {
+    std::string image, gt;
+    double scale = 1000;  // what the CLI divides by
+    std::vector<float> gt_m, dp, df;
+    std::string layout;
+    std::optional<double> h_gt;
+  };
+  std::vector<Line> lines(3);
+  lines[0].image = "rgb8";
+  lines[1].image = "rgba";
+  lines[2].image = "grey16";
+  for (auto& l : lines) {
+    l.dp = output::read_npy_f32(out(l.image, ".depth_pred.npy")).values;
+    l.df = output::read_npy_f32(out(l.image, ".depth.npy")).values;
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  {  // line 1: mm PNG, default scale
+    const auto g = noisy_gt(lines[0].dp);
+    cv::Mat png(kH, kW, CV_16UC1);
+    for (size_t i = 0; i < g.size(); ++i) png.ptr<uint16_t>()[i] = static_cast<uint16_t>(std::lround(g[i] * 1000));
+    lines[0].gt = dir.file("gt1.png");
+    cv::imwrite(lines[0].gt, png);
+    for (size_t i = 0; i < g.size(); ++i) {
+      const uint16_t v = png.ptr<uint16_t>()[i];
+      lines[0].gt_m.push_back(v > 0 ? static_cast<float>(v / 1000.0) : nan);
+    }
+  }
+  {  // line 2: scale 4000, at twice the grid (every GT pixel a 2×2 block, so nearest picks it)
+    const auto g = noisy_gt(lines[1].dp);
+    cv::Mat png(2 * kH, 2 * kW, CV_16UC1);
+    for (int y = 0; y < 2 * kH; ++y)
+      for (int x = 0; x < 2 * kW; ++x)
+        png.at<uint16_t>(y, x) = static_cast<uint16_t>(std::min(65535L, std::lround(g[size_t(y / 2) * kW + x / 2] * 4000)));
+    lines[1].gt = dir.file("gt2.png");
+    lines[1].scale = 4000;
+    cv::imwrite(lines[1].gt, png);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        const uint16_t v = png.at<uint16_t>(2 * y, 2 * x);
+        lines[1].gt_m.push_back(v > 0 ? static_cast<float>(v / 4000.0) : nan);
+      }
+  }
+  {  // line 3: float32 metres
+    const auto g = noisy_gt(lines[2].dp);
+    std::vector<float> f(g.begin(), g.end());
+    lines[2].gt = dir.file("gt3.npy");
+    output::write_npy_f32(lines[2].gt, f, kW, kH);
+    for (float v : f) lines[2].gt_m.push_back(std::isfinite(v) && v > 0 ? v : nan);
+  }
+  // GT layouts: a 4 m × 5 m box seen from off-centre (line 1, corner text at the image's
+  // 128×64 pixels) and an L-shaped room (line 3, HorizonNet uv JSON).
+  const geometry::FloorPlan box = {{-1.5, -2.0}, {2.5, -2.0}, {2.5, 3.0}, {-1.5, 3.0}};
+  const geometry::FloorPlan ell = {{-2, -2}, {3, -2}, {3, 1}, {0.5, 1}, {0.5, 3}, {-2, 3}};
+  const geometry::CornerLayout gt_box = geometry::corners_from_floor_plan(box, 1.5, 1.2, kW, kH);
+  const geometry::CornerLayout gt_ell = geometry::corners_from_floor_plan(ell, 1.6, 1.1, kW, kH);
+  {
+    std::ofstream f(dir.file("box_cor.txt"));
+    f.precision(17);
+    for (const auto& p : geometry::to_cor_id(gt_box)) f << p.x() << " " << p.y() << "\n";
+    lines[0].layout = "box_cor.txt";
+    lines[0].h_gt = 1.5;
+    std::ofstream(dir.file("ell.json")) << geometry::to_uv_json(gt_ell, 50, -60).dump();
+    lines[2].layout = "ell.json";
+  }
+  {
+    std::ofstream f(dir.file("list.txt"));
+    f << "# image depth [depth_scale] [layout] [camera_height=]\n";
+    f << inputs_->path["rgb8"] << " gt1.png box_cor.txt camera_height=1.5\n";
+    f << inputs_->path["rgba"] << "\tgt2.png 4000\n\n";
+    f << inputs_->path["grey16"] << " gt3.npy ell.json\n";
+  }
+  const CliRun r = pagc_cli("eval " + quote(tiny_model()) + " " + quote(dir.file("list.txt")) + " --csv " +
+                             quote(dir.file("res/eval.csv")) + " --progress",
+                         dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = read_csv(dir.file("res/eval.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+
+  const auto near = [](const std::string& field, double want, const std::string& what) {
+    ASSERT_FALSE(field.empty()) << what;
+    const double got = std::stod(field);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << what;
+      return;
+    }
+    EXPECT_NEAR(got, want, 1e-6 * std::abs(want) + 1e-9) << what;
+  };
+  metrics::DepthMetricsAccumulator acc_dp;
+  for (size_t k = 0; k < 3; ++k) {
+    const Line& l = lines[k];
+    const auto& row = rows[k];
+    SCOPED_TRACE("line " + std::to_string(k + 1));
+    EXPECT_EQ(row.at("status"), "ok");
+    const size_t n = l.gt_m.size();
+    ASSERT_EQ(n, size_t(kW * kH));
+    std::vector<uint8_t> mask(n);
+    for (size_t i = 0; i < n; ++i) mask[i] = std::isfinite(l.gt_m[i]) && l.gt_m[i] > 0 && l.gt_m[i] <= 10;
+    const std::vector<std::pair<std::string, const std::vector<float>*>> maps = {{"dp", &l.dp}, {"df", &l.df}};
+    for (const auto& [prefix, pred] : maps) {
+      const auto s = metrics::depth_metrics(pred->data(), l.gt_m.data(), nullptr, n);
+      const auto c = metrics::panoformer_compat_metrics(pred->data(), l.gt_m.data(), mask.data(), n);
+      if (prefix == "dp") {
+        EXPECT_EQ(std::stoul(row.at("valid_pixels")), s.count);
+        EXPECT_GT(s.count, n / 2);
+        EXPECT_LT(s.count, n - 4 * kW + 1);
+        acc_dp.add(s);
+      }
+      near(row.at(prefix + "_mae"), s.mae, prefix + " mae");
+      near(row.at(prefix + "_abs_rel"), s.abs_rel, prefix + " abs_rel");
+      near(row.at(prefix + "_sq_rel"), s.sq_rel, prefix + " sq_rel");
+      near(row.at(prefix + "_rmse"), s.rmse, prefix + " rmse");
+      near(row.at(prefix + "_rmse_log10"), s.rmse_log10, prefix + " rmse_log10");
+      near(row.at(prefix + "_log10"), s.log10, prefix + " log10");
+      near(row.at(prefix + "_delta1"), s.delta1, prefix + " delta1");
+      near(row.at(prefix + "_delta2"), s.delta2, prefix + " delta2");
+      near(row.at(prefix + "_delta3"), s.delta3, prefix + " delta3");
+      near(row.at(prefix + "_compat_mae"), c.abs_, prefix + " compat abs_");
+      near(row.at(prefix + "_compat_abs_rel"), c.mae, prefix + " compat 'mae'");
+      near(row.at(prefix + "_compat_sq_rel"), c.mre, prefix + " compat 'mre'");
+      near(row.at(prefix + "_compat_rmse"), c.rmse, prefix + " compat rmse");
+      near(row.at(prefix + "_compat_rmse_log"), c.rmse_log, prefix + " compat rmse_log");
+      near(row.at(prefix + "_compat_delta1"), c.a1, prefix + " compat a1");
+    }
+    // Layout: the CLI's decoded corners (from its layout JSON) against the GT.
+    if (!l.layout.empty()) {
+      const auto lj = read_json(out(l.image, ".layout.json"));
+      geometry::CornerLayout dt;
+      dt.width = kW;
+      dt.height = kH;
+      if (lj.at("decode").at("valid").get<bool>())
+        for (const auto& c : lj["decode"]["corners"])
+          dt.corners.push_back({c[0].get<double>(), c[1].get<double>(), c[2].get<double>()});
+      const auto want = metrics::evaluate_layout(dt, k == 0 ? gt_box : gt_ell);
+      ASSERT_TRUE(want.gt_valid);
+      EXPECT_NEAR(std::stod(row.at("layout_iou2d")), want.iou2d, 1e-5);
+      EXPECT_NEAR(std::stod(row.at("layout_iou3d")), want.iou3d, 1e-5);
+    } else {
+      EXPECT_EQ(row.at("layout_iou2d"), "");
+    }
+    const auto sj = read_json(out(l.image, ".summary.json"));
+    const double h_c = sj.at("camera_height_m").at("value").get<double>();
+    near(row.at("camera_height"), h_c, "camera height");
+    if (l.h_gt) {
+      near(row.at("camera_height_gt"), *l.h_gt, "gt camera height");
+      near(row.at("camera_height_abs_error"), std::abs(h_c - *l.h_gt), "camera height error");
+    } else {
+      EXPECT_EQ(row.at("camera_height_abs_error"), "");
+    }
+  }
+  // The on-screen table's mean D_p AbsRel (4 decimals).
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("\\| D_p standard +\\| 3 \\| ([0-9.]+) \\| ([0-9.]+) \\|"))) << r.out;
+  EXPECT_NEAR(std::stod(m[2]), acc_dp.mean().abs_rel, 5e-5 + 1e-9);
+  EXPECT_NE(r.out.find("camera height: mean |h_c - h_gt|"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("layout (2 images"), std::string::npos) << r.out;
+}
+
+// Real files (optional, ../shared/data): a PanoContext panorama at 1024×512 with HoHoNet's
+// predicted depth (uint16 mm) and layout (HorizonNet corner text at 1024×512) as the "GT". Checks
+// the resizing paths: the image to the network's grid (bicubic), the depth map to it (nearest),
+// the corners from the image's pixels to the grid. Expected values from the API in this process
+// (the same inference) and pipeline/metrics; tolerances as above.
+TEST_F(Cli, EvalOnRealFilesMatchesTheApiAndMetrics) {
+  const std::string shared = test::shared_dir();
+  const std::string d = shared + "/data/panocontext_asmasuxybohhcj";
+  if (shared.empty() || !fs::exists(d + "/rgb.png")) GTEST_SKIP() << "no ../shared/data/panocontext_asmasuxybohhcj";
+  TempDir dir;
+  std::ofstream(dir.file("list.txt")) << d << "/rgb.png " << d << "/depth_pred_hohonet_mm.png 1000 " << d
+                                      << "/layout_pred_hohonet_cor.txt camera_height=1.6\n";
+  const CliRun r = pagc_cli("eval " + quote(tiny_model()) + " " + quote(dir.file("list.txt")) + " --csv " +
+                                quote(dir.file("eval.csv")),
+                            dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = read_csv(dir.file("eval.csv"));
+  ASSERT_EQ(rows.size(), 1u);
+  const auto& row = rows[0];
+
+  Model model(engine(), tiny_model());
+  const Result res = model.run(d + "/rgb.png");
+  const cv::Mat png = cv::imread(d + "/depth_pred_hohonet_mm.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.type(), CV_16UC1);
+  cv::Mat f(png.rows, png.cols, CV_32F), g;
+  for (int y = 0; y < png.rows; ++y)
+    for (int x = 0; x < png.cols; ++x) {
+      const uint16_t v = png.at<uint16_t>(y, x);
+      f.at<float>(y, x) = v > 0 ? static_cast<float>(v / 1000.0) : std::numeric_limits<float>::quiet_NaN();
+    }
+  cv::resize(f, g, cv::Size(kW, kH), 0, 0, cv::INTER_NEAREST);
+  std::vector<float> gt(g.begin<float>(), g.end<float>());
+  const auto s = metrics::depth_metrics(res.predicted_depth.data(), gt.data(), nullptr, gt.size());
+  const auto sf = metrics::depth_metrics(res.fused_depth.data(), gt.data(), nullptr, gt.size());
+  EXPECT_GT(s.count, gt.size() * 9 / 10);
+  EXPECT_EQ(std::stoul(row.at("valid_pixels")), s.count);
+  for (const auto& [name, want] : std::vector<std::pair<std::string, double>>{
+           {"dp_mae", s.mae}, {"dp_abs_rel", s.abs_rel}, {"dp_rmse", s.rmse}, {"dp_delta1", s.delta1},
+           {"df_mae", sf.mae}, {"df_abs_rel", sf.abs_rel}, {"df_rmse", sf.rmse}, {"df_delta1", sf.delta1},
+           {"camera_height", res.camera_height}, {"camera_height_abs_error", std::abs(res.camera_height - 1.6)}})
+    EXPECT_NEAR(std::stod(row.at(name)), want, 1e-6 * std::abs(want) + 1e-9) << name;
+  // HorizonNet corner text in the 1024×512 image's pixels → the 128×64 grid, angle-preserving.
+  const auto cor = geometry::read_cor_txt(d + "/layout_pred_hohonet_cor.txt", 1024, 512);
+  geometry::CornerLayout gl;
+  gl.width = kW;
+  gl.height = kH;
+  for (const auto& c : cor.corners)
+    gl.corners.push_back({(c.x + 0.5) / 8 - 0.5, (c.y_ceil + 0.5) / 8 - 0.5, (c.y_floor + 0.5) / 8 - 0.5});
+  geometry::CornerLayout dt;
+  dt.width = kW;
+  dt.height = kH;
+  ASSERT_TRUE(res.layout.has_value());
+  if (res.layout->decoded.valid) dt = res.layout->decoded.corners;
+  const auto lm = metrics::evaluate_layout(dt, gl);
+  ASSERT_TRUE(lm.gt_valid);
+  EXPECT_NEAR(std::stod(row.at("layout_iou2d")), lm.iou2d, 1e-9);
+  EXPECT_NEAR(std::stod(row.at("layout_iou3d")), lm.iou3d, 1e-9);
+}

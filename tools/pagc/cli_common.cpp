@@ -1,0 +1,178 @@
+#include "tools/pagc/cli_common.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <new>
+
+#include "engine/validation.h"
+
+namespace fs = std::filesystem;
+
+namespace pagc::cli {
+
+void add_mode_option(CLI::App& sub, std::string& mode) {
+  sub.add_option("--mode", mode,
+                 "fusion mode: raw (per-column layout, one submission) or manhattan (decoded polygon)")
+      ->check(CLI::IsMember({"raw", "manhattan"}))
+      ->capture_default_str();
+}
+
+void add_device_option(CLI::App& sub, std::string& device) {
+  sub.add_option("--device", device, "Vulkan device index or name substring (default: $PAGC_DEVICE, else the best)");
+}
+
+FusionMode parse_mode(const std::string& mode) {
+  return mode == "manhattan" ? FusionMode::Manhattan : FusionMode::Raw;
+}
+
+namespace {
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double v = 0;
+        size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !std::isfinite(v) || (allow_zero ? v < 0 : v <= 0))
+          return "'" + text + "' must be a number " + (allow_zero ? ">= 0" : "> 0");
+        return std::string();
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+}  // namespace
+
+CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator non_negative_number() { return number_check(true); }
+
+std::string one_line(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      while (!out.empty() && out.back() == ' ') out.pop_back();
+      if (i + 1 < text.size() && !out.empty()) out += "; ";
+    } else if (text[i] != '\r') {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
+void print_error(const std::string& message) {
+  std::fflush(stdout);
+  std::fprintf(stderr, "pagc: %s\n", one_line(message).c_str());
+}
+
+int run_guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const CliError& e) {
+    print_error(e.what());
+    return e.code();
+  } catch (const Error& e) {
+    print_error(e.what());
+    return exit_code_for(e.kind());
+  } catch (const std::bad_alloc&) {
+    print_error("out of host memory");
+    return kInternal;
+  } catch (const std::exception& e) {
+    print_error(std::string("internal error: ") + e.what());
+    return kInternal;
+  }
+}
+
+void require_readable_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw CliError(kBadInput, what + " '" + path + "' does not exist");
+  if (fs::is_directory(st)) throw CliError(kBadInput, what + " '" + path + "' is a directory, expected a file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw CliError(kBadInput, what + " '" + path + "' cannot be read (permissions?)");
+}
+
+void prepare_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw CliError(kOutput, "output directory '" + dir + "' cannot be created: " +
+                                (ec ? ec.message() : std::string("a file of that name exists")));
+  const std::string probe = (fs::path(dir) / ".pagc-write-test-XXXXXX").string();
+  std::string name = probe;
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw CliError(kOutput, "output directory '" + dir + "' is not writable");
+  ::close(fd);
+  ::unlink(name.c_str());
+}
+
+void write_output(const std::function<void()>& writer) {
+  try {
+    writer();
+  } catch (const Error& e) {
+    throw CliError(e.kind() == ErrorKind::BadFile ? kOutput : kInternal, e.what());
+  }
+}
+
+std::unique_ptr<Engine> open_engine(const std::string& device) {
+  try {
+    EngineOptions o;
+    o.device = device;
+    return std::make_unique<Engine>(o);
+  } catch (const Error& e) {
+    throw CliError(kDevice, e.what());
+  }
+}
+
+std::unique_ptr<Model> open_model(Engine& engine, const std::string& path, const ModelLoadOptions& options) {
+  require_readable_file(path, "model");
+  try {
+    return std::make_unique<Model>(engine, path, options);
+  } catch (const Error& e) {
+    const int code = exit_code_for(e.kind());
+    // Anything about the file is named by the library; prefix the path only when it is not.
+    const std::string msg = e.what();
+    throw CliError(code, msg.find(path) == std::string::npos ? "model '" + path + "': " + msg : msg);
+  }
+}
+
+int report_validation(int rc) {
+  const char* v = std::getenv("PAGC_VALIDATION");
+  if (!v || v[0] != '1') return rc;
+  const auto c = validation::counts();
+  std::fprintf(stderr, "pagc: validation: %llu errors, %llu warnings\n",
+               static_cast<unsigned long long>(c.errors), static_cast<unsigned long long>(c.warnings));
+  return (c.errors > 0 && rc == kOk) ? kInternal : rc;
+}
+
+bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
+bool stdout_is_tty() { return ::isatty(STDOUT_FILENO) == 1; }
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+const char* height_source_name(geometry::HeightSource s, bool has_layout, bool has_pose) {
+  if (!has_layout) return has_pose ? "pose" : "none";
+  switch (s) {
+    case geometry::HeightSource::Fused: return "fused";
+    case geometry::HeightSource::PoseOnly: return "pose";
+    case geometry::HeightSource::GeometryOnly: return "geometry";
+    case geometry::HeightSource::None: break;
+  }
+  return "none";
+}
+
+std::string format_number(double v, int digits) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+}  // namespace pagc::cli

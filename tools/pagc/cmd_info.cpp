@@ -1,0 +1,104 @@
+// `pagc info [MODEL]`: the Vulkan devices and their capabilities; for a model, what it holds and
+// what an inference costs at its input size.
+#include <cstdio>
+#include <filesystem>
+
+#include "tools/pagc/cli_common.h"
+
+namespace pagc::cli {
+namespace {
+
+struct InfoOptions {
+  std::string model;
+  std::string device;
+  std::string mode = "raw";
+};
+
+std::string yes_no(bool b) { return b ? "yes" : "no"; }
+
+void print_device(const DeviceCaps& c) {
+  std::printf("      compute: max workgroup %u invocations, shared memory %u KiB, subgroup size %u%s, "
+              "push constants %u B\n",
+              c.max_workgroup_invocations, c.max_compute_shared_memory >> 10, c.subgroup_size,
+              c.subgroup_arithmetic ? " (arithmetic)" : "", c.max_push_constants_size);
+  std::printf("      buffers: storage range %llu MiB, texel buffer %llu elements, max allocation %llu MiB\n",
+              static_cast<unsigned long long>(c.max_storage_buffer_range >> 20),
+              static_cast<unsigned long long>(c.max_texel_buffer_elements),
+              static_cast<unsigned long long>(c.max_memory_allocation_size >> 20));
+  std::printf("      types: fp16 %s, int8 %s, 16-bit storage %s, 8-bit storage %s; push descriptors %s\n",
+              yes_no(c.fp16_arithmetic).c_str(), yes_no(c.int8_arithmetic).c_str(), yes_no(c.storage_16bit).c_str(),
+              yes_no(c.storage_8bit).c_str(), yes_no(c.push_descriptors).c_str());
+  std::printf("      timestamps: %s", yes_no(c.timestamps).c_str());
+  if (c.timestamps) std::printf(" (%.3g ns per tick, %u valid bits)", c.timestamp_period_ns, c.timestamp_valid_bits);
+  std::printf("; memory: %s, %llu MiB device-local\n", c.unified_memory ? "unified (host-mapped)" : "discrete",
+              static_cast<unsigned long long>(c.device_local_bytes >> 20));
+}
+
+std::string decoders_text(const Decoders& d) {
+  std::string s = "depth";
+  if (d.region) s += ", region";
+  if (d.layout) s += ", layout";
+  if (d.pose) s += ", pose";
+  return s;
+}
+
+int run_info(const InfoOptions& o) {
+  if (!o.model.empty()) require_readable_file(o.model, "model");
+  std::vector<DeviceSummary> devices;
+  try {
+    devices = Engine::list_devices();
+  } catch (const Error& e) {
+    throw CliError(kDevice, e.what());
+  }
+  std::printf("%zu Vulkan device(s)\n", devices.size());
+  for (const auto& d : devices) {
+    std::printf("  [%u] %s\n", d.index, d.caps.banner().c_str());
+    print_device(d.caps);
+  }
+  auto engine = open_engine(o.device);
+  const DeviceCaps& sel = engine->device();
+  int index = -1;
+  for (const auto& d : devices)
+    if (d.caps.device_id == sel.device_id && d.caps.vendor_id == sel.vendor_id && d.caps.name == sel.name) {
+      index = static_cast<int>(d.index);
+      break;
+    }
+  std::printf("selected: [%d] %s\n", index, sel.name.c_str());
+  if (o.model.empty()) return kOk;
+
+  ModelLoadOptions mo;
+  mo.mode = parse_mode(o.mode);
+  auto t0 = Clock::now();
+  auto model = open_model(*engine, o.model, mo);
+  const double load_ms = ms_since(t0);
+  const ModelConfig& c = model->config();
+  const auto file_bytes = std::filesystem::file_size(o.model);
+  std::printf("\nmodel: %s\n", o.model.c_str());
+  std::printf("  file: %.2f MiB\n", file_bytes / 1048576.0);
+  std::printf("  config: %s\n", describe(c).c_str());
+  std::printf("  decoders: %s\n", decoders_text(c.decoders).c_str());
+  std::printf("  input: %dx%d (%s)\n", model->input_width(), model->input_height(),
+              c.fixed_input_size() ? "fixed by the layout/pose decoders" : "any multiple of 32 in height, 2:1");
+  std::printf("  parameters: %llu (%.2f M, %.2f MiB as fp32)\n", static_cast<unsigned long long>(model->parameters()),
+              model->parameters() * 1e-6, model->parameters() * 4.0 / 1048576.0);
+  std::printf("  FLOPs per inference: %.3f GFLOP at %dx%d\n", model->flops() * 1e-9, model->input_width(),
+              model->input_height());
+  std::printf("  peak device memory: %.2f MiB (weights as uploaded + planned activations, %s mode)\n",
+              model->device_bytes() / 1048576.0, o.mode.c_str());
+  std::printf("  load + prepare: %.0f ms\n", load_ms);
+  return kOk;
+}
+
+}  // namespace
+
+Command add_info_command(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  CLI::App* sub = app.add_subcommand("info", "list Vulkan devices and their capabilities; describe a model");
+  sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file: decoders, parameters, FLOPs, device memory");
+  add_device_option(*sub, o->device);
+  add_mode_option(*sub, o->mode);
+  sub->footer(exit_code_help());
+  return {sub, [o] { return run_info(*o); }};
+}
+
+}  // namespace pagc::cli
