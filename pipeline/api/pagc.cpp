@@ -107,14 +107,23 @@ Result Model::run(const RgbImage& image) {
     r.camera_height = f.room.h_c;
     r.ceiling_distance = f.room.h_u;
     r.geometric_camera_height = f.room.h_geo;
+    r.geometric_ceiling_distance = f.room.h_u_geo;
+    r.kappa = f.room.kappa;
     r.columns_used = f.room.valid_columns;
     r.height_source = f.room.height_source;
+    r.ceiling_source = f.room.ceiling_source;
     r.used_polygon = f.used_polygon;
   } else {
     r.fused_depth = r.predicted_depth;
     r.fusion_weight.assign(r.predicted_depth.size(), 0.0f);
-    if (r.pose_camera_height) r.camera_height = *r.pose_camera_height;
-    if (r.pose_ceiling_distance) r.ceiling_distance = *r.pose_ceiling_distance;
+    if (r.pose_camera_height) {
+      r.camera_height = *r.pose_camera_height;
+      r.height_source = geometry::HeightSource::PoseOnly;
+    }
+    if (r.pose_ceiling_distance) {
+      r.ceiling_distance = *r.pose_ceiling_distance;
+      r.ceiling_source = geometry::CeilingSource::Pose;
+    }
   }
   if (options_.profile) r.dispatches = model_->recording().records();
   r.timings.total_ms = ms_since(t0);

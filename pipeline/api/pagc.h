@@ -82,8 +82,11 @@ struct Result {
   double camera_height = NAN, ceiling_distance = NAN;
   std::optional<double> pose_camera_height, pose_ceiling_distance;  // ĥ_c, ĥ_u
   std::optional<double> geometric_camera_height;                   // h_geo
+  std::optional<double> geometric_ceiling_distance;                 // depth-based h_u (CeilingMode::DepthBased)
+  std::optional<double> kappa;                                      // h_u / h_c from the layout
   int columns_used = 0;                                             // |V|
   geometry::HeightSource height_source = geometry::HeightSource::None;
+  geometry::CeilingSource ceiling_source = geometry::CeilingSource::None;
   bool used_polygon = false;  // manhattan mode with a valid polygon
   Timings timings;
   std::vector<DispatchRecord> dispatches;  // with ModelLoadOptions::profile

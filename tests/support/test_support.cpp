@@ -76,7 +76,8 @@ double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
 std::string shared_dir() {
   const char* d = std::getenv("PAGC_SHARED_DIR");
   std::string dir = d && *d ? d : "../shared";
-  return std::filesystem::is_directory(dir) ? dir : "";
+  // Absolute: tests hand these paths to child processes that run in other directories.
+  return std::filesystem::is_directory(dir) ? std::filesystem::absolute(dir).lexically_normal().string() : "";
 }
 
 uint64_t g_absorbed_errors = 0, g_absorbed_warnings = 0;  // read by the listener in test_main
@@ -91,7 +92,7 @@ uint64_t absorb_validation_messages() {
 
 std::string source_dir() {
   const char* d = std::getenv("PAGC_SOURCE_DIR");
-  return d && *d ? d : ".";
+  return std::filesystem::absolute(d && *d ? d : ".").lexically_normal().string();
 }
 
 }  // namespace pagc::test

@@ -168,6 +168,16 @@ const char* height_source_name(geometry::HeightSource s, bool has_layout, bool h
   return "none";
 }
 
+const char* ceiling_source_name(geometry::CeilingSource s) {
+  switch (s) {
+    case geometry::CeilingSource::Kappa: return "kappa";
+    case geometry::CeilingSource::Depth: return "depth";
+    case geometry::CeilingSource::Pose: return "pose";
+    case geometry::CeilingSource::None: break;
+  }
+  return "none";
+}
+
 std::string format_number(double v, int digits) {
   if (std::isnan(v)) return "nan";
   char buf[64];

@@ -157,18 +157,18 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
   if (has_layout) s.valid_columns = r.columns_used;
   s.ceiling_distance_m = finite_or_null(r.ceiling_distance);
   if (r.pose_ceiling_distance) s.ceiling_distance_pose_m = *r.pose_ceiling_distance;
+  if (r.geometric_ceiling_distance) s.ceiling_distance_geo_m = *r.geometric_ceiling_distance;
+  if (r.kappa) s.kappa = *r.kappa;
+  s.ceiling_source = ceiling_source_name(r.ceiling_source);
   s.layout_mode = o.mode;
   if (has_layout) {
     const auto& dec = r.layout->decoded;
     s.layout_valid = dec.valid;
     s.layout_corners = static_cast<int>(dec.corners.corners.size());
     s.layout_note = dec.note;
-    if (dec.valid) s.kappa = dec.ratio.kappa;
-    s.ceiling_source = dec.valid ? "kappa" : (r.pose_ceiling_distance ? "pose" : "none");
     if (o.mode == "manhattan" && !r.used_polygon)
       s.warnings.push_back("manhattan: no valid polygon, the raw per-column layout was used");
   } else {
-    s.ceiling_source = r.pose_ceiling_distance ? "pose" : "none";
     s.warnings.push_back("the model has no layout decoder: D_f = D_p, no background depth");
   }
   if (!std::isfinite(r.camera_height)) s.warnings.push_back("camera height undefined");
