@@ -1,8 +1,11 @@
 #pragma once
 // Reading a panorama for the network: any JPEG/PNG OpenCV decodes (8- or 16-bit, grey, RGB,
-// RGBA), checked to be 2:1 equirectangular (unless forced), resized with bicubic interpolation
-// (as PanoFormer's data loader does) and normalised. Refuses images too large to decode within
-// bounded memory.
+// RGBA; alpha is dropped, 16-bit is scaled by 1/257), checked to be 2:1 equirectangular (unless
+// forced), resized with bicubic interpolation (as PanoFormer's data loader does) and normalised.
+// The size is read from the PNG/JPEG header and checked against max_pixels before anything is
+// decoded, so memory stays bounded (about 17 bytes per allowed pixel at worst: 16-bit RGBA decode
+// plus the 8-bit copies); other formats (BMP, TIFF, WebP, ...), truncated JPEGs and headers
+// without a size are refused.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,8 +24,9 @@ struct ImageLoadOptions {
   int64_t max_pixels = 16384LL * 8192;  // larger images are refused before decoding
 };
 
-// Throws Error(BadFile) naming the file: unreadable, not an image, corrupt, empty, too small,
-// too large, or not 2:1.
+// Throws Error(BadFile) naming the file: unreadable or not a regular file, not a PNG/JPEG, corrupt
+// or truncated, empty, too small (< 8x4), too large (more than max_pixels, or a file bigger than
+// any image within that limit), or not 2:1.
 RgbImage load_panorama(const std::string& path, const ImageLoadOptions& options = {});
 RgbImage decode_panorama(const std::vector<uint8_t>& bytes, const std::string& name,
                          const ImageLoadOptions& options = {});
