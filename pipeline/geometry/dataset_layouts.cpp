@@ -1,27 +1,48 @@
 #include "pipeline/geometry/dataset_layouts.h"
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "engine/error.h"
 
 namespace pagc::geometry {
 namespace {
 
-nlohmann::json read_json(const std::string& path) {
+std::string read_text(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw Error(ErrorKind::BadFile, "cannot open layout file " + path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json parse_json(const std::string& text, const std::string& name) {
   try {
-    return nlohmann::json::parse(f);
+    return nlohmann::json::parse(text);
   } catch (const std::exception& e) {
-    throw Error(ErrorKind::BadFile, "layout file " + path + " is not valid JSON: " + e.what());
+    throw Error(ErrorKind::BadFile, "layout file " + name + " is not valid JSON: " + e.what());
   }
+}
+
+// A layout a caller can use: >= 3 finite vertices, finite heights.
+void check_layout(const DatasetLayout& l) {
+  if (l.plan.size() < 3) throw Error(ErrorKind::BadFile, "fewer than 3 walls");
+  for (const auto& v : l.plan)
+    if (!v.allFinite()) throw Error(ErrorKind::BadFile, "a vertex is not finite");
+  if (!std::isfinite(l.camera_height) || !std::isfinite(l.ceiling_distance))
+    throw Error(ErrorKind::BadFile, "camera height or ceiling distance is not finite");
 }
 
 }  // namespace
 
 DatasetLayout read_matterport_layout(const std::string& path) {
-  const nlohmann::json j = read_json(path);
+  return parse_matterport_layout(read_text(path), path);
+}
+
+DatasetLayout parse_matterport_layout(const std::string& text, const std::string& path) {
+  const nlohmann::json j = parse_json(text, path);
   try {
     DatasetLayout out;
     out.camera_height = j.at("cameraHeight").get<double>();
@@ -31,7 +52,7 @@ DatasetLayout read_matterport_layout(const std::string& path) {
       pts.emplace_back(p.at("xyz").at(0).get<double>(), -p.at("xyz").at(2).get<double>());
     for (const auto& w : j.at("layoutWalls").at("walls"))
       out.plan.push_back(pts.at(w.at("pointsIdx").at(0).get<size_t>()));
-    if (out.plan.size() < 3) throw Error(ErrorKind::BadFile, "fewer than 3 walls");
+    check_layout(out);
     return out;
   } catch (const Error& e) {
     throw Error(ErrorKind::BadFile, "MatterportLayout file " + path + ": " + e.what());
@@ -42,7 +63,12 @@ DatasetLayout read_matterport_layout(const std::string& path) {
 
 DatasetLayout read_zind_layout(const std::string& path, const std::string& pano,
                                const std::string& layout) {
-  const nlohmann::json j = read_json(path);
+  return parse_zind_layout(read_text(path), path, pano, layout);
+}
+
+DatasetLayout parse_zind_layout(const std::string& text, const std::string& path, const std::string& pano,
+                                const std::string& layout) {
+  const nlohmann::json j = parse_json(text, path);
   try {
     for (const auto& [floor, rooms] : j.at("merger").items()) {
       const double mpc = j.at("scale_meters_per_coordinate").at(floor).get<double>();
@@ -57,6 +83,7 @@ DatasetLayout read_zind_layout(const std::string& path, const std::string& pano,
           out.ceiling_distance = (p.at("ceiling_height").get<double>() - cam) * m;
           for (const auto& v : p.at(layout).at("vertices"))
             out.plan.emplace_back(-v.at(0).get<double>() * m, v.at(1).get<double>() * m);
+          check_layout(out);
           return out;
         }
     }

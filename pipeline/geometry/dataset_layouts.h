@@ -20,11 +20,17 @@ struct DatasetLayout {
   double ceiling_distance = 0;  // camera to ceiling
 };
 
+// Both throw Error(BadFile) naming the file: not JSON, a field missing or of the wrong type, an
+// index out of range, fewer than 3 vertices, or a value that is not finite. The parse_* forms
+// take the file's text (`path` is only for messages).
 DatasetLayout read_matterport_layout(const std::string& json_path);
+DatasetLayout parse_matterport_layout(const std::string& json_text, const std::string& path);
 
 // `pano` is the key in zind_data.json ("pano_15"); `layout` one of "layout_raw",
 // "layout_visible", "layout_complete".
 DatasetLayout read_zind_layout(const std::string& json_path, const std::string& pano,
                                const std::string& layout = "layout_visible");
+DatasetLayout parse_zind_layout(const std::string& json_text, const std::string& path, const std::string& pano,
+                                const std::string& layout = "layout_visible");
 
 }  // namespace pagc::geometry

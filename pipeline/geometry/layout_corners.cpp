@@ -112,6 +112,8 @@ CornerLayout from_cor_id(const std::vector<Eigen::Vector2d>& cor, int width, int
   l.width = width;
   l.height = height;
   for (size_t k = 0; k < cor.size(); k += 2) {
+    if (!cor[k].allFinite() || !cor[k + 1].allFinite())
+      throw Error(ErrorKind::InvalidArgument, "cor_id: point " + std::to_string(k) + " is not finite");
     if (std::abs(cor[k].x() - cor[k + 1].x()) > 1e-3)
       throw Error(ErrorKind::InvalidArgument,
                   "cor_id: ceiling and floor points of a corner must share x (gravity-aligned)");
@@ -120,17 +122,50 @@ CornerLayout from_cor_id(const std::vector<Eigen::Vector2d>& cor, int width, int
   return l;
 }
 
+CornerLayout parse_cor_txt(const std::string& text, int width, int height, const std::string& name) {
+  if (width < 1 || height < 1)
+    throw Error(ErrorKind::InvalidArgument, "corner file " + name + ": panorama size " + std::to_string(width) +
+                                                "x" + std::to_string(height) + " is not positive");
+  std::vector<Eigen::Vector2d> pts;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
+    std::istringstream is(line);
+    double x, y;
+    std::string rest;
+    if (!(is >> x >> y) || (is >> rest))
+      throw Error(ErrorKind::BadFile, "corner file " + name + " line " + std::to_string(line_no) +
+                                          ": expected two numbers 'x y'");
+    // Index coordinates, with a pixel of slack for the +1/2 px shift of HoHoNet's converter.
+    if (!std::isfinite(x) || !std::isfinite(y) || x < -1.0 || x > width + 1.0 || y < -1.0 || y > height + 1.0)
+      throw Error(ErrorKind::BadFile, "corner file " + name + " line " + std::to_string(line_no) +
+                                          ": point outside the " + std::to_string(width) + "x" +
+                                          std::to_string(height) + " panorama");
+    if (pts.size() >= 2 * 4096)
+      throw Error(ErrorKind::BadFile, "corner file " + name + " has more than 4096 corners");
+    pts.emplace_back(x, y);
+  }
+  try {
+    CornerLayout l = from_cor_id(pts, width, height);
+    for (size_t k = 0; k < l.corners.size(); ++k)
+      if (!(l.corners[k].y_ceil < l.corners[k].y_floor))
+        throw Error(ErrorKind::BadFile, "corner " + std::to_string(k) +
+                                            ": the ceiling point (first of the pair) must be above the floor point");
+    return l;
+  } catch (const Error& e) {
+    throw Error(ErrorKind::BadFile, "corner file " + name + ": " + e.what());
+  }
+}
+
 CornerLayout read_cor_txt(const std::string& path, int width, int height) {
   std::ifstream f(path);
   if (!f) throw Error(ErrorKind::BadFile, "cannot open corner file " + path);
-  std::vector<Eigen::Vector2d> pts;
-  std::string line;
-  while (std::getline(f, line)) {
-    std::istringstream is(line);
-    double x, y;
-    if (is >> x >> y) pts.emplace_back(x, y);
-  }
-  return from_cor_id(pts, width, height);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_cor_txt(ss.str(), width, height, path);
 }
 
 nlohmann::json to_uv_json(const CornerLayout& layout, double z0, double z1) {
@@ -141,11 +176,15 @@ nlohmann::json to_uv_json(const CornerLayout& layout, double z0, double z1) {
 }
 
 CornerLayout from_uv_json(const nlohmann::json& j, int width, int height) {
-  if (!j.contains("uv") || !j["uv"].is_array())
+  if (!j.is_object() || !j.contains("uv") || !j["uv"].is_array())
     throw Error(ErrorKind::BadFile, "layout JSON: missing \"uv\" array");
   std::vector<Eigen::Vector2d> pts;
-  for (const auto& p : j["uv"]) pts.emplace_back(p.at(0).get<double>() * width,
-                                                 p.at(1).get<double>() * height);
+  for (const auto& p : j["uv"]) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      throw Error(ErrorKind::BadFile, "layout JSON: \"uv\" entry " + std::to_string(pts.size()) +
+                                          " is not a pair of numbers [u, v]");
+    pts.emplace_back(p[0].get<double>() * width, p[1].get<double>() * height);
+  }
   return from_cor_id(pts, width, height);
 }
 
@@ -178,6 +217,13 @@ FloorPlan floor_plan_from_corners(const CornerLayout& layout, double h_c) {
 CornerBoundaries boundaries_from_corners(const CornerLayout& layout) {
   if (layout.corners.size() < 3)
     throw Error(ErrorKind::InvalidArgument, "boundaries_from_corners: need >= 3 corners");
+  if (layout.width < 1 || layout.height < 1)
+    throw Error(ErrorKind::InvalidArgument, "boundaries_from_corners: panorama size is not positive");
+  // Columns are walked between corners: keep x near the panorama (no unbounded loop or overflow).
+  for (const auto& c : layout.corners)
+    if (!std::isfinite(c.x) || !std::isfinite(c.y_ceil) || !std::isfinite(c.y_floor) || c.x < -layout.width ||
+        c.x > 2.0 * layout.width)
+      throw Error(ErrorKind::InvalidArgument, "boundaries_from_corners: a corner is not finite or lies outside the panorama");
   std::vector<Eigen::Vector2d> ceil_pts, floor_pts;
   for (const auto& c : layout.corners) {
     ceil_pts.emplace_back(c.x, c.y_ceil);

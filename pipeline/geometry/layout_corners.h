@@ -28,11 +28,17 @@ struct CornerLayout {
 std::vector<Eigen::Vector2d> to_cor_id(const CornerLayout& layout);
 // Pairs must share x (gravity-aligned); throws otherwise.
 CornerLayout from_cor_id(const std::vector<Eigen::Vector2d>& cor_id, int width, int height);
-// HorizonNet label_cor text: one "x y" line per point.
+// HorizonNet label_cor text: one "x y" line per point (blank lines allowed), 2N points as
+// ceiling/floor pairs sharing x, ceiling first. Throws Error(BadFile) naming `name` and the line:
+// a line that is not two numbers, a value not finite or outside the panorama (one pixel of
+// slack), an odd count or fewer than 3 corners, a pair not sharing x or with the ceiling point
+// not above the floor point, more than 4096 corners.
+CornerLayout parse_cor_txt(const std::string& text, int width, int height, const std::string& name = "(text)");
 CornerLayout read_cor_txt(const std::string& path, int width, int height);
 
 // HorizonNet inference JSON: {"z0", "z1", "uv": [[x/W, y/H], ...]} (ceiling point first).
 nlohmann::json to_uv_json(const CornerLayout& layout, double z0, double z1);
+// Throws Error(BadFile) on a missing "uv" array or an entry that is not [u, v].
 CornerLayout from_uv_json(const nlohmann::json& j, int width, int height);
 
 // Projects the polygon's vertices (metres, camera at origin) into HorizonNet order.
