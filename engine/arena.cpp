@@ -1,5 +1,6 @@
 #include "engine/arena.h"
 
+#include <cerrno>
 #include <cstdlib>
 
 #include "engine/context.h"
@@ -15,8 +16,15 @@ std::string mib(VkDeviceSize b) { return std::to_string((b + (1 << 20) - 1) >> 2
 Arena::Arena(Context& ctx, std::string name, VkDeviceSize block_bytes, VkDeviceSize cap_bytes)
     : ctx_(ctx), name_(std::move(name)), block_bytes_(block_bytes), cap_bytes_(cap_bytes) {
   if (cap_bytes_ == 0)
-    if (const char* cap = std::getenv("PAGC_ARENA_CAP_MB"); cap && *cap)
-      cap_bytes_ = VkDeviceSize(std::strtoull(cap, nullptr, 10)) << 20;
+    if (const char* cap = std::getenv("PAGC_ARENA_CAP_MB"); cap && *cap) {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long mb = std::strtoull(cap, &end, 10);
+      if (errno || *end || mb == 0 || mb > (1ull << 40) || cap[0] == '-' || cap[0] == '+')
+        throw Error(ErrorKind::InvalidArgument, std::string("PAGC_ARENA_CAP_MB='") + cap +
+                                                    "' is not a positive whole number of MiB");
+      cap_bytes_ = VkDeviceSize(mb) << 20;
+    }
 }
 
 Arena::~Arena() {

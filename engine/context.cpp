@@ -158,6 +158,7 @@ DeviceCaps query_caps(VkPhysicalDevice pd) {
   for (const auto& q : qf)
     if (q.queueFlags & VK_QUEUE_COMPUTE_BIT) {
       c.timestamp_valid_bits = q.timestampValidBits;
+      c.compute_queue = true;
       break;
     }
   c.timestamps = c.timestamp_valid_bits > 0 && p.limits.timestampComputeAndGraphics;
@@ -165,6 +166,14 @@ DeviceCaps query_caps(VkPhysicalDevice pd) {
 }
 
 }  // namespace
+
+std::string requirement_message(const DeviceCaps& caps) {
+  const auto unmet = caps.unmet_requirements();
+  if (unmet.empty()) return "device '" + caps.name + "' meets pagc's requirements";
+  std::string s = "device '" + caps.name + "' lacks ";
+  for (size_t i = 0; i < unmet.size(); ++i) s += (i ? ", " : "") + unmet[i];
+  return s;
+}
 
 Context::Context(const ContextOptions& options) {
   ensure_loader();
@@ -316,7 +325,8 @@ void Context::pick_device(const std::string& selector) {
   if (!selector.empty()) {
     const bool numeric = std::all_of(selector.begin(), selector.end(), ::isdigit);
     if (numeric) {
-      const unsigned long idx = std::stoul(selector);
+      // Too many digits for an index is out of range too (std::stoul would throw out_of_range).
+      const unsigned long idx = selector.size() > 9 ? n : std::stoul(selector);
       if (idx >= n)
         throw Error(ErrorKind::InvalidArgument,
                     "device index " + selector + " out of range; devices are " + names());
@@ -330,14 +340,17 @@ void Context::pick_device(const std::string& selector) {
     }
   } else {
     for (uint32_t i = 0; i < n; ++i)
-      if (all[i].api_version >= VK_API_VERSION_1_1 &&
+      if (all[i].unmet_requirements().empty() &&
           (chosen < 0 || type_rank(all[i].type) > type_rank(all[chosen].type)))
         chosen = static_cast<int>(i);
-    if (chosen < 0)
-      throw Error(ErrorKind::NoDevice, "no device supports Vulkan 1.1; devices are " + names());
+    if (chosen < 0) {
+      std::string why;
+      for (uint32_t i = 0; i < n; ++i) why += (i ? "; " : "") + requirement_message(all[i]);
+      throw Error(ErrorKind::NoDevice, "no usable Vulkan device: " + why);
+    }
   }
-  if (all[chosen].api_version < VK_API_VERSION_1_1)
-    throw Error(ErrorKind::MissingFeature, "device '" + all[chosen].name + "' does not support Vulkan 1.1");
+  if (const auto unmet = all[chosen].unmet_requirements(); !unmet.empty())
+    throw Error(ErrorKind::MissingFeature, requirement_message(all[chosen]));
   physical_ = pds[chosen];
   const bool utils = caps_.debug_utils;
   caps_ = all[chosen];

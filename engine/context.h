@@ -27,6 +27,10 @@ struct ContextOptions {
   bool quiet = false;  // no banner line
 };
 
+// "device 'X' lacks Vulkan 1.1 (it has 1.0.0), a compute queue (it has none)": the message a
+// Context gives (MissingFeature) for a chosen device with unmet requirements (DeviceCaps).
+std::string requirement_message(const DeviceCaps& caps);
+
 struct DeviceSummary {
   uint32_t index;
   DeviceCaps caps;

@@ -14,6 +14,35 @@ std::string DeviceCaps::type_name() const {
   }
 }
 
+std::vector<std::string> DeviceCaps::unmet_requirements() const {
+  // The minimums the Vulkan spec guarantees, which every shader and op here may assume; a driver
+  // reporting less is broken or not a compute device.
+  constexpr uint32_t kWorkgroupInvocations = 256;  // the largest local_size in shaders/
+  constexpr uint32_t kSharedMemory = 16384;
+  constexpr uint32_t kPushConstants = 128;
+  constexpr uint64_t kStorageRange = uint64_t(1) << 27;
+  std::vector<std::string> out;
+  auto version = [](uint32_t v) {
+    return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+           std::to_string(VK_API_VERSION_PATCH(v));
+  };
+  if (api_version < VK_API_VERSION_1_1) out.push_back("Vulkan 1.1 (it has " + version(api_version) + ")");
+  if (!compute_queue) out.push_back("a compute queue (it has none)");
+  if (max_workgroup_invocations < kWorkgroupInvocations)
+    out.push_back("maxComputeWorkGroupInvocations >= " + std::to_string(kWorkgroupInvocations) + " (it has " +
+                  std::to_string(max_workgroup_invocations) + ")");
+  if (max_compute_shared_memory < kSharedMemory)
+    out.push_back("maxComputeSharedMemorySize >= " + std::to_string(kSharedMemory) + " (it has " +
+                  std::to_string(max_compute_shared_memory) + ")");
+  if (max_push_constants_size < kPushConstants)
+    out.push_back("maxPushConstantsSize >= " + std::to_string(kPushConstants) + " (it has " +
+                  std::to_string(max_push_constants_size) + ")");
+  if (max_storage_buffer_range < kStorageRange)
+    out.push_back("maxStorageBufferRange >= " + std::to_string(kStorageRange) + " (it has " +
+                  std::to_string(max_storage_buffer_range) + ")");
+  return out;
+}
+
 std::string DeviceCaps::banner() const {
   std::ostringstream s;
   s << name << " [" << type_name() << "] driver " << (driver_name.empty() ? "?" : driver_name);

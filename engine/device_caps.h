@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pagc {
 
@@ -50,8 +51,14 @@ struct DeviceCaps {
   // Memory: device-local memory the host can map directly (UMA: lavapipe, Mali, Adreno, Jetson).
   bool unified_memory = false;
 
+  bool compute_queue = false;  // some queue family supports compute
+
   // Known driver traits
   bool is_cpu_driver() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+
+  // What pagc needs of every device, each unmet one as a phrase ("Vulkan 1.1 (it has 1.0.0)");
+  // empty when the device is usable. Ops check their own, shape-dependent limits.
+  std::vector<std::string> unmet_requirements() const;
 
   std::string type_name() const;
   // One line: name, type, driver, limits and features.
