@@ -26,6 +26,19 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
+// The outputs of two runs, bit for bit (timings aside).
+bool same_result(const Result& a, const Result& b) {
+  const bool layout_same = a.layout.has_value() == b.layout.has_value() &&
+                           (!a.layout || (same_bits(a.layout->phi_ceil, b.layout->phi_ceil) &&
+                                          same_bits(a.layout->phi_floor, b.layout->phi_floor) &&
+                                          same_bits(a.layout->corner_logit, b.layout->corner_logit)));
+  return same_bits(a.predicted_depth, b.predicted_depth) && same_bits(a.fused_depth, b.fused_depth) &&
+         same_bits(a.background_depth, b.background_depth) && same_bits(a.fusion_weight, b.fusion_weight) &&
+         same_bits(a.background_prob, b.background_prob) && same_bits(a.irregular_prob, b.irregular_prob) &&
+         layout_same && std::memcmp(&a.camera_height, &b.camera_height, sizeof(double)) == 0 &&
+         a.pose_camera_height == b.pose_camera_height;
+}
+
 }  // namespace
 
 TEST(Api, RunReturnsEveryOutputOfTheFullModel) {
@@ -91,17 +104,20 @@ TEST(Api, ModelsOnOneEngineRunInParallelThreads) {
   Model a(engine(), tiny_dir() + "/weights.safetensors");
   Model b(engine(), tiny_dir() + "/weights.safetensors");
   const Result want = a.run(img);
-  Result ra, rb;
+  // Every run of both threads (not only the last) gives the single-thread result, all outputs.
+  std::vector<Result> ra(3), rb(3);
   std::thread ta([&] {
-    for (int i = 0; i < 3; ++i) ra = a.run(img);
+    for (auto& r : ra) r = a.run(img);
   });
   std::thread tb([&] {
-    for (int i = 0; i < 3; ++i) rb = b.run(img);
+    for (auto& r : rb) r = b.run(img);
   });
   ta.join();
   tb.join();
-  EXPECT_TRUE(same_bits(ra.fused_depth, want.fused_depth));
-  EXPECT_TRUE(same_bits(rb.fused_depth, want.fused_depth));
+  for (size_t i = 0; i < ra.size(); ++i) {
+    EXPECT_TRUE(same_result(ra[i], want)) << "thread a, run " << i;
+    EXPECT_TRUE(same_result(rb[i], want)) << "thread b, run " << i;
+  }
 }
 
 TEST(Api, OneModelCalledFromSeveralThreadsIsSerialised) {
@@ -112,8 +128,5 @@ TEST(Api, OneModelCalledFromSeveralThreadsIsSerialised) {
   std::vector<std::thread> ts;
   for (int t = 0; t < 4; ++t) ts.emplace_back([&, t] { got[t] = m.run(img); });
   for (auto& t : ts) t.join();
-  for (const auto& r : got) {
-    EXPECT_TRUE(same_bits(r.fused_depth, want.fused_depth));
-    EXPECT_TRUE(same_bits(r.predicted_depth, want.predicted_depth));
-  }
+  for (const auto& r : got) EXPECT_TRUE(same_result(r, want));
 }

@@ -1,5 +1,8 @@
 // gtest main for every test executable: turns on VK_LAYER_KHRONOS_validation whenever it is
-// installed and fails any test during which the layer reported an error or a warning.
+// installed and fails any test during which the layer reported an error or a warning. Messages
+// that come after the last test, while process-wide objects (test::context(), static engines) are
+// destroyed, such as the object tracker's report of undestroyed objects at vkDestroyDevice, make
+// the process exit with status 1.
 #include <gtest/gtest.h>
 #include <volk.h>
 
@@ -13,6 +16,25 @@ extern uint64_t g_absorbed_errors, g_absorbed_warnings;
 }
 
 namespace {
+
+// Constructed at the start of main, so destroyed after every static object made later (the shared
+// contexts): its destructor sees the messages their destruction raised.
+struct ExitCheck {
+  pagc::validation::Counts at_end;
+  bool armed = false;
+  ~ExitCheck() {
+    if (!armed) return;
+    const auto now = pagc::validation::counts();
+    const auto errors = now.errors - at_end.errors, warnings = now.warnings - at_end.warnings;
+    if (!errors && !warnings) return;
+    std::fprintf(stderr, "[validation] %llu error(s) and %llu warning(s) after the last test, while shared objects "
+                 "were destroyed:\n", static_cast<unsigned long long>(errors), static_cast<unsigned long long>(warnings));
+    for (const auto& m : pagc::validation::recent_messages()) std::fprintf(stderr, "  %s\n", m.c_str());
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
+};
+ExitCheck* g_exit_check = nullptr;
 
 class ValidationListener : public testing::EmptyTestEventListener {
  public:
@@ -41,6 +63,11 @@ class ValidationListener : public testing::EmptyTestEventListener {
     std::printf("[validation] layer %s: %llu errors, %llu warnings (%llu provoked on purpose)\n",
                 enabled_ ? "on" : "not installed", static_cast<unsigned long long>(c.errors),
                 static_cast<unsigned long long>(c.warnings), static_cast<unsigned long long>(absorbed_total()));
+    if (g_exit_check) {
+      g_exit_check->at_end = c;
+      g_exit_check->armed = true;
+      pagc::validation::clear_recent_messages();
+    }
   }
   bool enabled_ = false;
 
@@ -53,6 +80,8 @@ class ValidationListener : public testing::EmptyTestEventListener {
 }  // namespace
 
 int main(int argc, char** argv) {
+  static ExitCheck exit_check;
+  g_exit_check = &exit_check;
   testing::InitGoogleTest(&argc, argv);
   auto* listener = new ValidationListener;
   if (volkInitialize() == VK_SUCCESS && pagc::validation::layer_available()) {
