@@ -54,3 +54,8 @@ endif()
 if(TARGET test_cli)
   add_dependencies(test_cli pagc_cli)
 endif()
+
+# test_synth_cli runs the built pagc-synth binary ($PAGC_BINARY_DIR/bin/pagc-synth) as a child process.
+if(TARGET test_synth_cli AND TARGET pagc_synth)
+  add_dependencies(test_synth_cli pagc_synth)
+endif()
