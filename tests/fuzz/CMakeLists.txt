@@ -12,6 +12,8 @@ endif()
 
 get_filename_component(PAGC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # Host sources the targets need, relative to the repository root. A new target whose code lives
 # elsewhere adds its sources (and find_package/link lines) here; keep Vulkan out.
@@ -20,6 +22,12 @@ set(PAGC_FUZZ_HOST_SOURCES
   pipeline/safetensors.cpp
   pipeline/safetensors_writer.cpp
   pipeline/model_config.cpp
+  pipeline/image_input.cpp
+  pipeline/geometry/conventions.cpp
+  pipeline/geometry/prism_depth.cpp
+  pipeline/geometry/room_polygon.cpp
+  pipeline/geometry/layout_corners.cpp
+  pipeline/geometry/dataset_layouts.cpp
 )
 set(HOST_SOURCES "")
 foreach(SRC ${PAGC_FUZZ_HOST_SOURCES})
@@ -31,7 +39,7 @@ endforeach()
 set(SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 add_library(pagc_fuzz_host STATIC ${HOST_SOURCES})
 target_include_directories(pagc_fuzz_host PUBLIC ${PAGC_ROOT})
-target_link_libraries(pagc_fuzz_host PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(pagc_fuzz_host PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen ${OpenCV_LIBS})
 target_compile_options(pagc_fuzz_host PUBLIC ${SAN_FLAGS} -fsanitize=fuzzer-no-link)
 target_link_options(pagc_fuzz_host PUBLIC -fsanitize=address,undefined)
 

@@ -2,9 +2,13 @@
 // this only when the formats change. Small on purpose: the largest seed bounds libFuzzer's
 // default input length.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "pipeline/model_config.h"
 #include "pipeline/safetensors_writer.h"
@@ -48,6 +52,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string st = std::string(argv[1]) + "/safetensors/", mc = std::string(argv[1]) + "/model_config/";
+  const std::string im = std::string(argv[1]) + "/image_decode/", lt = std::string(argv[1]) + "/layout_text/";
+  for (const auto& d : {st, mc, im, lt}) std::filesystem::create_directories(d);
 
   SafeTensorsWriter two;
   two.add("a", {2, 3}, {1, 2, 3, 4, 5, 6});
@@ -99,5 +105,55 @@ int main(int argc, char** argv) {
   put_text(mc + "partial.json", R"({"embed_dim":16,"transen":{"heads":4,"x":1},"extra":[1,2]})");
   put_text(mc + "bad_types.json", R"({"img_h":"512","depths":[2,2],"mlp_ratio":null,"input_norm":"caffe"})");
   put_text(mc + "bad_values.json", R"({"img_h":100,"heads":[3,3,3,3,3,3,3,3,3],"mlp_ratio":1e-9})");
+
+  // Images: tiny 2:1 PNG/JPEG in every pixel format the loader converts (each < 5 KB), and the
+  // shapes it refuses.
+  auto img = [](int w, int h, int type) {
+    cv::Mat m(h, w, type);
+    const int n = static_cast<int>(m.total() * m.channels());
+    for (int i = 0; i < n; ++i) {
+      if (m.depth() == CV_16U) reinterpret_cast<std::uint16_t*>(m.data)[i] = static_cast<std::uint16_t>(i * 2654435761u >> 16);
+      else m.data[i] = static_cast<std::uint8_t>(i * 37 + (i / 7) * 11);
+    }
+    return m;
+  };
+  auto enc = [](const cv::Mat& m, const char* ext, std::vector<int> params = {}) {
+    std::vector<std::uint8_t> b;
+    cv::imencode(ext, m, b, params);
+    return b;
+  };
+  put(im + "rgb_16x8.png", enc(img(16, 8, CV_8UC3), ".png"));
+  put(im + "grey_16x8.png", enc(img(16, 8, CV_8UC1), ".png"));
+  put(im + "rgba_16x8.png", enc(img(16, 8, CV_8UC4), ".png"));
+  put(im + "rgb16_8x4.png", enc(img(8, 4, CV_16UC3), ".png"));
+  put(im + "grey16_8x4.png", enc(img(8, 4, CV_16UC1), ".png"));
+  put(im + "rgba16_8x4.png", enc(img(8, 4, CV_16UC4), ".png"));
+  put(im + "rgb_32x16.jpg", enc(img(32, 16, CV_8UC3), ".jpg", {cv::IMWRITE_JPEG_QUALITY, 60}));
+  put(im + "grey_32x16.jpg", enc(img(32, 16, CV_8UC1), ".jpg", {cv::IMWRITE_JPEG_QUALITY, 60}));
+  put(im + "progressive_32x16.jpg",
+      enc(img(32, 16, CV_8UC3), ".jpg", {cv::IMWRITE_JPEG_QUALITY, 50, cv::IMWRITE_JPEG_PROGRESSIVE, 1}));
+  put(im + "rgb_1x1.png", enc(img(1, 1, CV_8UC3), ".png"));
+  put(im + "rgb_12x9.jpg", enc(img(12, 9, CV_8UC3), ".jpg"));
+  {
+    auto b = enc(img(32, 16, CV_8UC3), ".jpg");
+    b.resize(b.size() / 2);
+    put(im + "truncated_32x16.jpg", b);
+  }
+
+  // Room layouts: HorizonNet corner text (a cuboid and an L-room with an occluded corner), its
+  // inference JSON, and minimal MatterportLayout / ZInD files; each small.
+  put_text(lt + "cuboid.txt", "3 10\n3 22\n19 9\n19 23\n35 10\n35 22\n51 9.5\n51 22.5\n");
+  put_text(lt + "lroom_occluded.txt", "2 11\n2 21\n14 9\n14 23\n26 10\n26 22\n22.5 11\n22.5 21\n40 8\n40 24\n55 10\n55 22\n");
+  put_text(lt + "bad_odd.txt", "1 2\n3 4\n5 6\n");
+  put_text(lt + "uv.json",
+           R"({"z0":50,"z1":-80,"uv":[[0.05,0.3],[0.05,0.7],[0.3,0.28],[0.3,0.72],[0.55,0.3],[0.55,0.7],[0.8,0.29],[0.8,0.71]]})");
+  put_text(lt + "matterport.json",
+           R"({"cameraHeight":1.6,"layoutHeight":2.8,"layoutPoints":{"points":[{"xyz":[1,0,1]},{"xyz":[-1,0,1]},)"
+           R"({"xyz":[-1,0,-2]},{"xyz":[1,0,-2]}]},"layoutWalls":{"walls":[{"pointsIdx":[0,1]},{"pointsIdx":[1,2]},)"
+           R"({"pointsIdx":[2,3]},{"pointsIdx":[3,0]}]}})");
+  put_text(lt + "zind.json",
+           R"({"scale_meters_per_coordinate":{"floor_01":2.5},"merger":{"floor_01":{"complete_room_0":{"partial_room_0":)"
+           R"({"pano_1":{"camera_height":1.0,"ceiling_height":2.1,"floor_plan_transformation":{"scale":0.6},)"
+           R"("layout_visible":{"vertices":[[1,1],[-1,1],[-1,-2],[1,-2]]}}}}}}})");
   return 0;
 }
