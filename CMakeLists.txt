@@ -12,7 +12,8 @@ option(PAGC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PAGC_SANITIZE "Build host code with ASan+UBSan" OFF)
 
 if(PAGC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Any UBSan finding stops the process (a test fails), as ASan's do.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

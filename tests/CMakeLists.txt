@@ -36,6 +36,12 @@ foreach(SRC ${TEST_SOURCES})
     add_test(NAME ${NAME} COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(${NAME} PROPERTIES ENVIRONMENT "${PAGC_TEST_ENV}" TIMEOUT 1800)
   endif()
+  # A file with a line `// pagc-sanitize: <why>` is also run by tools/scripts/test.sh in the
+  # ASan+UBSan build (label `sanitize`; docs/RELIABILITY.md says which and why).
+  file(STRINGS ${SRC} SANITIZE REGEX "^// pagc-sanitize: ")
+  if(SANITIZE AND TEST ${NAME})
+    set_tests_properties(${NAME} PROPERTIES LABELS sanitize)
+  endif()
 endforeach()
 
 # test_install_consumer installs this build (so the binaries it installs must be built first) and

@@ -1,6 +1,7 @@
 // The public C++ API (pipeline/api/pagc.h) on the tiny golden model: what a run returns, that it
 // agrees with the lower-level PagcnetModel, and the documented thread rules: one Engine shared by
 // Models on several threads (parallel), and one Model called from several threads (serialised).
+// pagc-sanitize: whole pipeline, threads
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,6 @@
 // Arenas: sub-allocation from large blocks, reuse after release, alignment, and a clear error
 // when a capped arena runs out.
+// pagc-sanitize: engine host code
 #include <gtest/gtest.h>
 
 #include "engine/arena.h"

@@ -3,6 +3,7 @@
 // unchecked; a weight corrupted on the device after prepare() is reported as the first failing
 // node, by name; the comparison's region and bit-exact "untouched outside" rules on a hand-built
 // graph.
+// pagc-sanitize: every op's CPU reference
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,4 +1,5 @@
 // Device selection and the capability banner.
+// pagc-sanitize: engine host code
 #include <gtest/gtest.h>
 
 #include "test_support.h"

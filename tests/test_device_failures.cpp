@@ -3,6 +3,7 @@
 // exhausted (PAGC_ARENA_CAP_MB: a clear OutOfDeviceMemory naming the arena, and the process stays
 // usable), and bad values in the environment switches. (A corrupt pipeline cache:
 // test_pipeline_cache.cpp.)
+// pagc-sanitize: engine failure paths
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>

@@ -5,6 +5,7 @@
 //   UniFuse-stitched depth, 2048×1024. The layout frame is rotated against the depth by +134 of
 //   2048 columns (yaw added to every layout azimuth; the opposite sign is checked to be wrong).
 // zind_sample_tour_000 panos 15 and 18: metric layouts, camera height 1.435 m.
+// pagc-sanitize: host geometry
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -2,6 +2,7 @@
 // BadFile Error whose message names the file and the problem; grey, 16-bit and alpha images
 // decode to the expected 8-bit RGB; a huge image is refused from its header, before decoding,
 // with resident memory staying bounded. All images are generated here with OpenCV.
+// pagc-sanitize: image decoding
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>

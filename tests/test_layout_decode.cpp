@@ -1,4 +1,5 @@
 // GEOMETRY.md §2.4: Manhattan layout decoding (T6), peaks, votes, fallbacks, corner formats.
+// pagc-sanitize: host geometry
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // Room-layout file readers on good and bad input: HorizonNet corner text (parse_cor_txt /
 // read_cor_txt), HorizonNet inference JSON (from_uv_json), MatterportLayout and ZInD JSON. Every
 // refusal is an Error(BadFile) with one line naming the file and, for text, the line.
+// pagc-sanitize: file parser
 #include <gtest/gtest.h>
 #include <unistd.h>
 

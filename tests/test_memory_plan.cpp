@@ -1,4 +1,5 @@
 // The liveness-based memory plan: tensors alive at the same time never overlap; dead ones reuse.
+// pagc-sanitize: host code
 #include <gtest/gtest.h>
 
 #include <random>

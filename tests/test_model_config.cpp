@@ -1,5 +1,6 @@
 // ModelConfig: pagc.config parsing, shape inference, validation, and the expected tensor list
 // checked against the golden files and the official PanoFormer state dict.
+// pagc-sanitize: file parser
 #include <gtest/gtest.h>
 #include <unistd.h>
 

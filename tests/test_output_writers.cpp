@@ -2,6 +2,7 @@
 // temporary directory and read back with an independent decoder (OpenCV, a hand parser, numpy
 // when installed). Values are checked exactly where the format is exact (PNG levels, .npy bits,
 // PLY colours) and with a stated tolerance where float32 rounding enters (PLY positions, rows).
+// pagc-sanitize: file writers
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>

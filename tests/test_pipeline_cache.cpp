@@ -1,4 +1,5 @@
 // The pipeline cache on disk: saved, reused, and a corrupt or stale file is ignored and rebuilt.
+// pagc-sanitize: engine host code
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,4 +1,5 @@
 // Per-dispatch timestamps and the Chrome trace: one event per dispatch, valid JSON.
+// pagc-sanitize: engine host code
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,5 +1,6 @@
 // The recorder: barriers only where hazards exist; a dependent chain in one command buffer;
 // re-submission without re-recording.
+// pagc-sanitize: engine host code
 #include <gtest/gtest.h>
 
 #include "ops/elementwise.h"

@@ -1,5 +1,6 @@
 // The safetensors reader and writer: round trips, the golden files, every malformed-file error,
 // and exact F16/BF16 conversion.
+// pagc-sanitize: file parser
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>

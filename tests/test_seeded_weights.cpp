@@ -1,5 +1,6 @@
 // The C++ seeded init must equal tools/reference/seeded_init.py bit for bit: compared with the
 // committed weights the Python made for golden_tiny (seed 1).
+// pagc-sanitize: host code
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -4,6 +4,7 @@
 // memory after run 200 within 1 % of that after run 10, and no Vulkan object left when the model
 // and engine are destroyed (inside the test, so the validation layer's object tracker reports any
 // leak while the harness still counts it). Also checks that the tracker does report a leak.
+// pagc-sanitize: whole pipeline, repeated
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -94,7 +95,14 @@ TEST(Soak, TwoHundredInferencesAreIdenticalWithFlatMemoryAndNoLeakedObjects) {
   std::printf("[soak] %d runs, %.1f ms per run; VmRSS after run 10: %ld KiB, after run %d: %ld KiB (%+.3f %%)\n",
               kRuns, ms_total / (kRuns - 1), rss10, kRuns, rss200, 100.0 * (rss200 - rss10) / std::max(rss10, 1L));
   if (rss10 == 0) GTEST_SKIP() << "no VmRSS in /proc/self/status";
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan keeps freed memory in its quarantine (and lavapipe frees a lot per submission): RSS then
+  // grows by gigabytes without any leak (flat with ASAN_OPTIONS=quarantine_size_mb=0). The
+  // Release run checks the growth; LeakSanitizer checks leaks here.
+  std::printf("[soak] resident-memory growth not checked under AddressSanitizer\n");
+#else
   EXPECT_LE(rss200 - rss10, rss10 / 100) << "resident memory grew from " << rss10 << " KiB to " << rss200 << " KiB";
+#endif
 }
 
 // The check above relies on the object tracker reporting what is left at vkDestroyDevice.

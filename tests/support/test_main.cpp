@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <volk.h>
 
+#include <dlfcn.h>
+
 #include <cstdio>
 #include <cstdlib>
 
@@ -79,7 +81,19 @@ class ValidationListener : public testing::EmptyTestEventListener {
 
 }  // namespace
 
+// Under AddressSanitizer: keep the Vulkan driver and layer libraries loaded to the end (the loader
+// dlcloses them at vkDestroyInstance), so that LeakSanitizer, which runs at exit, can name them
+// and tests/sanitize/lsan.supp can suppress what they leak by library name. Without this their
+// frames print as "<unknown module>".
+void pin_vulkan_libraries() {
+#if defined(__SANITIZE_ADDRESS__)
+  for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"})
+    (void)dlopen(lib, RTLD_LAZY | RTLD_NODELETE);
+#endif
+}
+
 int main(int argc, char** argv) {
+  pin_vulkan_libraries();
   static ExitCheck exit_check;
   g_exit_check = &exit_check;
   testing::InitGoogleTest(&argc, argv);

@@ -1,10 +1,69 @@
 #!/usr/bin/env bash
-# The whole test suite: install what is missing, build Release, run every test on lavapipe with
-# the Khronos validation layer (a validation message fails the test that caused it).
+# The whole test suite: install what is missing, then three parts, each of which must pass:
+#   release  Release build in build/ and every test under CTest on lavapipe with the Khronos
+#            validation layer (a validation message fails the test that caused it)
+#   asan     ASan+UBSan build of the host code in build-asan/ (-O1 -g1) and the tests labelled
+#            `sanitize` (a `// pagc-sanitize:` line in the test file); any sanitizer report, leak
+#            outside the Vulkan driver libraries (tests/sanitize/lsan.supp) or failure fails it
+#   fuzz     tests/fuzz/run_fuzzers.sh: every libFuzzer target for PAGC_FUZZ_SECONDS (60) seconds
+# Exits non-zero on the first failing part and prints the time of each part at the end.
+# Env: PAGC_TEST_PARTS ("release asan fuzz"), PAGC_BUILD_DIR (build), PAGC_ASAN_BUILD_DIR
+# (build-asan), PAGC_FUZZ_BUILD_DIR (build-fuzz), PAGC_FUZZ_SECONDS (60).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+root=$(pwd)
 bash tools/scripts/install_deps.sh --test
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPAGC_BUILD_TESTS=ON >/dev/null
-cmake --build build -j"$(nproc)"
-export LP_NUM_THREADS="${LP_NUM_THREADS:-$(nproc)}"
-cd build && ctest --output-on-failure --timeout 1800
+jobs=$(nproc)
+export LP_NUM_THREADS="${LP_NUM_THREADS:-$jobs}"
+parts=${PAGC_TEST_PARTS:-release asan fuzz}
+build=${PAGC_BUILD_DIR:-build}
+asan_build=${PAGC_ASAN_BUILD_DIR:-build-asan}
+fuzz_seconds=${PAGC_FUZZ_SECONDS:-60}
+
+times=()
+report() {
+  local rc=$?
+  ((${#times[@]})) && printf 'test.sh: %s\n' "${times[@]}"
+  ((rc)) && echo "test.sh: FAILED (exit $rc)" >&2
+  return $rc
+}
+trap report EXIT
+timed() {  # timed <label> <command...>
+  local t0=$SECONDS
+  "${@:2}"
+  times+=("$1 $((SECONDS - t0)) s")
+}
+
+release() {
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DPAGC_BUILD_TESTS=ON >/dev/null
+  timed "release build" cmake --build "$build" -j"$jobs"
+  timed "release ctest" bash -c "cd '$build' && ctest --output-on-failure --timeout 1800"
+}
+
+asan() {
+  # -O1 -g1: a third of the -O2 -g compile time, still line numbers in reports; asserts stay on.
+  cmake -S . -B "$asan_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DPAGC_SANITIZE=ON -DPAGC_BUILD_TESTS=ON >/dev/null
+  local tests
+  mapfile -t tests < <(cd "$asan_build" && ctest -N -L sanitize | sed -nE 's/^ *Test +#[0-9]+: +([A-Za-z0-9_]+)$/\1/p')
+  ((${#tests[@]})) || { echo "asan: no test is labelled sanitize" >&2; return 1; }
+  timed "asan build (${#tests[@]} tests)" cmake --build "$asan_build" -j"$jobs" --target "${tests[@]}"
+  export ASAN_OPTIONS="detect_leaks=1:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=1"
+  export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+  export LSAN_OPTIONS="suppressions=$root/tests/sanitize/lsan.supp:print_suppressions=0"
+  timed "asan ctest" bash -c "cd '$asan_build' && ctest -L sanitize --output-on-failure --timeout 1800"
+}
+
+fuzz() {
+  timed "fuzz (build + ${fuzz_seconds} s per target)" env PAGC_FUZZ_BUILD_DIR="${PAGC_FUZZ_BUILD_DIR:-$root/build-fuzz}" \
+    bash tests/fuzz/run_fuzzers.sh "$fuzz_seconds"
+}
+
+total0=$SECONDS
+for p in $parts; do
+  case $p in
+    release | asan | fuzz) echo "== test.sh: $p"; "$p" ;;
+    *) echo "test.sh: unknown part '$p' (expected release, asan, fuzz)" >&2; exit 2 ;;
+  esac
+done
+times+=("total $((SECONDS - total0)) s")
