@@ -216,7 +216,7 @@ class Cli : public testing::Test {
     inputs_ = new Inputs(make_inputs(*dir_));
     std::string args = "infer " + quote(tiny_model());
     for (const auto& n : inputs_->names) args += " " + quote(inputs_->path[n]);
-    args += " -o " + quote(dir_->file("out")) + " --force-resize --progress";
+    args += " -o " + quote(dir_->file("out")) + " --force-resize --progress --save-raw";
     const auto t0 = std::chrono::steady_clock::now();
     infer_ = new CliRun(pagc_cli(args, *dir_));
     infer_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -354,6 +354,32 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
     int64_t valid = 0;
     for (float d : fused.values) valid += std::isfinite(d) && d > 0;
     EXPECT_EQ(read_ply_header(out(name, ".points.ply")).first, valid);
+    // --save-raw: the fusion inputs as float32; D_f = w·D_b + (1 − w)·D_p where D_b is valid
+    // (|error| ≤ 1e-5 m + 1e-6 relative: the kernel's float arithmetic vs this double one).
+    {
+      const auto pred = output::read_npy_f32(out(name, ".depth_pred.npy"));
+      const auto bgd = output::read_npy_f32(out(name, ".background.npy"));
+      const auto val = output::read_npy_f32(out(name, ".valid.npy"));
+      const auto w = output::read_npy_f32(out(name, ".weight.npy"));
+      const auto pb = output::read_npy_f32(out(name, ".prob_bg.npy"));
+      const auto pi = output::read_npy_f32(out(name, ".prob_ir.npy"));
+      for (const auto* a : {&bgd, &val, &w, &pb, &pi}) ASSERT_EQ(a->shape, (std::vector<int64_t>{kH, kW}));
+      int bad = 0, valid_pixels = 0;
+      for (int i = 0; i < kH * kW; ++i) {
+        bad += !(val.values[i] == 0.0f || val.values[i] == 1.0f);
+        bad += !(w.values[i] >= 0.0f && w.values[i] <= 1.0f && pb.values[i] >= 0.0f && pb.values[i] <= 1.0f &&
+                 pi.values[i] >= 0.0f && pi.values[i] <= 1.0f);
+        if (val.values[i] == 0.0f) {
+          bad += w.values[i] != 0.0f;  // FMG: no weight where D_b is undefined
+          continue;
+        }
+        ++valid_pixels;
+        const double want = double(w.values[i]) * bgd.values[i] + (1.0 - w.values[i]) * pred.values[i];
+        bad += std::abs(fused.values[i] - want) > 1e-5 + 1e-6 * std::abs(want);
+      }
+      EXPECT_EQ(bad, 0);
+      EXPECT_GT(valid_pixels, 0);
+    }
     // Layout JSON.
     const auto lj = read_json(out(name, ".layout.json"));
     EXPECT_EQ(lj.at("format"), "pagc-layout/1");
@@ -379,7 +405,8 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
     EXPECT_EQ(sj.at("layout").at("mode"), "raw");
     for (const char* k : {"decode", "preprocess", "gpu", "write", "total"})
       EXPECT_TRUE(sj.at("timings_ms").contains(k)) << k;
-    EXPECT_EQ(sj.at("outputs").size(), kFiles.size() - 1);  // every file but the summary itself
+    // Every file but the summary itself, plus the five --save-raw arrays.
+    EXPECT_EQ(sj.at("outputs").size(), kFiles.size() - 1 + 5);
     for (const auto& [kind, path] : sj.at("outputs").items()) EXPECT_TRUE(fs::is_regular_file(path.get<std::string>())) << kind;
     const bool warned_stretch = sj.contains("warnings") && sj["warnings"].dump().find("not 2:1") != std::string::npos;
     EXPECT_EQ(warned_stretch, name == "wide");

@@ -8,6 +8,9 @@
 //   <stem>.mask_bg.png / .mask_ir.png        region decoder: σ(z_bg), σ(z_ir)
 //   <stem>.weight.png                        fusion weight w (layout decoder)
 //   <stem>.summary.json                      camera height and its parts, timings, device, files
+// With --save-raw, also float32 .npy of every per-pixel fusion input (evaluation, ablations):
+//   <stem>.background.npy / .valid.npy / .weight.npy   D_b (metres), valid(D_b), w
+//   <stem>.prob_bg.npy / .prob_ir.npy                  σ(z_bg), σ(z_ir)
 // A failed image is reported and skipped (exit 1 at the end); a device or output failure stops.
 #include <cmath>
 #include <cstdio>
@@ -38,6 +41,7 @@ struct InferOptions {
   std::string device;
   bool force_resize = false;
   bool progress = false;
+  bool save_raw = false;
   int ply_stride = 1;
   double preview_max = 0.0;
 };
@@ -136,6 +140,19 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
       p = out(".weight.png");
       output::write_probability_png(p, r.fusion_weight, W, H);
       wrote("weight_png", p);
+    }
+    if (o.save_raw) {
+      const auto npy = [&](const char* suffix, const char* kind, const std::vector<float>& v) {
+        if (v.empty()) return;  // that decoder is absent
+        const std::string path = out(suffix);
+        output::write_npy_f32(path, v, W, H);
+        wrote(kind, path);
+      };
+      npy(".background.npy", "background_npy", r.background_depth);
+      npy(".valid.npy", "valid_npy", r.background_valid);
+      npy(".weight.npy", "weight_npy", r.fusion_weight);
+      npy(".prob_bg.npy", "prob_bg_npy", r.background_prob);
+      npy(".prob_ir.npy", "prob_ir_npy", r.irregular_prob);
     }
   });
   const double write_ms = ms_since(tw);
@@ -250,6 +267,8 @@ Command add_infer_command(CLI::App& app) {
   add_mode_option(*sub, o->mode);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1 (stretched to the input)");
+  sub->add_flag("--save-raw", o->save_raw,
+                "also write float32 .npy of D_b, valid, w, σ(z_bg), σ(z_ir) (evaluation, ablations)");
   sub->add_flag("--progress", o->progress, "show the progress bar also when stderr is not a terminal");
   sub->add_option("--ply-stride", o->ply_stride, "keep every N-th pixel in x and y in the point cloud")
       ->check(positive_number())
@@ -266,7 +285,8 @@ Command add_infer_command(CLI::App& app) {
       "  .layout.json .layout.png          layout (HorizonNet uv + per-column boundaries), overlay [layout decoder]\n"
       "  .mask_bg.png .mask_ir.png         region masks (8-bit probabilities) [region decoder]\n"
       "  .weight.png                       fusion weight w [layout decoder]\n"
-      "  .summary.json                     camera height and its parts, ceiling distance, timings, device\n\n" +
+      "  .summary.json                     camera height and its parts, ceiling distance, timings, device\n"
+      "  with --save-raw: .background.npy .valid.npy .weight.npy .prob_bg.npy .prob_ir.npy (float32)\n\n" +
       std::string(exit_code_help()));
   return {sub, [o] { return run_infer(*o); }};
 }

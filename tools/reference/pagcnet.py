@@ -118,7 +118,9 @@ def pano_upsample_w(x, s):
 
 
 class BatchNormEval(nn.Module):
-    """Eval-mode BatchNorm (running statistics, eps 1e-5); no num_batches_tracked buffer."""
+    """BatchNorm with eps 1e-5 and no num_batches_tracked buffer: running statistics in eval
+    mode (what the engine folds into the conv), batch statistics + momentum 0.1 updates while
+    training (tools/train)."""
 
     def __init__(self, c):
         super().__init__()
@@ -129,7 +131,7 @@ class BatchNormEval(nn.Module):
 
     def forward(self, x):
         return F.batch_norm(x, self.running_mean, self.running_var, self.weight, self.bias,
-                            training=False, momentum=0.0, eps=1e-5)
+                            training=self.training, momentum=0.1, eps=1e-5)
 
 
 class CircPadW(nn.Module):
@@ -349,16 +351,16 @@ class MultiheadSelfAttention(nn.Module):
         self.in_proj_bias = nn.Parameter(torch.zeros(3 * d))
         self.out_proj = nn.Linear(d, d)
 
-    def forward(self, x):                      # x: (L, D)
-        L, d = x.shape
+    def forward(self, x):                      # x: (B, L, D)
+        B, L, d = x.shape
         hd = d // self.h
         qkv = F.linear(x, self.in_proj_weight, self.in_proj_bias)
         q, k, v = qkv.split(d, dim=-1)
-        q = q.view(L, self.h, hd).transpose(0, 1) * (1.0 / math.sqrt(hd))
-        k = k.view(L, self.h, hd).transpose(0, 1)
-        v = v.view(L, self.h, hd).transpose(0, 1)
-        att = F.softmax(torch.bmm(q, k.transpose(1, 2)), dim=-1)
-        o = torch.bmm(att, v).transpose(0, 1).reshape(L, d)
+        q = q.view(B, L, self.h, hd).transpose(1, 2) * (1.0 / math.sqrt(hd))
+        k = k.view(B, L, self.h, hd).transpose(1, 2)
+        v = v.view(B, L, self.h, hd).transpose(1, 2)
+        att = F.softmax(torch.matmul(q, k.transpose(-1, -2)), dim=-1)
+        o = torch.matmul(att, v).transpose(1, 2).reshape(B, L, d)
         return self.out_proj(o)
 
 
@@ -371,7 +373,7 @@ class PreNormEncoderLayer(nn.Module):
         self.norm1 = nn.LayerNorm(d)
         self.norm2 = nn.LayerNorm(d)
 
-    def forward(self, x):                      # x: (L, D)
+    def forward(self, x):                      # x: (B, L, D)
         x = x + self.self_attn(self.norm1(x))
         return x + self.linear2(F.relu(self.linear1(self.norm2(x))))
 
@@ -395,9 +397,9 @@ class TransEn(nn.Module):
         self.register_buffer("pos", sinusoidal_pos(d, length))
         self.transen = TransEnStack(d, heads, ffn, layers)
 
-    def forward(self, x):                      # x: (1, D, L) → (1, D, L)
-        x = (x + self.pos)[0].t()              # (L, D)
-        return self.transen(x).t().unsqueeze(0)
+    def forward(self, x):                      # x: (B, D, L) → (B, D, L)
+        x = (x + self.pos).transpose(1, 2)     # (B, L, D)
+        return self.transen(x).transpose(1, 2)
 
 
 def upsample1d(cin, cout):
@@ -427,19 +429,22 @@ class LayoutDecoder(nn.Module):
         self.emb_shared_latent = upsample1d(d, UPSAMPLE1D_CH)
         self.modalities = nn.ModuleList([LayoutModality(UPSAMPLE1D_CH)])
 
-    def forward(self, feats, out, prefix="layout"):
+    def forward(self, feats, out=None, prefix="layout"):
+        """feats: pool_0..3 (B, c_i, h_i, w_i). Returns (B, 3, W): [corner, phi_c, phi_f];
+        `out` (batch 1) receives the intermediates."""
         e, br = self.decoder(feats)
-        for i, b in enumerate(br):
-            out[f"{prefix}_ehc_branch{i}"] = b[0]
-        out[f"{prefix}_ehc"] = e[0]
         t = self.horizon_refine(e)
-        out[f"{prefix}_transen"] = t[0]
         u = self.emb_shared_latent(t)
-        out[f"{prefix}_upsample1d"] = u[0]
+        if out is not None:
+            for i, b in enumerate(br):
+                out[f"{prefix}_ehc_branch{i}"] = b[0]
+            out[f"{prefix}_ehc"] = e[0]
+            out[f"{prefix}_transen"] = t[0]
+            out[f"{prefix}_upsample1d"] = u[0]
         mod = self.modalities[0]
         bon = mod.pred_bon(u)
         cor = mod.pred_cor(u)
-        return torch.cat([cor, bon], dim=1)[0]             # (3, W): [corner, phi_c, phi_f]
+        return torch.cat([cor, bon], dim=1)
 
 
 class PoseDecoder(nn.Module):
@@ -452,16 +457,18 @@ class PoseDecoder(nn.Module):
         self.head = nn.Sequential(nn.Linear(d, cfg["pose_hidden"]), nn.ReLU(),
                                   nn.Linear(cfg["pose_hidden"], 2))
 
-    def forward(self, feats, out, prefix="pose"):
+    def forward(self, feats, out=None, prefix="pose"):
+        """Returns (B, 2): [h_c, h_u]; `out` (batch 1) receives the intermediates."""
         e, br = self.decoder(feats)
-        for i, b in enumerate(br):
-            out[f"{prefix}_ehc_branch{i}"] = b[0]
-        out[f"{prefix}_ehc"] = e[0]
         t = self.horizon_refine(e)
-        out[f"{prefix}_transen"] = t[0]
-        pooled = t.mean(dim=2)                              # (1, D)
-        out[f"{prefix}_pooled"] = pooled[0]
-        return self.head(pooled)[0]                         # (2,): [h_c, h_u]
+        pooled = t.mean(dim=2)                              # (B, D)
+        if out is not None:
+            for i, b in enumerate(br):
+                out[f"{prefix}_ehc_branch{i}"] = b[0]
+            out[f"{prefix}_ehc"] = e[0]
+            out[f"{prefix}_transen"] = t[0]
+            out[f"{prefix}_pooled"] = pooled[0]
+        return self.head(pooled)
 
 
 # ----------------------------------------------------------------------------- PAGCNet
@@ -533,15 +540,35 @@ class PAGCNet(nn.Module):
     def forward(self, rgb, stages=True):
         """rgb: (1, 3, H, W) float32 in [0, 1]. Returns a dict of outputs (and stages)."""
         b, _, H, W = rgb.shape
-        if b != 1 or W != 2 * H or H % 32:
+        if b != 1:
             raise ValueError(f"expected (1, 3, H, 2H) with H a multiple of 32, got {tuple(rgb.shape)}")
+        out = {}
+        pred = self.predict(rgb, out if stages else None)
+        out["depth"] = pred["depth"][0]
+        for k in ("seg_bg", "seg_ir", "layout", "pose"):
+            if k in pred:
+                out[k] = pred[k][0]
+        if not stages:
+            out = {k: v for k, v in out.items() if k in ("input", "depth", "seg_bg", "seg_ir",
+                                                         "layout", "pose")}
+        return {k: v.contiguous() for k, v in out.items()}
+
+    def predict(self, rgb, stages=None):
+        """Batched forward with autograd (training and batch inference). rgb: (B, 3, H, W) in
+        [0, 1]. Returns depth (B, H, W), seg_bg / seg_ir logits (B, H, W), layout (B, 3, W),
+        pose (B, 2) for the decoders present. `stages` (a dict, batch 1 only) receives every
+        stage tensor, named as in tests/data/README.md."""
+        b, _, H, W = rgb.shape
+        if W != 2 * H or H % 32:
+            raise ValueError(f"expected (B, 3, H, 2H) with H a multiple of 32, got {tuple(rgb.shape)}")
         if self.decoders and H != self.cfg["img_h"]:
             raise ValueError(f"decoders are tied to img_h={self.cfg['img_h']}, got H={H}")
-        out = {}
-        keep = (lambda k, t: out.__setitem__(k, t[0].reshape(hw[0], hw[1], -1))) if stages \
-            else (lambda k, t: None)
+        out = stages
+        keep = (lambda k, t: out.__setitem__(k, t[0].reshape(hw[0], hw[1], -1))) \
+            if out is not None else (lambda k, t: None)
         x = self.normalise(rgb.float())
-        out["input"] = x[0].permute(1, 2, 0).contiguous()
+        if out is not None:
+            out["input"] = x[0].permute(1, 2, 0).contiguous()
         h, w = H // 2, W // 2
         hw = (h, w)
         y = self.input_proj(x)
@@ -549,7 +576,7 @@ class PAGCNet(nn.Module):
         skips, pools = [], []
         for i in range(4):
             hw = (h, w)
-            taps = {} if (i == 0 and stages) else None
+            taps = {} if (i == 0 and out is not None) else None
             y = getattr(self, f"encoderlayer_{i}")(y, h, w, self.ref(h, w), taps)
             if taps:
                 for k, t in taps.items():
@@ -572,22 +599,19 @@ class PAGCNet(nn.Module):
             y = getattr(self, f"decoderlayer_{i}")(y, h, w, self.ref(h, w))
             keep(f"decoderlayer_{i}", y)
         fhat = y
-        d = self.output_proj(fhat, h, w)                    # (1, 1, H, W)
-        if stages:
+        d = self.output_proj(fhat, h, w)                    # (B, 1, H, W)
+        if out is not None:
             out["output_proj"] = d[0].permute(1, 2, 0).contiguous()   # (H, W, 1)
-        out["depth"] = d[0, 0]
+        pred = {"depth": d[:, 0]}
         if "seg" in self.decoders:
             f = tokens_to_chw(fhat, h, w)
-            out["seg_bg"] = self.seg_bg(f)[0, 0]
-            out["seg_ir"] = self.seg_ir(f)[0, 0]
+            pred["seg_bg"] = self.seg_bg(f)[:, 0]
+            pred["seg_ir"] = self.seg_ir(f)[:, 0]
         if "layout" in self.decoders:
-            out["layout"] = self.layout(pools, out)
+            pred["layout"] = self.layout(pools, out)
         if "pose" in self.decoders:
-            out["pose"] = self.pose(pools, out)
-        if not stages:
-            out = {k: v for k, v in out.items() if k in ("input", "depth", "seg_bg", "seg_ir",
-                                                         "layout", "pose")}
-        return {k: v.contiguous() for k, v in out.items()}
+            pred["pose"] = self.pose(pools, out)
+        return pred
 
 
 def expected_state_dict_shapes(cfg, decoders=DECODERS, with_pos=True):

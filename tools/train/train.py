@@ -1,0 +1,233 @@
+#!/usr/bin/python3
+"""Train PAGCNet on pagc-synth panoramas and export the engine's weights (issue 7).
+
+    /usr/bin/python3 tools/train/train.py --config tools/train/config_default.json \\
+        --out runs/default [--hours 2 | --steps N] [--device auto|cpu|cuda]
+
+The model is the project's PyTorch reference (tools/reference/pagcnet.py, matched to the
+official modules stage by stage), so the exported safetensors load in the engine unchanged.
+Data: pagc-synth samples, rendered on first use into the config's data folders (seed ranges in
+the config; the held-out evaluation seeds of docs/RESULTS.md are never used here).
+
+Schedule: the paper pre-trains the layout decoder first, then trains everything. Phase 1
+(layout_pretrain_frac of the budget) optimises the backbone + layout decoder on the layout loss
+alone; phase 2 optimises all heads with the total loss. Each phase runs its own one-cycle
+learning rate (cosine warm-up over 10 %, cosine decay to lr/1e3). With --hours the schedule
+follows elapsed time (so a budget on a shared CPU ends on time); with --steps it follows steps
+(reproducible; what a GPU run should use).
+
+Writes to --out: train_log.jsonl (one JSON object per logged step), checkpoint.pt (resumable
+with --resume), model.safetensors (F16, `pagc.config` + `pagc.training` metadata) at every
+checkpoint and at the end.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import torch
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "tools", "reference"))
+sys.path.insert(0, HERE)
+
+import pagcnet  # noqa: E402
+from export_weights import export_safetensors  # noqa: E402
+from losses import total_loss  # noqa: E402
+from model_init import build_model  # noqa: E402
+from synth_dataset import SynthDataset  # noqa: E402
+
+
+def one_cycle(p, lr_max, warm=0.1, final_div=1e3, start_div=25.0):
+    """Learning rate at progress p in [0, 1] of a phase (cosine one-cycle, like OneCycleLR)."""
+    p = min(max(p, 0.0), 1.0)
+    if p < warm:
+        a = p / warm
+        lo = lr_max / start_div
+        return lo + (lr_max - lo) * 0.5 * (1 - math.cos(math.pi * a))
+    a = (p - warm) / (1 - warm)
+    lo = lr_max / final_div
+    return lo + (lr_max - lo) * 0.5 * (1 + math.cos(math.pi * a))
+
+
+def render_if_missing(synth, folder, seed, count, height):
+    done = 0
+    if os.path.isdir(folder):
+        done = sum(os.path.isfile(os.path.join(folder, n, "meta.json")) for n in os.listdir(folder))
+    if done >= count:
+        return
+    if not synth or not os.path.isfile(synth):
+        raise SystemExit(f"train: {folder} has {done} of {count} samples and no pagc-synth "
+                         f"binary was given (--synth build/bin/pagc-synth)")
+    print(f"rendering {count} samples (seed {seed}..) into {folder}", flush=True)
+    subprocess.run([synth, "--out", folder, "--seed", str(seed), "--count", str(count),
+                    "--height", str(height), "--quiet"], check=True)
+
+
+def batches(ds, batch, seed, device):
+    """Endless shuffled batches; a new augmentation draw every epoch."""
+    rng = np.random.default_rng(seed)
+    while True:
+        order = rng.permutation(len(ds))
+        for s in range(0, len(order) - batch + 1, batch):
+            items = [ds[int(i)] for i in order[s:s + batch]]
+            yield {k: torch.stack([it[k] for it in items]).to(device) for k in items[0]}
+        ds.epoch += 1
+
+
+@torch.no_grad()
+def validate(model, ds, device, batch=8):
+    model.eval()
+    sums, n = {}, 0
+    for s in range(0, len(ds), batch):
+        items = [ds[i] for i in range(s, min(s + batch, len(ds)))]
+        b = {k: torch.stack([it[k] for it in items]).to(device) for k in items[0]}
+        pred = model.predict(b["rgb"])
+        _, parts = total_loss(pred, b)
+        err = (pred["pose"] - b["pose"]).abs().mean(0)
+        parts["hc_mae"], parts["hu_mae"] = float(err[0]), float(err[1])
+        for k, v in parts.items():
+            sums[k] = sums.get(k, 0.0) + v * len(items)
+        n += len(items)
+    model.train()
+    return {k: v / n for k, v in sums.items()}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--config", required=True)
+    ap.add_argument("--out", required=True)
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--hours", type=float, help="wall-clock budget (schedule follows time)")
+    g.add_argument("--steps", type=int, help="optimizer steps (schedule follows steps)")
+    ap.add_argument("--device", default="auto", choices=["auto", "cpu", "cuda"])
+    ap.add_argument("--threads", type=int, default=int(os.environ.get("PAGC_TRAIN_THREADS", 2)))
+    ap.add_argument("--synth", default=os.path.join(ROOT, "build", "bin", "pagc-synth"))
+    ap.add_argument("--resume", action="store_true")
+    args = ap.parse_args()
+    with open(args.config) as f:
+        cfg = json.load(f)
+    if args.hours is None and args.steps is None:
+        args.hours = cfg["train"]["hours"]
+    torch.set_num_threads(args.threads)
+    device = ("cuda" if torch.cuda.is_available() else "cpu") if args.device == "auto" else args.device
+    os.makedirs(args.out, exist_ok=True)
+    tr, data = cfg["train"], cfg["data"]
+    H = cfg["model"]["img_h"]
+    def data_path(p):
+        return p if os.path.isabs(p) else os.path.normpath(os.path.join(ROOT, p))
+    render_if_missing(args.synth, data_path(data["train_dir"]), data["train_seed"],
+                      data["train_count"], H)
+    render_if_missing(args.synth, data_path(data["val_dir"]), data["val_seed"],
+                      data["val_count"], H)
+    train_ds = SynthDataset(data_path(data["train_dir"]), augment_data=True, seed=tr["seed"])
+    val_ds = SynthDataset(data_path(data["val_dir"]), augment_data=False)
+
+    torch.manual_seed(tr["seed"])
+    model = build_model(cfg["model"]).to(device)
+    model.train()
+    nparam = sum(p.numel() for p in model.parameters())
+    opt = torch.optim.Adam(model.parameters(), lr=tr["lr"], weight_decay=tr.get("weight_decay", 0))
+    step, elapsed0 = 0, 0.0
+    ckpt_path = os.path.join(args.out, "checkpoint.pt")
+    if args.resume and os.path.isfile(ckpt_path):
+        ck = torch.load(ckpt_path, map_location=device)
+        model.load_state_dict(ck["model"])
+        opt.load_state_dict(ck["opt"])
+        step, elapsed0 = ck["step"], ck["elapsed"]
+        train_ds.epoch = ck.get("epoch", 0)
+        print(f"resumed at step {step}, {elapsed0 / 60:.1f} min", flush=True)
+    log = open(os.path.join(args.out, "train_log.jsonl"), "a")
+    header = {"event": "start", "device": device, "threads": args.threads, "params": nparam,
+              "train_samples": len(train_ds), "val_samples": len(val_ds), "config": cfg,
+              "budget": {"hours": args.hours, "steps": args.steps}, "torch": torch.__version__}
+    log.write(json.dumps(header) + "\n")
+    log.flush()
+    print(f"device {device}, {args.threads} threads, {nparam / 1e6:.2f} M parameters, "
+          f"{len(train_ds)} train / {len(val_ds)} val samples", flush=True)
+
+    frac1 = tr["layout_pretrain_frac"]
+    t0 = time.time() - elapsed0
+    last_ckpt = time.time()
+    smooth = {}
+    skipped = 0
+    it = batches(train_ds, tr["batch"], tr["seed"] + step, device)
+
+    def progress():
+        if args.steps:
+            return step / args.steps
+        return (time.time() - t0) / (args.hours * 3600.0)
+
+    def save(final=False):
+        torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "step": step,
+                    "elapsed": time.time() - t0, "epoch": train_ds.epoch}, ckpt_path + ".tmp")
+        os.replace(ckpt_path + ".tmp", ckpt_path)
+        v = validate(model, val_ds, device)
+        info = {"steps": step, "minutes": round((time.time() - t0) / 60, 1), "device": device,
+                "train_samples": len(train_ds), "final": final,
+                "val": {k: round(x, 5) for k, x in v.items()}}
+        export_safetensors(model, os.path.join(args.out, "model.safetensors"), info,
+                           dtype=cfg["export"]["dtype"])
+        rec = {"event": "checkpoint", "step": step, "elapsed_s": round(time.time() - t0, 1),
+               "val": v}
+        log.write(json.dumps(rec) + "\n")
+        log.flush()
+        print(f"checkpoint step {step}: val " + " ".join(f"{k} {x:.4f}" for k, x in v.items()),
+              flush=True)
+
+    while progress() < 1.0:
+        p = progress()
+        layout_only = p < frac1
+        phase_p = p / frac1 if layout_only else (p - frac1) / (1 - frac1)
+        lr = one_cycle(phase_p, tr["lr"])
+        for gparam in opt.param_groups:
+            gparam["lr"] = lr
+        batch = next(it)
+        ts = time.time()
+        pred = model.predict(batch["rgb"])
+        loss, parts = total_loss(pred, batch, layout_only=layout_only)
+        opt.zero_grad(set_to_none=True)
+        if not torch.isfinite(loss):
+            skipped += 1
+            log.write(json.dumps({"event": "skip", "step": step, "why": "non-finite loss",
+                                  "loss": parts}) + "\n")
+            if skipped > 20:
+                raise SystemExit("train: more than 20 non-finite losses; lower the lr")
+            continue
+        loss.backward()
+        gnorm = torch.nn.utils.clip_grad_norm_(model.parameters(), tr["clip_grad"])
+        if not torch.isfinite(gnorm):
+            skipped += 1
+            log.write(json.dumps({"event": "skip", "step": step, "why": "non-finite gradient"})
+                      + "\n")
+            continue
+        opt.step()
+        step += 1
+        for k, v in parts.items():
+            smooth[k] = v if k not in smooth else 0.95 * smooth[k] + 0.05 * v
+        if step % tr["log_every"] == 0 or step == 1:
+            rec = {"event": "step", "step": step, "elapsed_s": round(time.time() - t0, 1),
+                   "phase": "layout" if layout_only else "joint", "lr": lr,
+                   "step_s": round(time.time() - ts, 3),
+                   "loss": {k: round(v, 5) for k, v in parts.items()},
+                   "loss_ema": {k: round(v, 5) for k, v in smooth.items()}}
+            log.write(json.dumps(rec) + "\n")
+            log.flush()
+            print(f"step {step} {rec['phase']} {rec['elapsed_s'] / 60:.1f} min lr {lr:.2e} "
+                  + " ".join(f"{k} {v:.4f}" for k, v in smooth.items()), flush=True)
+        if time.time() - last_ckpt > tr["checkpoint_minutes"] * 60:
+            save()
+            last_ckpt = time.time()
+    save(final=True)
+    log.write(json.dumps({"event": "end", "step": step,
+                          "elapsed_s": round(time.time() - t0, 1)}) + "\n")
+    log.close()
+
+
+if __name__ == "__main__":
+    main()
