@@ -73,6 +73,17 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
   }
   {
     ojson g = ojson::object();
+    put(g, "factor", s.scale_factor);
+    put(g, "camera_height_given_m", s.scale_camera_height_given_m);
+    put(g, "camera_height_estimated_m", s.scale_camera_height_estimated_m);
+    if (s.scale_factor)
+      g["note"] = s.scale_camera_height_given_m
+                      ? "metric outputs and 'room' are rescaled by factor = given / estimated camera height"
+                      : "metric outputs are in the network's own scale (no --camera-height)";
+    put_group(j, "metric_scale", g);
+  }
+  {
+    ojson g = ojson::object();
     put(g, "mode", s.layout_mode);
     put(g, "valid", s.layout_valid);
     put(g, "corners", s.layout_corners);

@@ -11,6 +11,7 @@
 //   "device": "...",
 //   "camera_height_m":    {"value", "pose", "geometry", "source", "valid_columns"},
 //   "ceiling_distance_m": {"value", "pose", "geometry", "kappa", "source"},
+//   "metric_scale": {"factor", "camera_height_given_m", "camera_height_estimated_m", "note"},
 //   "layout": {"mode", "valid", "corners", "note"},
 //   "timings_ms": {"<stage>": ms, ..., "total": ms},   in the order given
 //   "outputs": {"<kind>": "<path>", ...},              in the order given
@@ -48,6 +49,12 @@ struct InferenceSummary {
   std::optional<double> ceiling_distance_geo_m;
   std::optional<double> kappa;  // h_u / h_c from the layout
   std::string ceiling_source;   // "kappa", "depth", "pose", "none"
+  // The two groups above are the network's estimates. With a known camera height M
+  // (--camera-height) every metric output file and the "room" group are rescaled by
+  // factor = M / h_c; without one the factor is 1 (the network's own scale).
+  std::optional<double> scale_factor;
+  std::optional<double> scale_camera_height_given_m;      // M
+  std::optional<double> scale_camera_height_estimated_m;  // h_c it replaced
 
   std::string layout_mode;            // "raw", "manhattan", ...
   std::optional<bool> layout_valid;

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <map>
 
+#include "pipeline/api/metric_scale.h"
 #include "pipeline/output/depth_png.h"
 #include "pipeline/output/depth_preview.h"
 #include "pipeline/output/layout_json.h"
@@ -44,6 +45,7 @@ struct InferOptions {
   bool save_raw = false;
   int ply_stride = 1;
   double preview_max = 0.0;
+  double camera_height = 0.0;  // > 0: known camera height, metres (metric scale)
 };
 
 // Output stems, unique within the batch.
@@ -81,11 +83,34 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
   const double decode_ms = ms_since(t0);
   const int H = model.input_height(), W = model.input_width();
   const RgbImage sized = (image.width == W && image.height == H) ? image : resize_rgb(image, W, H);
-  const Result r = model.run(sized);
+  Result r = model.run(sized);
   const ModelConfig& cfg = model.config();
 
-  const auto tw = Clock::now();
   output::InferenceSummary s;
+  // The estimates as the network gave them, before any --camera-height rescaling.
+  const bool has_layout = r.layout.has_value(), has_pose = r.pose_camera_height.has_value();
+  s.camera_height_m = finite_or_null(r.camera_height);
+  if (r.pose_camera_height) s.camera_height_pose_m = *r.pose_camera_height;
+  if (r.geometric_camera_height) s.camera_height_geo_m = *r.geometric_camera_height;
+  s.camera_height_source = height_source_name(r.height_source, has_layout, has_pose);
+  if (has_layout) s.valid_columns = r.columns_used;
+  s.ceiling_distance_m = finite_or_null(r.ceiling_distance);
+  if (r.pose_ceiling_distance) s.ceiling_distance_pose_m = *r.pose_ceiling_distance;
+  if (r.geometric_ceiling_distance) s.ceiling_distance_geo_m = *r.geometric_ceiling_distance;
+  if (r.kappa) s.kappa = *r.kappa;
+  s.ceiling_source = ceiling_source_name(r.ceiling_source);
+  if (o.camera_height > 0.0) {
+    // Refuses (this image fails) when the estimate is undefined: see metric_scale.h.
+    const double factor = metric_scale_factor(r.camera_height, o.camera_height);
+    s.scale_camera_height_given_m = o.camera_height;
+    s.scale_camera_height_estimated_m = r.camera_height;
+    s.scale_factor = factor;
+    apply_metric_scale(r, factor);
+  } else {
+    s.scale_factor = 1.0;
+  }
+
+  const auto tw = Clock::now();
   const auto out = [&](const std::string& suffix) { return (fs::path(o.output) / (stem + suffix)).string(); };
   const auto wrote = [&](const std::string& kind, const std::string& path) { s.outputs.emplace_back(kind, path); };
 
@@ -166,17 +191,6 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
   s.model_name = fs::path(o.model).stem().string();
   s.model_variant = describe(cfg);
   s.device = engine.device().banner();
-  const bool has_layout = r.layout.has_value(), has_pose = r.pose_camera_height.has_value();
-  s.camera_height_m = finite_or_null(r.camera_height);
-  if (r.pose_camera_height) s.camera_height_pose_m = *r.pose_camera_height;
-  if (r.geometric_camera_height) s.camera_height_geo_m = *r.geometric_camera_height;
-  s.camera_height_source = height_source_name(r.height_source, has_layout, has_pose);
-  if (has_layout) s.valid_columns = r.columns_used;
-  s.ceiling_distance_m = finite_or_null(r.ceiling_distance);
-  if (r.pose_ceiling_distance) s.ceiling_distance_pose_m = *r.pose_ceiling_distance;
-  if (r.geometric_ceiling_distance) s.ceiling_distance_geo_m = *r.geometric_ceiling_distance;
-  if (r.kappa) s.kappa = *r.kappa;
-  s.ceiling_source = ceiling_source_name(r.ceiling_source);
   s.layout_mode = o.mode;
   if (has_layout) {
     const auto& dec = r.layout->decoded;
@@ -273,6 +287,11 @@ Command add_infer_command(CLI::App& app) {
   sub->add_option("--ply-stride", o->ply_stride, "keep every N-th pixel in x and y in the point cloud")
       ->check(positive_number())
       ->capture_default_str();
+  sub->add_option("--camera-height", o->camera_height,
+                  "known camera height above the floor, metres: every metric output (depth, D_b, point cloud, "
+                  "meshes, room numbers) is rescaled by M / h_c, h_c the estimate; an image whose estimate is "
+                  "undefined fails")
+      ->check(positive_number());
   sub->add_option("--preview-max", o->preview_max,
                   "preview colour range [0, M] metres (default: 2-98 % percentiles of the depth)")
       ->check(non_negative_number());
