@@ -26,6 +26,7 @@
 #include "pipeline/geometry/analytic_scenes.h"
 #include "pipeline/geometry/layout_corners.h"
 #include "pipeline/geometry/layout_decode.h"
+#include "pipeline/geometry/room_measurements.h"
 #include "pipeline/output/atomic_file.h"
 #include "pipeline/output/depth_png.h"
 #include "pipeline/output/depth_preview.h"
@@ -944,4 +945,27 @@ TEST(SummaryJson, FieldsOrderAndOmissions) {
   const std::string q = dir.file("nope/summary.json");
   expect_error([&] { write_summary_json(q, s); }, ErrorKind::BadFile, {q});
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"summary.json"});
+}
+
+TEST(SummaryJson, RoomGroupWithAxesAndCorners) {
+  const geometry::AnalyticRoom box = geometry::box_room();
+  InferenceSummary s;
+  s.scale_factor = 1.25;
+  s.scale_camera_height_given_m = 1.5;
+  s.scale_camera_height_estimated_m = 1.2;
+  s.room = geometry::measure_room(box.plan, box.h_c, box.h_u);
+  const nlohmann::ordered_json j = make_summary_json(s);
+  EXPECT_EQ(j["metric_scale"]["factor"], 1.25);
+  EXPECT_EQ(j["metric_scale"]["camera_height_given_m"], 1.5);
+  EXPECT_EQ(j["metric_scale"]["camera_height_estimated_m"], 1.2);
+  const auto& r = j["room"];
+  EXPECT_NE(r["axes"].get<std::string>().find("y down"), std::string::npos);
+  EXPECT_NEAR(r["ceiling_height_m"].get<double>(), 2.8, 1e-12);
+  EXPECT_NEAR(r["floor_area_m2"].get<double>(), 20.0, 1e-12);
+  EXPECT_NEAR(r["perimeter_m"].get<double>(), 18.0, 1e-12);
+  ASSERT_EQ(r["wall_lengths_m"].size(), 4u);
+  EXPECT_NEAR(r["wall_lengths_m"][1].get<double>(), 5.0, 1e-12);
+  ASSERT_EQ(r["floor_corners_m"].size(), 4u);
+  EXPECT_EQ(r["floor_corners_m"][2], nlohmann::ordered_json::parse("[2.8, 1.5, 3.1]"));
+  EXPECT_EQ(r["ceiling_corners_m"][0], nlohmann::ordered_json::parse("[-1.2, -1.3, -1.9]"));
 }

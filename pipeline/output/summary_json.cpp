@@ -7,6 +7,10 @@
 
 namespace pagc::output {
 
+const char* const kRoomAxes =
+    "camera frame, metres, camera at the origin: x right, y down (floor at y = +camera_height_m, ceiling at "
+    "y = -ceiling_distance_m), z forward (the image's centre column); wall k joins corner k to corner k+1";
+
 namespace {
 
 using ojson = nlohmann::ordered_json;
@@ -89,6 +93,28 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
     put(g, "corners", s.layout_corners);
     put(g, "note", s.layout_note);
     put_group(j, "layout", g);
+  }
+  if (s.room) {
+    const geometry::RoomMeasurements& m = *s.room;
+    const auto num = [](double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); };
+    const auto points = [&](const std::vector<Eigen::Vector3d>& pts) {
+      ojson a = ojson::array();
+      for (const auto& p : pts) a.push_back({num(p.x()), num(p.y()), num(p.z())});
+      return a;
+    };
+    ojson g;
+    g["axes"] = kRoomAxes;
+    g["camera_height_m"] = num(m.camera_height);
+    g["ceiling_distance_m"] = num(m.ceiling_distance);
+    g["ceiling_height_m"] = num(m.ceiling_height);
+    g["floor_area_m2"] = num(m.floor_area);
+    g["perimeter_m"] = num(m.perimeter);
+    ojson walls = ojson::array();
+    for (double l : m.wall_lengths) walls.push_back(num(l));
+    g["wall_lengths_m"] = walls;
+    g["floor_corners_m"] = points(m.floor_corners);
+    g["ceiling_corners_m"] = points(m.ceiling_corners);
+    j["room"] = std::move(g);
   }
   {
     ojson g = ojson::object();

@@ -13,6 +13,10 @@
 //   "ceiling_distance_m": {"value", "pose", "geometry", "kappa", "source"},
 //   "metric_scale": {"factor", "camera_height_given_m", "camera_height_estimated_m", "note"},
 //   "layout": {"mode", "valid", "corners", "note"},
+//   "room": {"axes", "camera_height_m", "ceiling_distance_m", "ceiling_height_m", "floor_area_m2",
+//            "perimeter_m", "wall_lengths_m": [...], "floor_corners_m": [[x, y, z], ...],
+//            "ceiling_corners_m": [...]}      from the decoded polygon (room_measurements.h),
+//            after metric_scale; "axes" states the frame (x right, y down, z forward)
 //   "timings_ms": {"<stage>": ms, ..., "total": ms},   in the order given
 //   "outputs": {"<kind>": "<path>", ...},              in the order given
 //   "warnings": ["...", ...],
@@ -26,6 +30,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "pipeline/geometry/room_measurements.h"
 
 namespace pagc::output {
 
@@ -60,6 +66,7 @@ struct InferenceSummary {
   std::optional<bool> layout_valid;
   std::optional<int> layout_corners;
   std::string layout_note;
+  std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon
 
   std::vector<std::pair<std::string, double>> timings_ms;  // stage → milliseconds
   std::optional<double> total_ms;
@@ -67,6 +74,9 @@ struct InferenceSummary {
   std::vector<std::string> warnings;
   nlohmann::json extra;  // null: left out
 };
+
+// The frame sentence written as "room"."axes".
+extern const char* const kRoomAxes;
 
 nlohmann::ordered_json make_summary_json(const InferenceSummary& s);
 // Atomic (atomic_file.h), indented by 2.

@@ -18,6 +18,7 @@
 #include <map>
 
 #include "pipeline/api/metric_scale.h"
+#include "pipeline/geometry/room_measurements.h"
 #include "pipeline/output/depth_png.h"
 #include "pipeline/output/depth_preview.h"
 #include "pipeline/output/layout_json.h"
@@ -197,6 +198,12 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     s.layout_valid = dec.valid;
     s.layout_corners = static_cast<int>(dec.corners.corners.size());
     s.layout_note = dec.note;
+    // Room numbers in output units (after --camera-height), from the decoded polygon.
+    if (dec.valid && std::isfinite(r.camera_height) && r.camera_height > 0 && std::isfinite(r.ceiling_distance) &&
+        r.ceiling_distance > 0)
+      s.room = geometry::measure_room(dec.metric_plan(r.camera_height), r.camera_height, r.ceiling_distance);
+    else
+      s.warnings.push_back("room numbers left out: no valid layout polygon or an undefined h_c / h_u");
     if (o.mode == "manhattan" && !r.used_polygon)
       s.warnings.push_back("manhattan: no valid polygon, the raw per-column layout was used");
   } else {
