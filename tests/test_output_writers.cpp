@@ -663,6 +663,27 @@ TEST(PointCloudPly, StrideAndMaxDepth) {
   }
 }
 
+TEST(PointCloudPly, PoleMasksLeaveOutRowsNearTheZenithAndNadir) {
+  // 8 rows 22.5° apart, centres 11.25° off the poles: zenith 30° masks row 0 (11.25°; row 1 is
+  // at 33.75°), nadir 40° masks rows 7 and 6 (11.25°, 33.75°).
+  const int W = 16, H = 8;
+  const RgbImage img = test_image(W, H);
+  const std::vector<float> d(W * H, 2.0f);
+  PointCloudOptions o;
+  o.mask.zenith_deg = 30.0;
+  o.mask.nadir_deg = 40.0;
+  const PlyFile f = parse_ply(encode_point_cloud_ply(d, img, o));
+  EXPECT_EQ(f.vertices, 5 * W);  // rows 1..5
+  ASSERT_EQ(f.body.size(), static_cast<size_t>(5 * W) * 15);
+  double r[3];
+  expected_ray(0, 1, W, H, r);  // the first vertex is row 1's first pixel
+  EXPECT_NEAR(f32_le(f.body.data() + 4), 2.0 * r[1], 1e-6);
+  const std::string text(reinterpret_cast<const char*>(encode_point_cloud_ply(d, img).data()), 400);
+  EXPECT_NE(text.find("comment pagc axes: metres, camera at the origin, x right, y DOWN"), std::string::npos);
+  o.mask.nadir_deg = 180.0;
+  expect_error([&] { encode_point_cloud_ply(d, img, o); }, ErrorKind::InvalidArgument, {"pole mask"});
+}
+
 TEST(PointCloudPly, BadInputsThrowAndLeaveNothing) {
   TempDir dir;
   const std::string p = dir.file("cloud.ply");

@@ -6,6 +6,7 @@
 #include "engine/error.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/output/atomic_file.h"
+#include "pipeline/output/axis_convention.h"
 #include "pipeline/output/grid_check.h"
 
 namespace pagc::output {
@@ -25,19 +26,24 @@ std::vector<uint8_t> encode(const std::vector<float>& depth_m, const RgbImage& i
     throw Error(ErrorKind::InvalidArgument, label + ": max_depth_m must be finite and >= 0");
 
   const int W = image.width, H = image.height;
+  if (!(o.mask.zenith_deg >= 0.0 && o.mask.zenith_deg < 180.0 && o.mask.nadir_deg >= 0.0 && o.mask.nadir_deg < 180.0))
+    throw Error(ErrorKind::InvalidArgument, label + ": pole mask angles must be in [0, 180) degrees");
   auto keep = [&](float d) {
     return std::isfinite(d) && d > 0.0f && (o.max_depth_m <= 0.0 || d <= o.max_depth_m);
   };
+  std::vector<uint8_t> row_kept(H);
+  for (int y = 0; y < H; ++y) row_kept[y] = !o.mask.masks(geometry::latitude(y, H));
   int64_t n = 0;
   for (int y = 0; y < H; y += o.stride)
     for (int x = 0; x < W; x += o.stride)
-      if (keep(depth_m[static_cast<size_t>(y) * W + x])) ++n;
+      if (row_kept[y] && keep(depth_m[static_cast<size_t>(y) * W + x])) ++n;
   if (vertices) *vertices = n;
 
   const std::string header =
       "ply\n"
       "format binary_little_endian 1.0\n"
-      "comment pagc point cloud: metres, camera frame x right, y down, z forward (GEOMETRY.md 1.2)\n"
+      "comment pagc point cloud\n"
+      "comment " + std::string(kAxisConvention) + "\n"
       "comment source grid " + std::to_string(W) + "x" + std::to_string(H) + ", stride " +
       std::to_string(o.stride) + "\n"
       "element vertex " + std::to_string(n) + "\n"
@@ -62,7 +68,7 @@ std::vector<uint8_t> encode(const std::vector<float>& depth_m, const RgbImage& i
     for (int x = 0; x < W; x += o.stride) {
       const size_t i = static_cast<size_t>(y) * W + x;
       const float d = depth_m[i];
-      if (!keep(d)) continue;
+      if (!row_kept[y] || !keep(d)) continue;
       const double D = d;
       put_f32(D * t.cos_phi[y] * t.sin_theta[x]);
       put_f32(D * t.sin_phi[y]);

@@ -19,12 +19,17 @@
 
 #include "pipeline/api/metric_scale.h"
 #include "pipeline/geometry/room_measurements.h"
+#include "pipeline/output/axis_convention.h"
+#include "pipeline/output/depth_mesh.h"
 #include "pipeline/output/depth_png.h"
 #include "pipeline/output/depth_preview.h"
 #include "pipeline/output/layout_json.h"
 #include "pipeline/output/layout_overlay.h"
 #include "pipeline/output/mask_png.h"
+#include "pipeline/output/mesh_obj.h"
+#include "pipeline/output/mesh_ply.h"
 #include "pipeline/output/npy_writer.h"
+#include "pipeline/output/png_file.h"
 #include "pipeline/output/point_cloud_ply.h"
 #include "pipeline/output/summary_json.h"
 #include "tools/pagc/cli_common.h"
@@ -45,6 +50,8 @@ struct InferOptions {
   bool progress = false;
   bool save_raw = false;
   int ply_stride = 1;
+  int mesh_stride = 2;
+  double mask_zenith = 0.0, mask_nadir = 0.0;  // degrees around the poles left out of the 3D outputs
   double preview_max = 0.0;
   double camera_height = 0.0;  // > 0: known camera height, metres (metric scale)
 };
@@ -133,11 +140,33 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     p = out(".preview.png");
     output::write_depth_preview_png(p, r.fused_depth, W, H, po);
     wrote("preview_png", p);
+    const geometry::PoleMask pole_mask{o.mask_zenith, o.mask_nadir};
     output::PointCloudOptions pc;
     pc.stride = o.ply_stride;
+    pc.mask = pole_mask;
     p = out(".points.ply");
     output::write_point_cloud_ply(p, r.fused_depth, sized, pc);
     wrote("points_ply", p);
+    // The panorama as given: the texture of both meshes (uv are fractions, any size fits).
+    const std::string texture_name = stem + ".texture.png";
+    p = out(".texture.png");
+    output::write_png(p, output::bgr_mat_from_rgb(image, "texture", p));
+    wrote("texture_png", p);
+    output::DepthMeshOptions mo;
+    mo.stride = o.mesh_stride;
+    mo.mask = pole_mask;
+    const geometry::TriangleMesh mesh = output::build_depth_mesh(r.fused_depth, sized, mo);
+    const std::vector<std::string> mesh_comments = {
+        "pagc depth mesh of D_f: grid stride " + std::to_string(o.mesh_stride) +
+            ", faces across depth jumps dropped, counter-clockwise seen from the camera (normals toward it)",
+        output::kAxisConvention};
+    p = out(".mesh.ply");
+    output::write_mesh_ply(p, mesh, mesh_comments);
+    wrote("mesh_ply", p);
+    p = out(".mesh.obj");
+    output::write_mesh_obj(p, out(".mesh.mtl"), texture_name, mesh, mesh_comments);
+    wrote("mesh_obj", p);
+    wrote("mesh_mtl", out(".mesh.mtl"));
     if (r.layout) {
       output::LayoutColumns cols;
       cols.height = H;
@@ -299,6 +328,17 @@ Command add_infer_command(CLI::App& app) {
                   "meshes, room numbers) is rescaled by M / h_c, h_c the estimate; an image whose estimate is "
                   "undefined fails")
       ->check(positive_number());
+  sub->add_option("--mesh-stride", o->mesh_stride, "keep every N-th pixel in x and y in the depth mesh")
+      ->check(positive_number())
+      ->capture_default_str();
+  sub->add_option("--mask-zenith", o->mask_zenith,
+                  "leave pixels within DEG of the top pole out of the point cloud and the depth mesh")
+      ->check(CLI::Range(0.0, 89.999))
+      ->capture_default_str();
+  sub->add_option("--mask-nadir", o->mask_nadir,
+                  "leave pixels within DEG of the bottom pole (tripod) out of the point cloud and the depth mesh")
+      ->check(CLI::Range(0.0, 89.999))
+      ->capture_default_str();
   sub->add_option("--preview-max", o->preview_max,
                   "preview colour range [0, M] metres (default: 2-98 % percentiles of the depth)")
       ->check(non_negative_number());
@@ -307,12 +347,16 @@ Command add_infer_command(CLI::App& app) {
       "  .depth.png .depth.npy             fused depth D_f: uint16 millimetres (0 invalid) / float32 metres\n"
       "  .depth_pred.png .depth_pred.npy   network depth D_p, the same\n"
       "  .preview.png                      D_f colourised\n"
-      "  .points.ply                       D_f as a binary point cloud coloured by the image (y down)\n"
+      "  .points.ply                       D_f as a binary point cloud coloured by the image\n"
+      "  .mesh.ply .mesh.obj .mesh.mtl     D_f as a triangle mesh: vertex colours (PLY) / textured (OBJ)\n"
+      "  .texture.png                      the panorama, texture of the OBJ meshes\n"
       "  .layout.json .layout.png          layout (HorizonNet uv + per-column boundaries), overlay [layout decoder]\n"
       "  .mask_bg.png .mask_ir.png         region masks (8-bit probabilities) [region decoder]\n"
       "  .weight.png                       fusion weight w [layout decoder]\n"
       "  .summary.json                     camera height and its parts, ceiling distance, timings, device\n"
-      "  with --save-raw: .background.npy .valid.npy .weight.npy .prob_bg.npy .prob_ir.npy (float32)\n\n" +
+      "  with --save-raw: .background.npy .valid.npy .weight.npy .prob_bg.npy .prob_ir.npy (float32)\n"
+      "3D files and room numbers: metres, camera frame x right, y DOWN (floor at y = +h_c), z forward (the\n"
+      "panorama's centre column); each PLY/OBJ header says so. --camera-height rescales all of them.\n\n" +
       std::string(exit_code_help()));
   return {sub, [o] { return run_infer(*o); }};
 }
