@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages pagc needs, only those missing. Run as root.
 #   install_deps.sh          build + run (the main job)
-#   install_deps.sh --test   also what the test suite needs (validation layer, fuzzing toolchain)
+#   install_deps.sh --test   also what the test suite needs (validation layer, fuzzing toolchain,
+#                            headless Chromium for the `pagc view` page test)
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config mesa-vulkan-drivers libvulkan-dev libvulkan-volk-dev glslang-tools
       spirv-tools vulkan-tools vulkan-validationlayers libeigen3-dev libopencv-dev nlohmann-json3-dev
       libcli11-dev libgtest-dev)
 if [[ "${1:-}" == "--test" ]]; then
   # python3-torch + OpenBLAS: the converter round-trip test runs the Python converter/reference.
-  pkgs+=(libbenchmark-dev clang-14 libfuzzer-14-dev libclang-rt-14-dev python3-torch libopenblas0-pthread)
+  # chromium: test_view_page opens the `pagc view` page headless (SwiftShader WebGL).
+  pkgs+=(libbenchmark-dev clang-14 libfuzzer-14-dev libclang-rt-14-dev python3-torch libopenblas0-pthread chromium)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm: the build fetches three.js for `pagc view` from the npm registry. Checked as a command,
+# since a NodeSource nodejs (which bundles npm) conflicts with Debian's npm package.
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}"
   SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO=sudo
