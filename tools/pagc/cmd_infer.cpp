@@ -4,10 +4,14 @@
 //   <stem>.depth_pred.png / .depth_pred.npy  D_p, the same
 //   <stem>.preview.png                       D_f colourised (Turbo, 2-98 % range)
 //   <stem>.points.ply                        D_f as a binary PLY coloured by the image
+//   <stem>.mesh.ply / .mesh.obj + .mesh.mtl  D_f as a triangle mesh (vertex colours / textured)
+//   <stem>.texture.png                       the panorama, texture of the OBJ meshes
+//   <stem>.room.obj + .room.mtl              the layout polygon's room, closed and textured
 //   <stem>.layout.json / .layout.png         layout decoder: HorizonNet-compatible JSON, overlay
 //   <stem>.mask_bg.png / .mask_ir.png        region decoder: σ(z_bg), σ(z_ir)
 //   <stem>.weight.png                        fusion weight w (layout decoder)
-//   <stem>.summary.json                      camera height and its parts, timings, device, files
+//   <stem>.summary.json                      camera height and its parts, room numbers, scale, timings,
+//                                            device, files
 // With --save-raw, also float32 .npy of every per-pixel fusion input (evaluation, ablations):
 //   <stem>.background.npy / .valid.npy / .weight.npy   D_b (metres), valid(D_b), w
 //   <stem>.prob_bg.npy / .prob_ir.npy                  σ(z_bg), σ(z_ir)
@@ -30,6 +34,7 @@
 #include "pipeline/output/mesh_ply.h"
 #include "pipeline/output/npy_writer.h"
 #include "pipeline/output/png_file.h"
+#include "pipeline/output/room_mesh_obj.h"
 #include "pipeline/output/point_cloud_ply.h"
 #include "pipeline/output/summary_json.h"
 #include "tools/pagc/cli_common.h"
@@ -118,6 +123,14 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     s.scale_factor = 1.0;
   }
 
+  // Room numbers in output units (after --camera-height), from the decoded polygon.
+  std::optional<geometry::FloorPlan> room_plan;
+  if (r.layout && r.layout->decoded.valid && std::isfinite(r.camera_height) && r.camera_height > 0 &&
+      std::isfinite(r.ceiling_distance) && r.ceiling_distance > 0) {
+    room_plan = r.layout->decoded.metric_plan(r.camera_height);
+    s.room = geometry::measure_room(*room_plan, r.camera_height, r.ceiling_distance);
+  }
+
   const auto tw = Clock::now();
   const auto out = [&](const std::string& suffix) { return (fs::path(o.output) / (stem + suffix)).string(); };
   const auto wrote = [&](const std::string& kind, const std::string& path) { s.outputs.emplace_back(kind, path); };
@@ -167,6 +180,18 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     output::write_mesh_obj(p, out(".mesh.mtl"), texture_name, mesh, mesh_comments);
     wrote("mesh_obj", p);
     wrote("mesh_mtl", out(".mesh.mtl"));
+    if (room_plan) {
+      p = out(".room.obj");
+      try {
+        output::write_room_mesh_obj(p, out(".room.mtl"), texture_name, *room_plan, r.camera_height,
+                                    r.ceiling_distance);
+        wrote("room_obj", p);
+        wrote("room_mtl", out(".room.mtl"));
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::InvalidArgument) throw;
+        s.warnings.push_back(std::string("room mesh left out: ") + e.what());  // e.g. a polygon it cannot triangulate
+      }
+    }
     if (r.layout) {
       output::LayoutColumns cols;
       cols.height = H;
@@ -227,12 +252,7 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     s.layout_valid = dec.valid;
     s.layout_corners = static_cast<int>(dec.corners.corners.size());
     s.layout_note = dec.note;
-    // Room numbers in output units (after --camera-height), from the decoded polygon.
-    if (dec.valid && std::isfinite(r.camera_height) && r.camera_height > 0 && std::isfinite(r.ceiling_distance) &&
-        r.ceiling_distance > 0)
-      s.room = geometry::measure_room(dec.metric_plan(r.camera_height), r.camera_height, r.ceiling_distance);
-    else
-      s.warnings.push_back("room numbers left out: no valid layout polygon or an undefined h_c / h_u");
+    if (!s.room) s.warnings.push_back("room numbers and room mesh left out: no valid layout polygon or an undefined h_c / h_u");
     if (o.mode == "manhattan" && !r.used_polygon)
       s.warnings.push_back("manhattan: no valid polygon, the raw per-column layout was used");
   } else {
@@ -350,6 +370,7 @@ Command add_infer_command(CLI::App& app) {
       "  .points.ply                       D_f as a binary point cloud coloured by the image\n"
       "  .mesh.ply .mesh.obj .mesh.mtl     D_f as a triangle mesh: vertex colours (PLY) / textured (OBJ)\n"
       "  .texture.png                      the panorama, texture of the OBJ meshes\n"
+      "  .room.obj .room.mtl               the layout's room (floor, ceiling, walls), closed, textured [layout]\n"
       "  .layout.json .layout.png          layout (HorizonNet uv + per-column boundaries), overlay [layout decoder]\n"
       "  .mask_bg.png .mask_ir.png         region masks (8-bit probabilities) [region decoder]\n"
       "  .weight.png                       fusion weight w [layout decoder]\n"
