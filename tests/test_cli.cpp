@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -203,9 +204,46 @@ Engine& engine() {
   return e;
 }
 
-const std::vector<std::string> kFiles = {".depth.png",  ".depth.npy",   ".depth_pred.png", ".depth_pred.npy",
-                                         ".preview.png", ".points.ply", ".layout.json",    ".layout.png",
-                                         ".mask_bg.png", ".mask_ir.png", ".weight.png",     ".summary.json"};
+const std::vector<std::string> kFiles = {".depth.png",   ".depth.npy",   ".depth_pred.png", ".depth_pred.npy",
+                                         ".preview.png",  ".points.ply",  ".texture.png",    ".mesh.ply",
+                                         ".mesh.obj",     ".mesh.mtl",    ".layout.json",    ".layout.png",
+                                         ".mask_bg.png",  ".mask_ir.png", ".weight.png",     ".summary.json"};
+// Written only with a valid layout polygon and a defined h_c, h_u (summary "room" present).
+const std::vector<std::string> kRoomFiles = {".room.obj", ".room.mtl"};
+
+// A binary mesh PLY: vertex and face counts, and the file is exactly that long.
+std::pair<int64_t, int64_t> read_mesh_ply_counts(const std::string& p) {
+  const std::string bytes = read_text(p);
+  const size_t end = bytes.find("end_header\n");
+  if (end == std::string::npos) return {-1, -1};
+  std::istringstream h(bytes.substr(0, end));
+  int64_t nv = -1, nf = -1;
+  for (std::string line; std::getline(h, line);) {
+    std::istringstream ls(line);
+    std::string a, b, c;
+    ls >> a >> b >> c;
+    if (a == "element" && b == "vertex") nv = std::stoll(c);
+    if (a == "element" && b == "face") nf = std::stoll(c);
+  }
+  EXPECT_EQ(bytes.size(), end + 11 + 15 * static_cast<size_t>(std::max<int64_t>(nv, 0)) +
+                              13 * static_cast<size_t>(std::max<int64_t>(nf, 0)));
+  return {nv, nf};
+}
+
+// OBJ: the mtllib line names the MTL beside it; counts of v and f lines.
+std::pair<int64_t, int64_t> read_obj_counts(const std::string& p, const std::string& mtl) {
+  std::istringstream in(read_text(p));
+  int64_t nv = 0, nf = 0;
+  bool mtllib = false;
+  for (std::string line; std::getline(in, line);) {
+    nv += line.rfind("v ", 0) == 0;
+    nf += line.rfind("f ", 0) == 0;
+    mtllib |= line == "mtllib " + fs::path(mtl).filename().string();
+  }
+  EXPECT_TRUE(mtllib) << p;
+  EXPECT_NE(read_text(mtl).find("map_Kd "), std::string::npos) << mtl;
+  return {nv, nf};
+}
 
 // One infer run over all four inputs, shared by the tests of this file (the model's first run
 // in a process costs most of the time).
@@ -248,7 +286,8 @@ TEST_F(Cli, HelpForEveryCommandAndBadCommandLinesExitTwo) {
   for (const char* s : {"infer", "eval", "profile", "info", "Exit codes:", "5  output not writable"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << " not in\n" << r.out;
   const std::map<std::string, std::vector<std::string>> flags = {
-      {"infer", {"--output", "--mode", "--device", "--force-resize", "--progress", "Exit codes:"}},
+      {"infer", {"--output", "--mode", "--device", "--force-resize", "--progress", "--camera-height", "--mesh-stride",
+                 "--mask-zenith", "--mask-nadir", ".mesh.obj", ".room.obj", "y DOWN", "Exit codes:"}},
       {"eval", {"--csv", "--depth-scale", "--max-depth", "--mode", "camera_height=", "Exit codes:"}},
       {"profile", {"--runs", "--trace", "--warmup", "--mode", "Exit codes:"}},
       {"info", {"MODEL", "--device", "Exit codes:"}}};
@@ -264,6 +303,9 @@ TEST_F(Cli, HelpForEveryCommandAndBadCommandLinesExitTwo) {
   expect_failure(pagc_cli("infer " + m + " " + img + " --mode cubist", dir), 2, "cubist", "bad --mode");
   expect_failure(pagc_cli("infer " + m + " " + img + " --no-such-flag", dir), 2, "--no-such-flag", "unknown flag");
   expect_failure(pagc_cli("infer " + m + " " + img + " --ply-stride 0", dir), 2, "ply-stride", "bad stride");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --camera-height -1.5", dir), 2, "camera-height",
+                 "negative camera height");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --mask-nadir 95", dir), 2, "mask-nadir", "mask past the pole");
   expect_failure(pagc_cli("profile " + m + " --runs 0", dir), 2, "runs", "zero runs");
   expect_failure(pagc_cli("profile " + m + " --runs many", dir), 2, "runs", "non-numeric runs");
   expect_failure(pagc_cli("eval " + m, dir), 2, "LIST", "missing list");
@@ -405,12 +447,77 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
     EXPECT_EQ(sj.at("layout").at("mode"), "raw");
     for (const char* k : {"decode", "preprocess", "gpu", "write", "total"})
       EXPECT_TRUE(sj.at("timings_ms").contains(k)) << k;
+    // Meshes: the PLY is exactly its counts long, the OBJ has the same vertices and faces, and
+    // the texture is the image as given.
+    const auto [mesh_v, mesh_f] = read_mesh_ply_counts(out(name, ".mesh.ply"));
+    EXPECT_GT(mesh_v, 0);
+    EXPECT_EQ(read_obj_counts(out(name, ".mesh.obj"), out(name, ".mesh.mtl")), std::make_pair(mesh_v, mesh_f));
+    EXPECT_EQ(cv::imread(out(name, ".texture.png"), cv::IMREAD_UNCHANGED).size(), inputs_->size.at(name));
+    const bool room = sj.contains("room");
+    for (const auto& f : kRoomFiles) EXPECT_EQ(fs::is_regular_file(out(name, f)), room) << f;
+    if (room) {
+      EXPECT_GT(read_obj_counts(out(name, ".room.obj"), out(name, ".room.mtl")).second, 0);
+      EXPECT_EQ(sj["room"].at("floor_corners_m").size(), sj["room"].at("wall_lengths_m").size());
+      EXPECT_NEAR(sj["room"].at("camera_height_m").get<double>(), sj.at("camera_height_m").at("value").get<double>(),
+                  1e-12);  // no --camera-height: the network's scale
+    }
+    EXPECT_EQ(sj.at("metric_scale").at("factor"), 1.0);
     // Every file but the summary itself, plus the five --save-raw arrays.
-    EXPECT_EQ(sj.at("outputs").size(), kFiles.size() - 1 + 5);
+    EXPECT_EQ(sj.at("outputs").size(), kFiles.size() - 1 + 5 + (room ? kRoomFiles.size() : 0));
     for (const auto& [kind, path] : sj.at("outputs").items()) EXPECT_TRUE(fs::is_regular_file(path.get<std::string>())) << kind;
     const bool warned_stretch = sj.contains("warnings") && sj["warnings"].dump().find("not 2:1") != std::string::npos;
     EXPECT_EQ(warned_stretch, name == "wide");
   }
+}
+
+// --camera-height M: depth.npy is the unscaled run's times factor = M / h_c (within 1e-6
+// relative: one float rounding), the summary keeps the estimate beside M, the room numbers and
+// the point cloud are in the new scale.
+TEST_F(Cli, CameraHeightRescalesEveryMetricOutput) {
+  ASSERT_EQ(infer_->rc, 0) << infer_->err;
+  TempDir dir;
+  const CliRun r = pagc_cli("infer " + quote(tiny_model()) + " " + quote(inputs_->path.at("rgb8")) + " -o " +
+                                quote(dir.file("scaled")) + " --camera-height 2.0",
+                            dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto base = read_json(out("rgb8", ".summary.json"));
+  const auto sj = read_json(dir.file("scaled/rgb8.summary.json"));
+  const double h_est = base.at("camera_height_m").at("value").get<double>();
+  const auto& ms = sj.at("metric_scale");
+  EXPECT_EQ(ms.at("camera_height_given_m"), 2.0);
+  EXPECT_DOUBLE_EQ(ms.at("camera_height_estimated_m").get<double>(), h_est);
+  const double factor = ms.at("factor").get<double>();
+  EXPECT_NEAR(factor, 2.0 / h_est, 1e-12 * factor);
+  EXPECT_DOUBLE_EQ(sj.at("camera_height_m").at("value").get<double>(), h_est);  // the estimate, as reported
+  for (const std::string kind : {".depth.npy", ".depth_pred.npy"}) {
+    const auto a = output::read_npy_f32(out("rgb8", kind)), b = output::read_npy_f32(dir.file("scaled/rgb8" + kind));
+    ASSERT_EQ(a.values.size(), b.values.size());
+    int bad = 0;
+    for (size_t i = 0; i < a.values.size(); ++i) {
+      const double want = factor * a.values[i];
+      bad += std::abs(b.values[i] - want) > 1e-6 * std::abs(want);
+    }
+    EXPECT_EQ(bad, 0) << kind;
+  }
+  if (sj.contains("room")) {
+    EXPECT_NEAR(sj["room"].at("camera_height_m").get<double>(), 2.0, 1e-12);
+    EXPECT_NEAR(sj["room"].at("floor_area_m2").get<double>(),
+                base.at("room").at("floor_area_m2").get<double>() * factor * factor, 1e-9 * factor * factor);
+  }
+  // Point cloud: same count, every coordinate scaled.
+  const auto [n0, h0] = read_ply_header(out("rgb8", ".points.ply"));
+  const auto [n1, h1] = read_ply_header(dir.file("scaled/rgb8.points.ply"));
+  ASSERT_EQ(n0, n1);
+  const std::string p0 = read_text(out("rgb8", ".points.ply")), p1 = read_text(dir.file("scaled/rgb8.points.ply"));
+  int bad = 0;
+  for (int64_t i = 0; i < n0; ++i)
+    for (int c = 0; c < 3; ++c) {
+      float a, b;
+      std::memcpy(&a, p0.data() + h0 + 15 * i + 4 * c, 4);
+      std::memcpy(&b, p1.data() + h1 + 15 * i + 4 * c, 4);
+      bad += std::abs(b - factor * a) > 1e-6 * std::abs(factor * a) + 1e-7;
+    }
+  EXPECT_EQ(bad, 0);
 }
 
 TEST_F(Cli, ProfilePrintsGroupedTimesAndWritesAChromeTrace) {
