@@ -13,6 +13,7 @@
 #include "engine/context.h"
 #include "engine/error.h"
 #include "engine/profile_report.h"
+#include "engine/profile_table.h"
 #include "pipeline/pagcnet_model.h"
 #include "pipeline/test_pattern.h"
 
@@ -93,17 +94,6 @@ ReferenceRun run_reference(const NetworkBenchOptions& o) {
   r.ok = rc == 0 && !r.forward_s.empty() && r.rss_gib > 0;
   if (!r.ok) r.error = "reference failed (exit " + std::to_string(rc) + "):\n" + text;
   return r;
-}
-
-void print_groups(const char* title, std::vector<ProfileGroup> groups, double total_ms, size_t top) {
-  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.gpu_ms > b.gpu_ms; });
-  std::printf("\n%s\n| %-28s | dispatches | GPU ms | share | GFLOP/s | GB/s |\n|---|---|---|---|---|---|\n", title,
-              "name");
-  for (size_t i = 0; i < groups.size() && i < top; ++i) {
-    const auto& g = groups[i];
-    std::printf("| %-28s | %d | %.1f | %.1f %% | %.1f | %.1f |\n", g.name.c_str(), g.dispatches, g.gpu_ms,
-                100.0 * g.gpu_ms / total_ms, g.gflops(), g.gbps());
-  }
 }
 
 }  // namespace
@@ -203,8 +193,8 @@ int cmd_network(const NetworkBenchOptions& o) {
     double total = 0;
     for (const auto& r : recs) total += std::max(0.0, r.gpu_ms);
     std::printf("\nlast run: %.1f ms in %zu dispatches (sum of timestamp intervals)\n", total, recs.size());
-    print_groups("by op", group_records(recs, GroupBy::Op), total, 40);
-    print_groups("by stage", group_records(recs, GroupBy::TopStage), total, 40);
+    std::fputs(profile_table_markdown("by op", group_records(recs, GroupBy::Op), total, 40).c_str(), stdout);
+    std::fputs(profile_table_markdown("by stage", group_records(recs, GroupBy::TopStage), total, 40).c_str(), stdout);
   }
   return 0;
 }

@@ -9,7 +9,7 @@
 #include "engine/profile_report.h"
 #include "pipeline/test_pattern.h"
 #include "tools/pagc/cli_common.h"
-#include "tools/pagc/profile_table.h"
+#include "engine/profile_table.h"
 
 namespace pagc::cli {
 namespace {
@@ -101,11 +101,13 @@ int run_profile(const ProfileOptions& o) {
               "dispatch intervals %.2f ms (medians)\n",
               o.runs, median(wall), median(gpu_submit), med.size(), median(gpu_sum));
   std::printf("effective: %.2f GFLOP/s over the dispatch time\n", total > 0 ? model->flops() / (total * 1e6) : 0.0);
-  print_profile_groups(stdout, "by op (median per dispatch, summed)", group_records(med, GroupBy::Op), total,
-                       static_cast<size_t>(o.top));
-  print_profile_groups(stdout, "by network stage", group_records(med, GroupBy::TopStage), total,
-                       static_cast<size_t>(o.top));
-  print_profile_groups(stdout, "by sub-stage", group_records(med, GroupBy::Stage), total, static_cast<size_t>(o.top));
+  const auto top = static_cast<size_t>(o.top);
+  std::fputs(profile_table_markdown("by op (median per dispatch, summed)", group_records(med, GroupBy::Op), total, top)
+                 .c_str(),
+             stdout);
+  std::fputs(profile_table_markdown("by network stage", group_records(med, GroupBy::TopStage), total, top).c_str(),
+             stdout);
+  std::fputs(profile_table_markdown("by sub-stage", group_records(med, GroupBy::Stage), total, top).c_str(), stdout);
 
   if (!o.trace.empty()) {
     write_output([&] { write_chrome_trace(o.trace, last.dispatches, caps.banner()); });
