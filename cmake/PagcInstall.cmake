@@ -18,9 +18,11 @@ install(TARGETS pagc EXPORT pagcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc)
 install(TARGETS pagc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-if(TARGET pagc_bench)
-  install(TARGETS pagc_bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+foreach(TOOL pagc_bench pagc_synth)
+  if(TARGET ${TOOL})
+    install(TARGETS ${TOOL} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
 
 install(EXPORT pagcTargets NAMESPACE pagc:: FILE pagcTargets.cmake
         DESTINATION ${PAGC_INSTALL_CMAKEDIR})

@@ -78,7 +78,7 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   ASSERT_EQ(install.rc, 0) << "cmake --install failed";
   for (const char* f : {"include/pagc/pipeline/api/pagc.h", "include/pagc/engine/context.h",
                         "include/pagc/ops/gemm.h", "include/pagc/pipeline/geometry/layout_decode.h",
-                        "bin/pagc", "bin/pagc-bench"})
+                        "bin/pagc", "bin/pagc-bench", "bin/pagc-synth"})
     EXPECT_TRUE(fs::exists(prefix / f)) << "not installed: " << f;
   fs::path lib, config_file;
   for (const auto& e : fs::recursive_directory_iterator(prefix)) {
