@@ -754,6 +754,24 @@ TEST_F(Cli, EvalMatchesMetricsComputedInProcess) {
 // the resizing paths: the image to the network's grid (bicubic), the depth map to it (nearest),
 // the corners from the image's pixels to the grid. Expected values from the API in this process
 // (the same inference) and pipeline/metrics; tolerances as above.
+// A list whose GT has no depth pixels (layout or height only, e.g. ZInD): no depth table, since
+// the compat formula would score the empty mask as perfect (δ1 = 1); the height is still scored.
+TEST_F(Cli, EvalWithoutGtDepthPixelsSkipsTheDepthTable) {
+  ASSERT_EQ(infer_->rc, 0) << infer_->err;
+  TempDir dir;
+  const std::vector<float> none(size_t(kW) * kH, std::numeric_limits<float>::quiet_NaN());
+  output::write_npy_f32(dir.file("none.npy"), none, kW, kH);
+  std::ofstream(dir.file("list.txt")) << inputs_->path["rgb8"] << " none.npy camera_height=1.5\n";
+  const CliRun r = pagc_cli("eval " + quote(tiny_model()) + " " + quote(dir.file("list.txt")) + " --csv " +
+                                quote(dir.file("eval.csv")),
+                            dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("depth metrics skipped"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("PanoFormer-compat |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("camera height: mean |h_c - h_gt|"), std::string::npos) << r.out;
+  EXPECT_EQ(read_csv(dir.file("eval.csv")).at(0).at("valid_pixels"), "0");
+}
+
 TEST_F(Cli, EvalOnRealFilesMatchesTheApiAndMetrics) {
   const std::string shared = test::shared_dir();
   const std::string d = shared + "/data/panocontext_asmasuxybohhcj";

@@ -158,26 +158,33 @@ void print_table(const std::vector<Row>& rows, const EvalOptions& o, const Model
     ++ok;
     dp.add(r.dp);
     df.add(r.df);
-    dp_c.add(r.dp_c, 1);
-    df_c.add(r.df_c, 1);
+    if (r.valid > 0) {  // the compat formula scores an empty mask as perfect: leave such entries out
+      dp_c.add(r.dp_c, 1);
+      df_c.add(r.df_c, 1);
+    }
     if (r.layout) lay.add(*r.layout);
     if (r.h_gt) cam.add(r.h_c, *r.h_gt);
   }
   std::printf("pagc eval: %zu of %zu entries evaluated, model %dx%d, %s mode; GT mask %g < gt <= %g m\n", ok,
               rows.size(), model.input_width(), model.input_height(), o.mode.c_str(), o.min_depth, o.max_depth);
-  std::printf("\n| depth | images | MAE | AbsRel | SqRel | RMSE | RMSElog10 | log10 | d1 | d2 | d3 |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|\n");
-  const auto line = [](const char* name, size_t images, const std::vector<double>& v) {
-    std::printf("| %-22s | %zu |", name, images);
-    for (double x : v) std::printf(" %.4f |", x);
-    std::printf("\n");
-  };
-  line("D_p standard", dp.images(), values(dp.mean()));
-  line("D_f standard", df.images(), values(df.mean()));
-  line("D_p PanoFormer-compat", dp_c.samples(), values(dp_c.mean()));
-  line("D_f PanoFormer-compat", df_c.samples(), values(df_c.mean()));
-  std::printf("(standard: per-image means over the mask, averaged over images; compat: masked pixels count as "
-              "0.1/0.1, both clamped to [0.1, 16], GEOMETRY.md 6.1.3; its code calls AbsRel 'mae' and SqRel 'mre')\n");
+  if (dp_c.samples() == 0) {
+    std::printf("\nno entry has GT depth pixels within the mask: depth metrics skipped\n");
+  } else {
+    std::printf("\n| depth | images | MAE | AbsRel | SqRel | RMSE | RMSElog10 | log10 | d1 | d2 | d3 |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+    const auto line = [](const char* name, size_t images, const std::vector<double>& v) {
+      std::printf("| %-22s | %zu |", name, images);
+      for (double x : v) std::printf(" %.4f |", x);
+      std::printf("\n");
+    };
+    line("D_p standard", dp.images(), values(dp.mean()));
+    line("D_f standard", df.images(), values(df.mean()));
+    line("D_p PanoFormer-compat", dp_c.samples(), values(dp_c.mean()));
+    line("D_f PanoFormer-compat", df_c.samples(), values(df_c.mean()));
+    std::printf("(standard: per-image means over the mask, averaged over images; compat: masked pixels count as "
+                "0.1/0.1, both clamped to [0.1, 16], GEOMETRY.md 6.1.3; its code calls AbsRel 'mae' and SqRel 'mre'; "
+                "entries without GT pixels are left out of both)\n");
+  }
   if (lay.overall().images > 0 || lay.skipped() > 0) {
     const auto m = lay.overall();
     std::printf("\nlayout (%zu images, %zu GT layouts invalid): 2D IoU %.4f, 3D IoU %.4f, layout RMSE %.4f, d1 %.4f\n",
