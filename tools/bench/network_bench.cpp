@@ -69,10 +69,13 @@ struct ReferenceRun {
 // One subprocess of the reference; its printed lines are parsed (bench_reference.py's format).
 ReferenceRun run_reference(const NetworkBenchOptions& o) {
   ReferenceRun r;
-  const std::string cmd = "/usr/bin/python3 " + std::string(PAGC_SOURCE_DIR) +
-                          "/tools/reference/bench_reference.py --size " + std::to_string(o.size) + " --seed " +
-                          std::to_string(o.seed) + " --runs " + std::to_string(o.runs) + " --threads " +
-                          std::to_string(o.threads) + " --embed-dim " + std::to_string(o.embed_dim) + " 2>&1";
+  // The same network as the engine's: the model file itself, or the seeded weights of the same config.
+  const std::string which = o.model.empty() ? "--size " + std::to_string(o.size) + " --seed " + std::to_string(o.seed) +
+                                                  " --embed-dim " + std::to_string(o.embed_dim)
+                                            : "--model '" + o.model + "'";
+  const std::string cmd = "/usr/bin/python3 " + std::string(PAGC_SOURCE_DIR) + "/tools/reference/bench_reference.py " +
+                          which + " --runs " + std::to_string(o.runs) + " --threads " + std::to_string(o.threads) +
+                          " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) {
     r.error = "cannot start: " + cmd;
