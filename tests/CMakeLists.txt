@@ -61,6 +61,12 @@ if(TARGET test_cli)
   add_dependencies(test_cli pagc_cli)
 endif()
 
+# test_view_page runs `pagc infer` and `pagc view`, installs the build, opens the page in Chromium.
+if(TARGET test_view_page)
+  add_dependencies(test_view_page pagc_cli pagc_viewer_assets)
+  target_compile_definitions(test_view_page PRIVATE PAGC_CMAKE_COMMAND="${CMAKE_COMMAND}")
+endif()
+
 # test_synth_cli runs the built pagc-synth binary ($PAGC_BINARY_DIR/bin/pagc-synth) as a child process.
 if(TARGET test_synth_cli AND TARGET pagc_synth)
   add_dependencies(test_synth_cli pagc_synth)

@@ -2,6 +2,8 @@ file(GLOB PAGC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pagc/*.
 add_executable(pagc_cli ${PAGC_CLI_SOURCES})
 set_target_properties(pagc_cli PROPERTIES OUTPUT_NAME pagc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(pagc_cli PRIVATE pagc CLI11::CLI11)
+# `pagc view`: the page template, viewer.js and three.js (npm) in build/share/pagc/viewer.
+add_subdirectory(view)
 
 file(GLOB PAGC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(PAGC_BENCH_SOURCES)

@@ -24,6 +24,7 @@ Command add_info_command(CLI::App& app);
 Command add_infer_command(CLI::App& app);
 Command add_profile_command(CLI::App& app);
 Command add_eval_command(CLI::App& app);
+Command add_view_command(CLI::App& app);
 
 // `--mode raw|manhattan` and `--device N` as every model command declares them.
 void add_mode_option(CLI::App& sub, std::string& mode);

@@ -56,4 +56,5 @@ endif()
 add_custom_target(pagc_viewer_assets ALL DEPENDS ${viewer_files})
 
 # cmake --install: <prefix>/share/pagc/viewer beside <prefix>/bin/pagc.
-install(DIRECTORY ${PAGC_VIEWER_OUT} DESTINATION ${CMAKE_INSTALL_DATADIR}/pagc)
+# OPTIONAL: a build of other targets only (no viewer files yet) still installs.
+install(DIRECTORY ${PAGC_VIEWER_OUT} DESTINATION ${CMAKE_INSTALL_DATADIR}/pagc OPTIONAL)
