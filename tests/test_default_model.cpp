@@ -1,0 +1,82 @@
+// The committed default model (models/pagc-synth128.safetensors, trained by tools/train, F16) on
+// held-out synthetic rooms rendered in-process at its 256×128 input (seeds 990000–990007, never
+// used in training; 990003 is the panorama models/example ships): the network depth, the fused
+// depth, the decoded layout and the camera height against the renderer's exact ground truth.
+// The bounds sit below what this model measured (in the comments), so a broken F16 load, a
+// layout-decode or fusion regression, or a retrained model that got worse fails here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "pipeline/api/pagc.h"
+#include "pipeline/metrics/depth_metrics.h"
+#include "pipeline/metrics/layout_metrics.h"
+#include "pipeline/synth/synth_sample.h"
+#include "test_support.h"
+
+using namespace pagc;
+
+namespace {
+
+std::string default_model() { return test::source_dir() + "/models/pagc-synth128.safetensors"; }
+
+struct RoomScore {
+  metrics::DepthMetrics dp, df;
+  metrics::LayoutMetrics layout;
+  double h_c = NAN, h_gt = NAN;
+};
+
+TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
+  ASSERT_TRUE(std::filesystem::is_regular_file(default_model())) << default_model() << " is missing";
+  Engine engine;  // validation follows $PAGC_VALIDATION, which the test harness sets
+  Model model(engine, default_model());
+  ASSERT_EQ(model.input_height(), 128);
+  synth::RenderOptions ro;
+  ro.width = model.input_width();
+  ro.height = model.input_height();
+
+  metrics::DepthMetricsAccumulator dp, df;
+  metrics::LayoutMetricsAccumulator lay;
+  double h_err = 0, h_pose_err = 0;
+  const int rooms = 8;
+  for (int k = 0; k < rooms; ++k) {
+    const uint64_t seed = 990000 + k;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const synth::SynthSample s = synth::make_synth_sample(seed, ro);
+    const Result r = model.run(s.image.rgb);
+    ASSERT_EQ(r.predicted_depth.size(), s.image.depth.size());
+    const std::vector<float> gt(s.image.depth.begin(), s.image.depth.end());
+    const auto mp = metrics::depth_metrics(r.predicted_depth.data(), gt.data(), nullptr, gt.size());
+    const auto mf = metrics::depth_metrics(r.fused_depth.data(), gt.data(), nullptr, gt.size());
+    ASSERT_GT(mp.count, gt.size() * 9 / 10);  // all but openings' far ends lie within the 10 m mask
+    dp.add(mp);
+    df.add(mf);
+    ASSERT_TRUE(r.layout.has_value());
+    geometry::CornerLayout dt;
+    dt.width = ro.width;
+    dt.height = ro.height;
+    if (r.layout->decoded.valid) dt = r.layout->decoded.corners;
+    lay.add(metrics::evaluate_layout(dt, s.gt.corners));
+    ASSERT_TRUE(std::isfinite(r.camera_height));
+    ASSERT_TRUE(r.pose_camera_height.has_value());
+    h_err += std::abs(r.camera_height - s.scene.camera_height) / rooms;
+    h_pose_err += std::abs(*r.pose_camera_height - s.scene.camera_height) / rooms;
+  }
+  const auto mp = dp.mean(), mf = df.mean();
+  const auto ml = lay.overall();
+  std::printf("default model over %d held-out rooms: D_p d1 %.4f AbsRel %.4f RMSE %.4f; D_f d1 %.4f AbsRel %.4f "
+              "RMSE %.4f; layout 2D IoU %.4f 3D IoU %.4f; |h_c - gt| %.4f m (pose alone %.4f m)\n",
+              rooms, mp.delta1, mp.abs_rel, mp.rmse, mf.delta1, mf.abs_rel, mf.rmse, ml.iou2d, ml.iou3d, h_err,
+              h_pose_err);
+  // Measured with the committed model (lavapipe): D_p δ1 0.887, AbsRel 0.122, RMSE 0.370; D_f δ1
+  // 0.922, RMSE 0.359; layout 3D IoU 0.668; |h_c − gt| 0.090 m (pose alone 0.056 m).
+  EXPECT_GE(mp.delta1, 0.80);
+  EXPECT_LE(mp.abs_rel, 0.16);
+  EXPECT_GE(mf.delta1, 0.85);
+  EXPECT_LE(mf.rmse, 1.05 * mp.rmse);  // fusion must not make the depth worse
+  EXPECT_GE(ml.iou3d, 0.55);
+  EXPECT_LE(h_err, 0.15);
+}
+
+}  // namespace
