@@ -362,6 +362,15 @@ TEST_F(ViewPage, StemChoiceAndErrors) {
   expect_failure(pagc("view " + quote((work() / "absent").string()), work()), 3, "is not a directory", "no directory");
   expect_failure(pagc("view", work()), 2, "OUT_DIR", "no argument");
 
+  // Help and a bad option.
+  const ChildRun help = pagc("--help", work());
+  EXPECT_NE(help.out.find("view"), std::string::npos) << help.out;
+  const ChildRun view_help = pagc("view --help", work());
+  EXPECT_EQ(view_help.rc, 0);
+  for (const char* f : {"OUT_DIR", "--stem", "--output", "--max-points", "PAGC_VIEWER_DIR", "Exit codes:"})
+    EXPECT_NE(view_help.out.find(f), std::string::npos) << f << " not in\n" << view_help.out;
+  expect_failure(pagc("view " + quote(out().string()) + " --max-points 0", work()), 2, "max-points", "zero points");
+
   // A result without its depth.
   const fs::path partial = work() / "partial";
   fs::create_directories(partial);
@@ -375,6 +384,29 @@ TEST_F(ViewPage, StemChoiceAndErrors) {
   expect_failure(pagc("view " + quote(out().string()) + " -o " + quote((out() / "image.summary.json" / "x.html").string()),
                       work()),
                  5, "image.summary.json", "output under a file");
+}
+
+// The panorama moved away: the page still comes out, the points take the depth preview's colours
+// and the page says why.
+TEST_F(ViewPage, MissingPanoramaColoursByDepthAndSaysSo) {
+  const fs::path dir = work() / "moved";
+  fs::create_directories(dir);
+  for (const char* f : {"image.depth.npy", "image.preview.png", "image.layout.json", "image.layout.png"})
+    fs::copy_file(out() / f, dir / f);
+  nlohmann::json summary = nlohmann::json::parse(read_text(out() / "image.summary.json"));
+  summary["image"]["path"] = (work() / "gone" / "room.png").string();
+  std::ofstream(dir / "image.summary.json") << summary.dump();
+  const ChildRun v = pagc("view " + quote(dir.string()), work());
+  ASSERT_EQ(v.rc, 0) << v.err;
+  const nlohmann::json scene = page_scene(read_text(dir / "image.view.html"));
+  ASSERT_TRUE(scene.is_object());
+  EXPECT_EQ(scene["image"]["found"], false);
+  EXPECT_EQ(scene["points"]["color_source"], "depth preview");
+  EXPECT_NE(scene["panels"][0].value("missing", "").find("gone/room.png' not found"), std::string::npos) << scene["panels"][0];
+  bool noted = false;
+  for (const auto& n : scene["notes"]) noted = noted || n.get<std::string>().find("coloured by the depth preview") != std::string::npos;
+  EXPECT_TRUE(noted) << scene["notes"];
+  EXPECT_TRUE(scene["room"].is_object());
 }
 
 // cmake --install puts the viewer files beside the binary: the installed pagc, with no
