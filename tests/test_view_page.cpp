@@ -147,7 +147,8 @@ BrowserRun open_in_chromium(const std::string& chromium, const fs::path& page, c
   std::istringstream ss(r.err);
   for (std::string line; std::getline(ss, line);)
     // ANGLE/SwiftShader performance notes ("GPU stall due to ReadPixels") come from the driver.
-    if (line.find(":CONSOLE") != std::string::npos && line.find("GL Driver Message") == std::string::npos)
+    if (line.find(":CONSOLE") != std::string::npos &&
+        line.find("GL Driver Message (OpenGL, Performance") == std::string::npos)
       b.console.push_back(line);
   std::smatch m;
   if (std::regex_search(b.dom, m, std::regex("<div id=\"status\"([^>]*)>([^<]*)"))) {
