@@ -117,6 +117,34 @@ def pano_upsample_w(x, s):
     return x[..., s:-s]
 
 
+class _GeluFunction(torch.autograd.Function):
+    """Exact (erf) GELU with its derivative written out. torch 1.13's CPU GELU backward
+    (Debian 12's python3-torch) returns wrong values when grad_output is strided unlike the
+    input: in InputProj the tokens' permute hands it an NHWC gradient, and the result was off by
+    up to 1e10, so every training step's gradient norm was garbage (and 16 % non-finite).
+    Plain elementwise ops are stride-correct, so the derivative is spelled out here."""
+
+    @staticmethod
+    def forward(ctx, x):
+        ctx.save_for_backward(x)
+        return F.gelu(x)
+
+    @staticmethod
+    def backward(ctx, g):
+        (x,) = ctx.saved_tensors
+        cdf = 0.5 * (1.0 + torch.erf(x * (1.0 / math.sqrt(2.0))))
+        pdf = torch.exp(-0.5 * x * x) * (1.0 / math.sqrt(2.0 * math.pi))
+        return g * (cdf + x * pdf)
+
+
+class GELU(nn.Module):
+    """nn.GELU's forward (no parameters, so state-dict names are unchanged) with a backward that
+    is correct for any gradient layout (see _GeluFunction)."""
+
+    def forward(self, x):
+        return _GeluFunction.apply(x)
+
+
 class BatchNormEval(nn.Module):
     """BatchNorm with eps 1e-5 and no num_batches_tracked buffer: running statistics in eval
     mode (what the engine folds into the conv), batch statistics + momentum 0.1 updates while
@@ -199,9 +227,9 @@ class LeFF(nn.Module):
 
     def __init__(self, c, hidden):
         super().__init__()
-        self.linear1 = nn.Sequential(nn.Linear(c, hidden), nn.GELU())
+        self.linear1 = nn.Sequential(nn.Linear(c, hidden), GELU())
         self.dwconv = nn.Sequential(nn.Conv2d(hidden, hidden, 3, padding=0, groups=hidden),
-                                    nn.GELU())
+                                    GELU())
         self.linear2 = nn.Sequential(nn.Linear(hidden, c))
 
     def forward(self, x, h, w):
@@ -249,7 +277,7 @@ class BasicPanoformerLayer(nn.Module):
 class InputProj(nn.Module):
     def __init__(self, cin, cout):
         super().__init__()
-        self.proj = nn.Sequential(nn.Conv2d(cin, cout, 3, stride=2, padding=0), nn.GELU())
+        self.proj = nn.Sequential(nn.Conv2d(cin, cout, 3, stride=2, padding=0), GELU())
 
     def forward(self, x):                      # x: (B, 3, H, W) → tokens
         return chw_to_tokens(self.proj(pad_circw_zeroh(x)))
