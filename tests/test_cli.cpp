@@ -7,7 +7,6 @@
 // gives the numbers pipeline/metrics computes in this process. With the validation layer
 // installed every child runs with PAGC_VALIDATION=1 and must report 0 errors and 0 warnings.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -32,10 +31,14 @@
 #include "pipeline/metrics/depth_metrics.h"
 #include "pipeline/metrics/layout_metrics.h"
 #include "pipeline/output/npy_writer.h"
+#include "child_process.h"
+#include "read_file.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
+using test::read_file;
+using test::shell_quote;
 
 namespace {
 
@@ -51,19 +54,6 @@ std::string tiny_image() { return test::source_dir() + "/tests/data/golden_tiny/
 bool validation_on() {
   const char* v = std::getenv("PAGC_VALIDATION");  // set by the test harness when the layer is installed
   return v && v[0] == '1';
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 struct CliRun {
@@ -90,16 +80,9 @@ class TempDir {
 };
 
 // Runs `pagc <args>`; checks the validation report when the layer is on.
-CliRun pagc_cli(const std::string& args, const TempDir& dir) {
-  static int counter = 0;
-  const std::string tag = std::to_string(++counter);
-  const std::string out = dir.file("stdout" + tag), err = dir.file("stderr" + tag);
-  const std::string cmd = quote(binary()) + " " + args + " > " + quote(out) + " 2> " + quote(err);
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = read_text(out);
-  r.err = read_text(err);
+CliRun pagc_cli(const std::string& args) {
+  test::RunResult run = test::run_command(shell_quote(binary()) + " " + args);
+  CliRun r{run.exit_code, std::move(run.output), std::move(run.error), {}};
   std::istringstream ss(r.err);
   bool reported = false;
   for (std::string line; std::getline(ss, line);) {
@@ -131,7 +114,7 @@ nlohmann::json read_json(const std::string& p) {
 
 // PLY header: vertex count, header bytes; checks the property list.
 std::pair<int64_t, size_t> read_ply_header(const std::string& p) {
-  const std::string bytes = read_text(p);
+  const std::string bytes = read_file(p);
   const size_t end = bytes.find("end_header\n");
   if (end == std::string::npos) return {-1, 0};
   std::istringstream h(bytes.substr(0, end));
@@ -153,7 +136,7 @@ std::pair<int64_t, size_t> read_ply_header(const std::string& p) {
 
 // CSV → rows of name → field (the CLI writes no quoted fields for these paths).
 std::vector<std::map<std::string, std::string>> read_csv(const std::string& p) {
-  std::istringstream in(read_text(p));
+  std::istringstream in(read_file(p));
   std::vector<std::map<std::string, std::string>> rows;
   std::vector<std::string> header;
   for (std::string line; std::getline(in, line);) {
@@ -213,7 +196,7 @@ const std::vector<std::string> kRoomFiles = {".room.obj", ".room.mtl"};
 
 // A binary mesh PLY: vertex and face counts, and the file is exactly that long.
 std::pair<int64_t, int64_t> read_mesh_ply_counts(const std::string& p) {
-  const std::string bytes = read_text(p);
+  const std::string bytes = read_file(p);
   const size_t end = bytes.find("end_header\n");
   if (end == std::string::npos) return {-1, -1};
   std::istringstream h(bytes.substr(0, end));
@@ -232,7 +215,7 @@ std::pair<int64_t, int64_t> read_mesh_ply_counts(const std::string& p) {
 
 // OBJ: the mtllib line names the MTL beside it; counts of v and f lines.
 std::pair<int64_t, int64_t> read_obj_counts(const std::string& p, const std::string& mtl) {
-  std::istringstream in(read_text(p));
+  std::istringstream in(read_file(p));
   int64_t nv = 0, nf = 0;
   bool mtllib = false;
   for (std::string line; std::getline(in, line);) {
@@ -241,7 +224,7 @@ std::pair<int64_t, int64_t> read_obj_counts(const std::string& p, const std::str
     mtllib |= line == "mtllib " + fs::path(mtl).filename().string();
   }
   EXPECT_TRUE(mtllib) << p;
-  EXPECT_NE(read_text(mtl).find("map_Kd "), std::string::npos) << mtl;
+  EXPECT_NE(read_file(mtl).find("map_Kd "), std::string::npos) << mtl;
   return {nv, nf};
 }
 
@@ -252,11 +235,11 @@ class Cli : public testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir;
     inputs_ = new Inputs(make_inputs(*dir_));
-    std::string args = "infer " + quote(tiny_model());
-    for (const auto& n : inputs_->names) args += " " + quote(inputs_->path[n]);
-    args += " -o " + quote(dir_->file("out")) + " --force-resize --progress --save-raw";
+    std::string args = "infer " + shell_quote(tiny_model());
+    for (const auto& n : inputs_->names) args += " " + shell_quote(inputs_->path[n]);
+    args += " -o " + shell_quote(dir_->file("out")) + " --force-resize --progress --save-raw";
     const auto t0 = std::chrono::steady_clock::now();
-    infer_ = new CliRun(pagc_cli(args, *dir_));
+    infer_ = new CliRun(pagc_cli(args));
     infer_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   static void TearDownTestSuite() {
@@ -280,8 +263,7 @@ double Cli::infer_seconds_ = 0;
 }  // namespace
 
 TEST_F(Cli, HelpForEveryCommandAndBadCommandLinesExitTwo) {
-  TempDir dir;
-  CliRun r = pagc_cli("--help", dir);
+  CliRun r = pagc_cli("--help");
   EXPECT_EQ(r.rc, 0);
   for (const char* s : {"infer", "eval", "profile", "info", "Exit codes:", "5  output not writable"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << " not in\n" << r.out;
@@ -292,56 +274,56 @@ TEST_F(Cli, HelpForEveryCommandAndBadCommandLinesExitTwo) {
       {"profile", {"--runs", "--trace", "--warmup", "--mode", "Exit codes:"}},
       {"info", {"MODEL", "--device", "Exit codes:"}}};
   for (const auto& [cmd, want] : flags) {
-    r = pagc_cli(cmd + " --help", dir);
+    r = pagc_cli(cmd + " --help");
     EXPECT_EQ(r.rc, 0) << cmd;
     for (const auto& s : want) EXPECT_NE(r.out.find(s), std::string::npos) << cmd << ": " << s << " not in\n" << r.out;
   }
-  const std::string m = quote(tiny_model()), img = quote(tiny_image());
-  expect_failure(pagc_cli("", dir), 2, "subcommand", "no subcommand");
-  expect_failure(pagc_cli("frobnicate", dir), 2, "frobnicate", "unknown subcommand");
-  expect_failure(pagc_cli("infer " + m, dir), 2, "IMAGE", "missing image");
-  expect_failure(pagc_cli("infer " + m + " " + img + " --mode cubist", dir), 2, "cubist", "bad --mode");
-  expect_failure(pagc_cli("infer " + m + " " + img + " --no-such-flag", dir), 2, "--no-such-flag", "unknown flag");
-  expect_failure(pagc_cli("infer " + m + " " + img + " --ply-stride 0", dir), 2, "ply-stride", "bad stride");
-  expect_failure(pagc_cli("infer " + m + " " + img + " --camera-height -1.5", dir), 2, "camera-height",
+  const std::string m = shell_quote(tiny_model()), img = shell_quote(tiny_image());
+  expect_failure(pagc_cli(""), 2, "subcommand", "no subcommand");
+  expect_failure(pagc_cli("frobnicate"), 2, "frobnicate", "unknown subcommand");
+  expect_failure(pagc_cli("infer " + m), 2, "IMAGE", "missing image");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --mode cubist"), 2, "cubist", "bad --mode");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --no-such-flag"), 2, "--no-such-flag", "unknown flag");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --ply-stride 0"), 2, "ply-stride", "bad stride");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --camera-height -1.5"), 2, "camera-height",
                  "negative camera height");
-  expect_failure(pagc_cli("infer " + m + " " + img + " --mask-nadir 95", dir), 2, "mask-nadir", "mask past the pole");
-  expect_failure(pagc_cli("profile " + m + " --runs 0", dir), 2, "runs", "zero runs");
-  expect_failure(pagc_cli("profile " + m + " --runs many", dir), 2, "runs", "non-numeric runs");
-  expect_failure(pagc_cli("eval " + m, dir), 2, "LIST", "missing list");
-  expect_failure(pagc_cli("eval " + m + " x.txt --depth-scale -3", dir), 2, "depth-scale", "negative scale");
+  expect_failure(pagc_cli("infer " + m + " " + img + " --mask-nadir 95"), 2, "mask-nadir", "mask past the pole");
+  expect_failure(pagc_cli("profile " + m + " --runs 0"), 2, "runs", "zero runs");
+  expect_failure(pagc_cli("profile " + m + " --runs many"), 2, "runs", "non-numeric runs");
+  expect_failure(pagc_cli("eval " + m), 2, "LIST", "missing list");
+  expect_failure(pagc_cli("eval " + m + " x.txt --depth-scale -3"), 2, "depth-scale", "negative scale");
 }
 
 TEST_F(Cli, BadFilesDevicesAndOutputsGiveTheirExitCodes) {
   TempDir dir;
-  const std::string m = quote(tiny_model()), img = quote(tiny_image());
-  expect_failure(pagc_cli("infer " + quote(dir.file("none.safetensors")) + " " + img, dir), 3, "none.safetensors",
+  const std::string m = shell_quote(tiny_model()), img = shell_quote(tiny_image());
+  expect_failure(pagc_cli("infer " + shell_quote(dir.file("none.safetensors")) + " " + img), 3, "none.safetensors",
                  "missing model");
   {
     std::ofstream(dir.file("junk.safetensors")) << "this is not a safetensors file";
-    expect_failure(pagc_cli("info " + quote(dir.file("junk.safetensors")), dir), 3, "junk.safetensors",
+    expect_failure(pagc_cli("info " + shell_quote(dir.file("junk.safetensors"))), 3, "junk.safetensors",
                    "junk model");
   }
   std::ofstream(dir.file("a_file")) << "x";
-  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + quote(dir.file("a_file/sub")), dir), 5, "a_file",
+  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("a_file/sub"))), 5, "a_file",
                  "output under a regular file");
-  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + quote(dir.file("out")) + " --device 99", dir), 4,
+  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("out")) + " --device 99"), 4,
                  "99", "absent device");
-  expect_failure(pagc_cli("profile " + m + " --image " + quote(dir.file("none.png")), dir), 3, "none.png",
+  expect_failure(pagc_cli("profile " + m + " --image " + shell_quote(dir.file("none.png"))), 3, "none.png",
                  "missing profile image");
   {
     std::ofstream(dir.file("bad.txt")) << "# a comment\n\nonly_one_column.png\n";
-    expect_failure(pagc_cli("eval " + m + " " + quote(dir.file("bad.txt")) + " --csv " + quote(dir.file("e.csv")), dir),
-                   3, "bad.txt:3", "malformed list");
+    expect_failure(
+        pagc_cli("eval " + m + " " + shell_quote(dir.file("bad.txt")) + " --csv " + shell_quote(dir.file("e.csv"))), 3,
+        "bad.txt:3", "malformed list");
     std::ofstream(dir.file("empty.txt")) << "# nothing\n";
-    expect_failure(pagc_cli("eval " + m + " " + quote(dir.file("empty.txt")), dir), 3, "no entries", "empty list");
+    expect_failure(pagc_cli("eval " + m + " " + shell_quote(dir.file("empty.txt"))), 3, "no entries", "empty list");
   }
   // A batch goes on past a failing image: the 3:1 image without --force-resize fails (exit 1),
   // the good one is still written completely.
   const Inputs in = make_inputs(dir);
-  const CliRun r = pagc_cli("infer " + m + " " + quote(in.path.at("wide")) + " " + quote(in.path.at("rgb8")) + " -o " +
-                             quote(dir.file("batch")),
-                         dir);
+  const CliRun r = pagc_cli("infer " + m + " " + shell_quote(in.path.at("wide")) + " " +
+                            shell_quote(in.path.at("rgb8")) + " -o " + shell_quote(dir.file("batch")));
   EXPECT_EQ(r.rc, 1) << r.err;
   ASSERT_EQ(r.err_lines.size(), 2u) << r.err;  // the image's error, then the count
   EXPECT_NE(r.err_lines[0].find("wide.png"), std::string::npos) << r.err_lines[0];
@@ -476,9 +458,8 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
 TEST_F(Cli, CameraHeightRescalesEveryMetricOutput) {
   ASSERT_EQ(infer_->rc, 0) << infer_->err;
   TempDir dir;
-  const CliRun r = pagc_cli("infer " + quote(tiny_model()) + " " + quote(inputs_->path.at("rgb8")) + " -o " +
-                                quote(dir.file("scaled")) + " --camera-height 2.0",
-                            dir);
+  const CliRun r = pagc_cli("infer " + shell_quote(tiny_model()) + " " + shell_quote(inputs_->path.at("rgb8")) +
+                            " -o " + shell_quote(dir.file("scaled")) + " --camera-height 2.0");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto base = read_json(out("rgb8", ".summary.json"));
   const auto sj = read_json(dir.file("scaled/rgb8.summary.json"));
@@ -508,7 +489,7 @@ TEST_F(Cli, CameraHeightRescalesEveryMetricOutput) {
   const auto [n0, h0] = read_ply_header(out("rgb8", ".points.ply"));
   const auto [n1, h1] = read_ply_header(dir.file("scaled/rgb8.points.ply"));
   ASSERT_EQ(n0, n1);
-  const std::string p0 = read_text(out("rgb8", ".points.ply")), p1 = read_text(dir.file("scaled/rgb8.points.ply"));
+  const std::string p0 = read_file(out("rgb8", ".points.ply")), p1 = read_file(dir.file("scaled/rgb8.points.ply"));
   int bad = 0;
   for (int64_t i = 0; i < n0; ++i)
     for (int c = 0; c < 3; ++c) {
@@ -522,9 +503,8 @@ TEST_F(Cli, CameraHeightRescalesEveryMetricOutput) {
 
 TEST_F(Cli, ProfilePrintsGroupedTimesAndWritesAChromeTrace) {
   TempDir dir;
-  const CliRun r = pagc_cli("profile " + quote(tiny_model()) + " --runs 2 --warmup 1 --mode manhattan --trace " +
-                             quote(dir.file("t/trace.json")),
-                         dir);
+  const CliRun r = pagc_cli("profile " + shell_quote(tiny_model()) + " --runs 2 --warmup 1 --mode manhattan --trace " +
+                             shell_quote(dir.file("t/trace.json")));
   ASSERT_EQ(r.rc, 0) << r.err;
   for (const char* s : {"by op", "by network stage", "by sub-stage", "GFLOP/s", "GB/s", "| gemm", "trace:"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << " not in\n" << r.out;
@@ -545,12 +525,11 @@ TEST_F(Cli, ProfilePrintsGroupedTimesAndWritesAChromeTrace) {
 }
 
 TEST_F(Cli, InfoListsDevicesAndDescribesTheModel) {
-  TempDir dir;
-  CliRun r = pagc_cli("info", dir);
+  CliRun r = pagc_cli("info");
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("Vulkan device(s)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("selected: ["), std::string::npos) << r.out;
-  r = pagc_cli("info " + quote(tiny_model()), dir);
+  r = pagc_cli("info " + shell_quote(tiny_model()));
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("decoders: depth, region, layout, pose"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("input: 128x64"), std::string::npos) << r.out;
@@ -663,9 +642,8 @@ TEST_F(Cli, EvalMatchesMetricsComputedInProcess) {
     f << inputs_->path["rgba"] << "\tgt2.png 4000\n\n";
     f << inputs_->path["grey16"] << " gt3.npy ell.json\n";
   }
-  const CliRun r = pagc_cli("eval " + quote(tiny_model()) + " " + quote(dir.file("list.txt")) + " --csv " +
-                             quote(dir.file("res/eval.csv")) + " --progress",
-                         dir);
+  const CliRun r = pagc_cli("eval " + shell_quote(tiny_model()) + " " + shell_quote(dir.file("list.txt")) + " --csv " +
+                            shell_quote(dir.file("res/eval.csv")) + " --progress");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = read_csv(dir.file("res/eval.csv"));
   ASSERT_EQ(rows.size(), 3u);
@@ -762,9 +740,8 @@ TEST_F(Cli, EvalWithoutGtDepthPixelsSkipsTheDepthTable) {
   const std::vector<float> none(size_t(kW) * kH, std::numeric_limits<float>::quiet_NaN());
   output::write_npy_f32(dir.file("none.npy"), none, kW, kH);
   std::ofstream(dir.file("list.txt")) << inputs_->path["rgb8"] << " none.npy camera_height=1.5\n";
-  const CliRun r = pagc_cli("eval " + quote(tiny_model()) + " " + quote(dir.file("list.txt")) + " --csv " +
-                                quote(dir.file("eval.csv")),
-                            dir);
+  const CliRun r = pagc_cli("eval " + shell_quote(tiny_model()) + " " + shell_quote(dir.file("list.txt")) + " --csv " +
+                            shell_quote(dir.file("eval.csv")));
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("depth metrics skipped"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("PanoFormer-compat |"), std::string::npos) << r.out;
@@ -779,9 +756,8 @@ TEST_F(Cli, EvalOnRealFilesMatchesTheApiAndMetrics) {
   TempDir dir;
   std::ofstream(dir.file("list.txt")) << d << "/rgb.png " << d << "/depth_pred_hohonet_mm.png 1000 " << d
                                       << "/layout_pred_hohonet_cor.txt camera_height=1.6\n";
-  const CliRun r = pagc_cli("eval " + quote(tiny_model()) + " " + quote(dir.file("list.txt")) + " --csv " +
-                                quote(dir.file("eval.csv")),
-                            dir);
+  const CliRun r = pagc_cli("eval " + shell_quote(tiny_model()) + " " + shell_quote(dir.file("list.txt")) + " --csv " +
+                            shell_quote(dir.file("eval.csv")));
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto rows = read_csv(dir.file("eval.csv"));
   ASSERT_EQ(rows.size(), 1u);
