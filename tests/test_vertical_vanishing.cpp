@@ -99,6 +99,34 @@ TEST(VerticalVanishing, RealUprightPanoramaRotatedByKnownAngles) {
   }
 }
 
+// HorizonNet's demo panorama as photographed (tilted), against the vanishing points HorizonNet's
+// own preprocessing found for it (demo_VP.txt, three orthogonal directions, z up in its frame).
+// The frames differ in yaw and axis names, so the comparison is the tilt: the angle between the
+// vertical and the image's own vertical axis.
+TEST(VerticalVanishing, RealTiltedPanoramaAgreesWithHorizonNet) {
+  const std::string dir = test::shared_dir() + "/data/panocontext_horizonnet_demo";
+  if (test::shared_dir().empty() || !std::filesystem::is_regular_file(dir + "/demo.png"))
+    GTEST_SKIP() << dir << "/demo.png is absent (../shared/data is not part of the repository)";
+  std::FILE* f = std::fopen((dir + "/demo_VP.txt").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  double best = 90;
+  for (int k = 0; k < 3; ++k) {
+    double x = 0, y = 0, z = 0;
+    ASSERT_EQ(std::fscanf(f, "%lf %lf %lf", &x, &y, &z), 3);
+    best = std::min(best, std::acos(std::min(1.0, std::abs(z) / std::sqrt(x * x + y * y + z * z))) * 180.0 /
+                              3.14159265358979323846);
+  }
+  std::fclose(f);
+  const VerticalEstimate v = estimate_vertical(load_panorama(dir + "/demo.png"));
+  ASSERT_TRUE(v.found) << v.note;
+  const double tilt = angle_between_deg(v.down, Eigen::Vector3d::UnitY());
+  double pitch = 0, roll = 0;
+  pitch_roll_from_down(v.down, &pitch, &roll);
+  std::printf("demo.png: tilt %.3f deg (pitch %.3f, roll %.3f; %d segments); HorizonNet's vertical VP: %.3f deg\n",
+              tilt, pitch, roll, v.segments, best);
+  EXPECT_NEAR(tilt, best, kToleranceDeg);
+}
+
 TEST(VerticalVanishing, FeaturelessImageGivesNoEstimateAndAWarning) {
   RgbImage grey;
   grey.width = 512;

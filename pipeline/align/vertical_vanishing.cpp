@@ -40,6 +40,13 @@ cv::Mat padded_grey(const RgbImage& img) {
   return padded;
 }
 
+bool inside_rows(const Eigen::Vector3d& d, int h, const VanishingOptions& o) {
+  double th = 0, ph = 0;
+  geometry::direction_to_angles(d, &th, &ph);
+  const double row = geometry::row_of(ph, h);
+  return row >= o.valid_row_begin + 1.0 && row <= o.valid_row_end - 2.0;  // a pixel of margin
+}
+
 std::vector<Segment> detect_segments(const RgbImage& pano, const VanishingOptions& o, int size, int* detected) {
   const cv::Mat grey = padded_grey(pano);
   const int w = pano.width, h = pano.height;
@@ -66,6 +73,7 @@ std::vector<Segment> detect_segments(const RgbImage& pano, const VanishingOption
       if (std::hypot(l[2] - l[0], l[3] - l[1]) < o.min_length_frac * size) continue;
       ++*detected;
       const Eigen::Vector3d a = r * ray(l[0], l[1]), b = r * ray(l[2], l[3]);
+      if (o.valid_row_end > o.valid_row_begin && !(inside_rows(a, h, o) && inside_rows(b, h, o))) continue;
       const Eigen::Vector3d n = a.cross(b);
       if (n.norm() < 1e-9) continue;
       out.push_back({n.normalized(), std::atan2(n.norm(), a.dot(b))});

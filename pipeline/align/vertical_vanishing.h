@@ -27,6 +27,10 @@ struct VanishingOptions {
   double inlier_deg = 1.0;       // great circle to vertical, for a segment to vote
   int min_segments = 8;          // fewer voting segments: no estimate
   int ransac_iterations = 400;
+  // Rows [valid_row_begin, valid_row_end) of the panorama hold the photo (a partial panorama on
+  // its padded canvas); a segment with an end outside them is dropped (padding is replicated edge
+  // rows: vertical streaks that are no edges). 0, 0: every row.
+  int valid_row_begin = 0, valid_row_end = 0;
 };
 
 struct VerticalEstimate {

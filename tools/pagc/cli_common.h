@@ -25,6 +25,7 @@ Command add_infer_command(CLI::App& app);
 Command add_profile_command(CLI::App& app);
 Command add_eval_command(CLI::App& app);
 Command add_view_command(CLI::App& app);
+Command add_align_command(CLI::App& app);
 
 // `--mode raw|manhattan` and `--device N` as every model command declares them.
 void add_mode_option(CLI::App& sub, std::string& mode);

@@ -14,12 +14,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(std::string("Run 'pagc <command> --help' for a command's options.\n\n") + exit_code_help());
   std::vector<Command> commands = {add_infer_command(app), add_eval_command(app), add_profile_command(app),
-                                   add_info_command(app), add_view_command(app)};
+                                   add_info_command(app), add_view_command(app),
+                                   add_align_command(app)};
   // CLI11 would say "a subcommand is required" for a misspelt one; name it instead.
   bool known = argc < 2 || argv[1][0] == '-';
   for (const auto& c : commands) known = known || c.app->get_name() == argv[1];
   if (!known) {
-    print_error(std::string("unknown command '") + argv[1] + "'; commands are infer, eval, profile, info, view (see 'pagc --help')");
+    print_error(std::string("unknown command '") + argv[1] + "'; commands are infer, eval, profile, info, view, align (see 'pagc --help')");
     return report_validation(kUsage);
   }
   try {
