@@ -50,6 +50,11 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
     put_group(j, "input", g);
   }
   {
+    // The grid the per-pixel files are written at and how they got there; a partial panorama's band.
+    if (!s.output.is_null()) j["output"] = ojson::parse(s.output.dump());
+    if (!s.valid_band.is_null()) j["valid_band"] = ojson::parse(s.valid_band.dump());
+  }
+  {
     ojson g = ojson::object();
     put(g, "path", s.model_path);
     put(g, "name", s.model_name);

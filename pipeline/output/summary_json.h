@@ -7,6 +7,8 @@
 //   "format": "pagc-summary/1",
 //   "image":  {"path", "width", "height"},            original image
 //   "input":  {"width", "height"},                    the network's grid
+//   "output": {"size", "width", "height", "depth", "maps"}   the per-pixel files' grid and methods
+//   "valid_band": {"vfov_deg", "band_vfov_deg", "rows", ...}  --vfov: where the image lies
 //   "model":  {"path", "name", "variant"},
 //   "device": "...",
 //   "camera_height_m":    {"value", "pose", "geometry", "source", "valid_columns"},
@@ -39,6 +41,8 @@ struct InferenceSummary {
   std::string image_path;
   std::optional<int> image_width, image_height;  // as read
   std::optional<int> input_width, input_height;  // as fed to the network
+  nlohmann::json output;      // null: left out (see above)
+  nlohmann::json valid_band;  // null: left out
 
   std::string model_path, model_name, model_variant;
   std::string device;  // e.g. the device banner

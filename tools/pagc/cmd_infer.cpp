@@ -12,16 +12,20 @@
 //   <stem>.weight.png                        fusion weight w (layout decoder)
 //   <stem>.summary.json                      camera height and its parts, room numbers, scale, timings,
 //                                            device, files
+//   <stem>.upright.png                       with --align: the levelled panorama (room.obj's texture)
 // With --save-raw, also float32 .npy of every per-pixel fusion input (evaluation, ablations):
 //   <stem>.background.npy / .valid.npy / .weight.npy   D_b (metres), valid(D_b), w
 //   <stem>.prob_bg.npy / .prob_ir.npy                  σ(z_bg), σ(z_ir)
 // A failed image is reported and skipped (exit 1 at the end); a device or output failure stops.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 
 #include "pipeline/api/metric_scale.h"
+#include "pipeline/align/result_to_photo.h"
+#include "pipeline/api/result_resample.h"
 #include "pipeline/geometry/room_measurements.h"
 #include "pipeline/output/axis_convention.h"
 #include "pipeline/output/depth_mesh.h"
@@ -38,6 +42,7 @@
 #include "pipeline/output/point_cloud_ply.h"
 #include "pipeline/output/summary_json.h"
 #include "tools/pagc/cli_common.h"
+#include "tools/pagc/infer_alignment.h"
 #include "tools/pagc/progress_bar.h"
 
 namespace fs = std::filesystem;
@@ -54,8 +59,11 @@ struct InferOptions {
   bool force_resize = false;
   bool progress = false;
   bool save_raw = false;
-  int ply_stride = 1;
-  int mesh_stride = 2;
+  std::string align;  // --align: "" off, else auto | xmp | lines (infer_alignment.h)
+  int ply_stride = 0;   // 0: auto (point_cloud_stride)
+  int mesh_stride = 0;  // 0: auto (depth_mesh_stride)
+  std::string output_size = "original";  // "original" | "model"
+  double vfov = 0.0;                     // > 0: a partial panorama covering DEG of latitude
   double mask_zenith = 0.0, mask_nadir = 0.0;  // degrees around the poles left out of the 3D outputs
   double preview_max = 0.0;
   double camera_height = 0.0;  // > 0: known camera height, metres (metric scale)
@@ -76,6 +84,41 @@ std::vector<std::string> unique_stems(const std::vector<std::string>& images) {
 
 std::optional<double> finite_or_null(double v) { return v; }  // NaN is written as null
 
+// Default strides of the 3D files, from the width of the grid they sample, so that an output at
+// 2048×1024 does not become a 2-million-point cloud: at most ~1024 points and ~512 mesh vertices
+// across (the model's 256 wide grid keeps stride 1 and 2).
+int point_cloud_stride(int given, int grid_width) { return given > 0 ? given : std::max(1, (grid_width + 1023) / 1024); }
+int depth_mesh_stride(int given, int grid_width) { return given > 0 ? given : std::max(2, (grid_width + 511) / 512); }
+
+// --vfov: the band's plan (partial_panorama.h); a bad value fails this image (exit 2).
+std::optional<resample::PanoramaBand> plan_band(const RgbImage& image, double vfov) {
+  if (vfov <= 0.0) return std::nullopt;
+  try {
+    return resample::plan_panorama_band(image.width, image.height, vfov);
+  } catch (const Error& e) {
+    throw CliError(kBadInput, e.what());
+  }
+}
+
+nlohmann::json band_json(const resample::PanoramaBand& b, int grid_height, bool original) {
+  nlohmann::json j;
+  j["vfov_deg"] = b.vfov_deg;
+  j["band_vfov_deg"] = b.band_vfov_deg();  // as placed, whole canvas rows
+  j["latitude_deg"] = {-b.band_vfov_deg() / 2, b.band_vfov_deg() / 2};
+  j["canvas"] = {b.canvas_width, b.canvas_height};
+  j["canvas_rows"] = {b.top, b.top + b.rows};  // [first, end) holding the image
+  j["image_rows_resampled"] = b.rows_resampled();
+  j["padding"] = "edge rows replicated for the network; invalid in every output";
+  if (!original) {
+    const std::vector<uint8_t> v = resample::band_row_valid(b, grid_height);
+    const int first = static_cast<int>(std::find(v.begin(), v.end(), 1) - v.begin());
+    j["output_rows"] = {first, first + static_cast<int>(std::count(v.begin(), v.end(), 1))};
+  } else {
+    j["output_rows"] = {0, b.image_height};
+  }
+  return j;
+}
+
 struct ImageReport {
   double h_c = NAN, h_u = NAN;
   double total_ms = 0;
@@ -87,17 +130,44 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
   const auto t0 = Clock::now();
   RgbImage image;
   ImageLoadOptions lo;
-  lo.force_resize = o.force_resize;
+  lo.force_resize = o.force_resize || o.vfov > 0.0;
   try {
     image = load_panorama(image_path, lo);
   } catch (const Error& e) {
     throw CliError(exit_code_for(e.kind()), e.what());
   }
   const double decode_ms = ms_since(t0);
+  // --vfov: the partial panorama on its 2:1 canvas, padded (partial_panorama.h).
+  const std::optional<resample::PanoramaBand> band = plan_band(image, o.vfov);
+  const RgbImage canvas = band ? resample::place_on_canvas(image, *band) : image;
+  // --align: the canvas levelled for the network; the maps come back into the photo's frame below.
+  const auto ta = Clock::now();
+  const std::optional<InferAlignment> aligned =
+      align_for_infer(o.align, image_path, canvas, band ? band->top : 0, band ? band->top + band->rows : 0);
+  const double align_ms = ms_since(ta);
   const int H = model.input_height(), W = model.input_width();
-  const RgbImage sized = (image.width == W && image.height == H) ? image : resize_rgb(image, W, H);
-  Result r = model.run(sized);
+  const RgbImage sized = (canvas.width == W && canvas.height == H) ? canvas : resize_rgb(canvas, W, H);
+  Result r = model.run(aligned ? resize_rgb(aligned->upright, W, H) : sized);
+  if (aligned) align::rotate_result_maps_to_photo(r, aligned->alignment.rotation);
   const ModelConfig& cfg = model.config();
+
+  // --output-size original: the model-size maps onto the photo's own pixels (result_resample.h);
+  // then a partial panorama's padding is marked invalid (at the original size there is none).
+  const auto tu = Clock::now();
+  const bool original = o.output_size == "original";
+  const bool upsampled = original && (band || image.width != W || image.height != H);
+  if (upsampled && band) r = upsample_result_to_band(r, image, *band);
+  else if (upsampled) r = upsample_result(r, image);
+  if (!original && band) invalidate_outside_band(r, *band);
+  const double upsample_ms = ms_since(tu);
+  const int OW = r.width, OH = r.height;  // the per-pixel files' grid
+  // The 3D files need a whole-sphere 2:1 grid: a band result goes back onto its canvas (padding NaN).
+  const std::vector<float> depth_3d =
+      original && band ? resample::band_to_canvas(r.fused_depth, *band, NAN) : r.fused_depth;
+  const RgbImage& colour_3d = original ? canvas : sized;
+  const int layout_height = original ? canvas.height : H;  // layout.json rows: that 2:1 grid
+  const int ply_stride = point_cloud_stride(o.ply_stride, colour_3d.width);
+  const int mesh_stride = depth_mesh_stride(o.mesh_stride, colour_3d.width);
 
   output::InferenceSummary s;
   // The estimates as the network gave them, before any --camera-height rescaling.
@@ -137,40 +207,48 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
 
   write_output([&] {
     std::string p = out(".depth.png");
-    output::write_depth_png(p, r.fused_depth, W, H);
+    output::write_depth_png(p, r.fused_depth, OW, OH);
     wrote("depth_png", p);
     p = out(".depth.npy");
-    output::write_npy_f32(p, r.fused_depth, W, H);
+    output::write_npy_f32(p, r.fused_depth, OW, OH);
     wrote("depth_npy", p);
     p = out(".depth_pred.png");
-    output::write_depth_png(p, r.predicted_depth, W, H);
+    output::write_depth_png(p, r.predicted_depth, OW, OH);
     wrote("depth_pred_png", p);
     p = out(".depth_pred.npy");
-    output::write_npy_f32(p, r.predicted_depth, W, H);
+    output::write_npy_f32(p, r.predicted_depth, OW, OH);
     wrote("depth_pred_npy", p);
     output::DepthPreviewOptions po;
     po.max_depth_m = o.preview_max;
     p = out(".preview.png");
-    output::write_depth_preview_png(p, r.fused_depth, W, H, po);
+    output::write_depth_preview_png(p, r.fused_depth, OW, OH, po);
     wrote("preview_png", p);
     const geometry::PoleMask pole_mask{o.mask_zenith, o.mask_nadir};
     output::PointCloudOptions pc;
-    pc.stride = o.ply_stride;
+    pc.stride = ply_stride;
     pc.mask = pole_mask;
     p = out(".points.ply");
-    output::write_point_cloud_ply(p, r.fused_depth, sized, pc);
+    output::write_point_cloud_ply(p, depth_3d, colour_3d, pc);
     wrote("points_ply", p);
-    // The panorama as given: the texture of both meshes (uv are fractions, any size fits).
+    // The panorama as given (a partial one on its canvas): the texture of both meshes (uv are
+    // fractions of the whole sphere, any size fits).
     const std::string texture_name = stem + ".texture.png";
     p = out(".texture.png");
-    output::write_png(p, output::bgr_mat_from_rgb(image, "texture", p));
+    output::write_png(p, output::bgr_mat_from_rgb(canvas, "texture", p));
     wrote("texture_png", p);
+    std::string room_texture = texture_name;
+    if (aligned) {  // room.obj is in the upright frame: its texture is the levelled panorama
+      room_texture = stem + ".upright.png";
+      p = out(".upright.png");
+      output::write_png(p, output::bgr_mat_from_rgb(aligned->upright, "upright panorama", p));
+      wrote("upright_png", p);
+    }
     output::DepthMeshOptions mo;
-    mo.stride = o.mesh_stride;
+    mo.stride = mesh_stride;
     mo.mask = pole_mask;
-    const geometry::TriangleMesh mesh = output::build_depth_mesh(r.fused_depth, sized, mo);
+    const geometry::TriangleMesh mesh = output::build_depth_mesh(depth_3d, colour_3d, mo);
     const std::vector<std::string> mesh_comments = {
-        "pagc depth mesh of D_f: grid stride " + std::to_string(o.mesh_stride) +
+        "pagc depth mesh of D_f: grid stride " + std::to_string(mesh_stride) +
             ", faces across depth jumps dropped, counter-clockwise seen from the camera (normals toward it)",
         output::kAxisConvention};
     p = out(".mesh.ply");
@@ -183,7 +261,7 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     if (room_plan) {
       p = out(".room.obj");
       try {
-        output::write_room_mesh_obj(p, out(".room.mtl"), texture_name, *room_plan, r.camera_height,
+        output::write_room_mesh_obj(p, out(".room.mtl"), room_texture, *room_plan, r.camera_height,
                                     r.ceiling_distance);
         wrote("room_obj", p);
         wrote("room_mtl", out(".room.mtl"));
@@ -194,7 +272,7 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     }
     if (r.layout) {
       output::LayoutColumns cols;
-      cols.height = H;
+      cols.height = layout_height;
       cols.phi_ceil = r.layout->phi_ceil;
       cols.phi_floor = r.layout->phi_floor;
       cols.corner_logit = r.layout->corner_logit;
@@ -202,30 +280,33 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
       std::optional<double> h;
       if (std::isfinite(r.camera_height)) h = r.camera_height;
       p = out(".layout.json");
-      output::write_layout_json(p, cols, &dec, h);
+      if (aligned) {  // the upright layout plus its "photo_frame"; the overlay maps it onto the photo
+        write_aligned_layout_files(p, out(".layout.png"), cols, dec, h, canvas, aligned->alignment);
+      } else {
+        output::write_layout_json(p, cols, &dec, h);
+        output::write_layout_overlay_png(out(".layout.png"), canvas, cols, dec.valid ? &dec.corners : nullptr);
+      }
       wrote("layout_json", p);
-      p = out(".layout.png");
-      output::write_layout_overlay_png(p, image, cols, dec.valid ? &dec.corners : nullptr);
-      wrote("layout_png", p);
+      wrote("layout_png", out(".layout.png"));
     }
     if (!r.background_prob.empty()) {
       p = out(".mask_bg.png");
-      output::write_probability_png(p, r.background_prob, W, H);
+      output::write_probability_png(p, r.background_prob, OW, OH);
       wrote("mask_bg_png", p);
       p = out(".mask_ir.png");
-      output::write_probability_png(p, r.irregular_prob, W, H);
+      output::write_probability_png(p, r.irregular_prob, OW, OH);
       wrote("mask_ir_png", p);
     }
     if (r.layout) {
       p = out(".weight.png");
-      output::write_probability_png(p, r.fusion_weight, W, H);
+      output::write_probability_png(p, r.fusion_weight, OW, OH);
       wrote("weight_png", p);
     }
     if (o.save_raw) {
       const auto npy = [&](const char* suffix, const char* kind, const std::vector<float>& v) {
         if (v.empty()) return;  // that decoder is absent
         const std::string path = out(suffix);
-        output::write_npy_f32(path, v, W, H);
+        output::write_npy_f32(path, v, OW, OH);
         wrote(kind, path);
       };
       npy(".background.npy", "background_npy", r.background_depth);
@@ -242,6 +323,14 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
   s.image_height = image.height;
   s.input_width = W;
   s.input_height = H;
+  s.output = {{"size", o.output_size},
+              {"width", OW},
+              {"height", OH},
+              {"depth", upsampled ? "edge-aware joint bilateral upsampling of D_p and D_b (photo-guided, depth-similarity)"
+                                  : "as the model computed it"},
+              {"maps", upsampled ? "bilinear (w, masks, valid >= 0.5); D_f = w*D_b + (1-w)*D_p recomposed"
+                                 : "as the model computed them"}};
+  if (band) s.valid_band = band_json(*band, OH, original);
   s.model_path = o.model;
   s.model_name = fs::path(o.model).stem().string();
   s.model_variant = describe(cfg);
@@ -259,7 +348,8 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     s.warnings.push_back("the model has no layout decoder: D_f = D_p, no background depth");
   }
   if (!std::isfinite(r.camera_height)) s.warnings.push_back("camera height undefined");
-  if (2 * image.height != image.width)
+  if (aligned) s.warnings.insert(s.warnings.end(), aligned->warnings.begin(), aligned->warnings.end());
+  if (!band && 2 * image.height != image.width)
     s.warnings.push_back("image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                          " is not 2:1; stretched (--force-resize)");
   s.timings_ms = {{"decode", decode_ms},
@@ -267,13 +357,18 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
                   {"gpu", r.timings.gpu_ms},
                   {"download", r.timings.download_ms},
                   {"geometry", r.timings.geometry_ms},
+                  {"upsample", upsample_ms},
                   {"write", write_ms}};
+  if (aligned) s.timings_ms.insert(s.timings_ms.begin() + 1, {"align", align_ms});
   s.total_ms = ms_since(t0);
   nlohmann::json extra;
   extra["used_polygon"] = r.used_polygon;
   s.extra = extra;
   const std::string summary_path = out(".summary.json");
-  write_output([&] { output::write_summary_json(summary_path, s); });
+  write_output([&] {
+    if (aligned) write_summary_with_alignment(summary_path, s, aligned->alignment);
+    else output::write_summary_json(summary_path, s);
+  });
 
   ImageReport rep;
   rep.h_c = r.camera_height;
@@ -284,6 +379,9 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
 }
 
 int run_infer(const InferOptions& o) {
+  if (!o.align.empty() && o.force_resize)
+    throw CliError(kUsage, "--align levels whole 2:1 panoramas; it cannot be combined with --force-resize (a "
+                           "stretched image has no true vertical)");
   require_readable_file(o.model, "model");
   prepare_output_dir(o.output);
   auto engine = open_engine(o.device);
@@ -332,25 +430,40 @@ Command add_infer_command(CLI::App& app) {
   auto o = std::make_shared<InferOptions>();
   CLI::App* sub = app.add_subcommand("infer", "depth, layout, camera height and point cloud for panoramas");
   sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file")->required();
-  sub->add_option("IMAGE", o->images, "JPEG/PNG panoramas (8/16-bit, grey/RGB/RGBA), any 2:1 size")->required();
+  sub->add_option("IMAGE", o->images,
+                  "JPEG/PNG panoramas (8/16-bit, grey/RGB/RGBA), any 2:1 size (a partial one with --vfov)")
+      ->required();
   sub->add_option("-o,--output", o->output, "output directory (created if missing)")->capture_default_str();
   add_mode_option(*sub, o->mode);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1 (stretched to the input)");
+  sub->add_option("--output-size", o->output_size,
+                  "grid of the per-pixel files: 'original' (the image's size; depth upsampled edge-aware, guided by "
+                  "the photo, masks and w bilinear) or 'model' (the network's input size)")
+      ->check(CLI::IsMember({"original", "model"}))
+      ->capture_default_str();
+  sub->add_option("--vfov", o->vfov,
+                  "partial panorama: the image covers 360 degrees across and DEG (0 < DEG < 180) of latitude, centred "
+                  "on the horizon (its aspect must agree, square pixels); it is padded to 2:1 for the network and the "
+                  "padding is invalid in every output")
+      ->check(CLI::Range(0.0, 180.0));
+  sub->add_flag("--align{auto}", o->align, kAlignHelp)->check(CLI::IsMember({"auto", "xmp", "lines"}));
   sub->add_flag("--save-raw", o->save_raw,
                 "also write float32 .npy of D_b, valid, w, σ(z_bg), σ(z_ir) (evaluation, ablations)");
   sub->add_flag("--progress", o->progress, "show the progress bar also when stderr is not a terminal");
-  sub->add_option("--ply-stride", o->ply_stride, "keep every N-th pixel in x and y in the point cloud")
-      ->check(positive_number())
-      ->capture_default_str();
+  sub->add_option("--ply-stride", o->ply_stride,
+                  "keep every N-th pixel in x and y in the point cloud (default: ceil(width/1024), so 1 at the "
+                  "model's size and 2 at 2048x1024)")
+      ->check(positive_number());
   sub->add_option("--camera-height", o->camera_height,
                   "known camera height above the floor, metres: every metric output (depth, D_b, point cloud, "
                   "meshes, room numbers) is rescaled by M / h_c, h_c the estimate; an image whose estimate is "
                   "undefined fails")
       ->check(positive_number());
-  sub->add_option("--mesh-stride", o->mesh_stride, "keep every N-th pixel in x and y in the depth mesh")
-      ->check(positive_number())
-      ->capture_default_str();
+  sub->add_option("--mesh-stride", o->mesh_stride,
+                  "keep every N-th pixel in x and y in the depth mesh (default: max(2, ceil(width/512)), so 2 at "
+                  "the model's size and 4 at 2048x1024)")
+      ->check(positive_number());
   sub->add_option("--mask-zenith", o->mask_zenith,
                   "leave pixels within DEG of the top pole out of the point cloud and the depth mesh")
       ->check(CLI::Range(0.0, 89.999))
@@ -363,21 +476,26 @@ Command add_infer_command(CLI::App& app) {
                   "preview colour range [0, M] metres (default: 2-98 % percentiles of the depth)")
       ->check(non_negative_number());
   sub->footer(
-      "Files per image <stem> in the output directory:\n"
+      "Files per image <stem> in the output directory, per-pixel ones at the image's size (--output-size\n"
+      "original, the default; a --vfov image's own band, no padding) or the network's (model):\n"
       "  .depth.png .depth.npy             fused depth D_f: uint16 millimetres (0 invalid) / float32 metres\n"
       "  .depth_pred.png .depth_pred.npy   network depth D_p, the same\n"
       "  .preview.png                      D_f colourised\n"
       "  .points.ply                       D_f as a binary point cloud coloured by the image\n"
       "  .mesh.ply .mesh.obj .mesh.mtl     D_f as a triangle mesh: vertex colours (PLY) / textured (OBJ)\n"
-      "  .texture.png                      the panorama, texture of the OBJ meshes\n"
+      "  .texture.png                      the panorama (--vfov: on its padded 2:1 canvas), texture of the OBJ meshes\n"
       "  .room.obj .room.mtl               the layout's room (floor, ceiling, walls), closed, textured [layout]\n"
       "  .layout.json .layout.png          layout (HorizonNet uv + per-column boundaries), overlay [layout decoder]\n"
       "  .mask_bg.png .mask_ir.png         region masks (8-bit probabilities) [region decoder]\n"
       "  .weight.png                       fusion weight w [layout decoder]\n"
       "  .summary.json                     camera height and its parts, ceiling distance, timings, device\n"
       "  with --save-raw: .background.npy .valid.npy .weight.npy .prob_bg.npy .prob_ir.npy (float32)\n"
+      "  with --align: .upright.png (the levelled panorama, texture of room.obj); summary.json \"alignment\"\n"
       "3D files and room numbers: metres, camera frame x right, y DOWN (floor at y = +h_c), z forward (the\n"
-      "panorama's centre column); each PLY/OBJ header says so. --camera-height rescales all of them.\n\n" +
+      "panorama's centre column); each PLY/OBJ header says so. --camera-height rescales all of them.\n"
+      "layout.json rows and the overlay refer to the whole 2:1 panorama at the output width (--vfov: the canvas).\n"
+      "--vfov padding: depth 0 in the PNGs and NaN in the .npy, masks and w 0, no points or mesh faces;\n"
+      "summary.json \"valid_band\" gives the rows. Without --vfov an image that is not 2:1 is an error.\n\n" +
       std::string(exit_code_help()));
   return {sub, [o] { return run_infer(*o); }};
 }
