@@ -24,7 +24,10 @@ Error bad(const std::string& what) { return Error(ErrorKind::InvalidArgument, "-
 
 std::vector<uint8_t> rows_inside(double half_rad, int grid_height) {
   std::vector<uint8_t> v(grid_height);
-  for (int y = 0; y < grid_height; ++y) v[y] = std::abs(geometry::latitude(y, grid_height)) < half_rad ? 1 : 0;
+  // A row whose centre lies on the edge (to 1e-9 rad) is out on both sides: symmetric whatever
+  // the rounding of ±φ.
+  for (int y = 0; y < grid_height; ++y)
+    v[y] = std::abs(geometry::latitude(y, grid_height)) < half_rad - 1e-9 ? 1 : 0;
   return v;
 }
 
