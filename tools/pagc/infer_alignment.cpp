@@ -15,7 +15,8 @@ const char* const kAlignHelp =
     "level the panorama before the network and map every output back into the photo's frame: 'auto' (the "
     "default of a bare --align) uses the file's XMP GPano pitch/roll, else the vertical vanishing point of its "
     "line segments; 'xmp' only the XMP pose; 'lines' only the vanishing point. No usable source: the image is "
-    "used as it is, with a warning. Layout, camera height, room numbers and room.obj stay upright (gravity frame)";
+    "used as it is, with a warning. Camera height, room numbers, room.obj and layout.json's top level stay in the "
+    "upright (gravity) frame; layout.json \"photo_frame\" and layout.png show the layout in the photo's pixels";
 
 std::optional<InferAlignment> align_for_infer(const std::string& mode, const std::string& image_path,
                                               const RgbImage& canvas, int valid_row_begin, int valid_row_end) {
