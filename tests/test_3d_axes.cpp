@@ -23,6 +23,7 @@
 #include "pipeline/output/mesh_ply.h"
 #include "pipeline/output/point_cloud_ply.h"
 #include "pipeline/output/room_mesh_obj.h"
+#include "read_file.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
@@ -32,13 +33,6 @@ namespace {
 
 constexpr int W = 256, H = 128;
 
-std::string read_text(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 struct Points {
   std::string header;
   std::vector<Eigen::Vector3f> v;
@@ -46,7 +40,7 @@ struct Points {
 
 // The vertex element of a binary PLY whose vertex is float x, y, z + 3 uchar.
 Points read_ply_vertices(const std::string& path) {
-  const std::string b = read_text(path);
+  const std::string b = test::read_file(path);
   Points out;
   const size_t end = b.find("end_header\n") + 11;
   out.header = b.substr(0, end);
@@ -62,7 +56,7 @@ Points read_ply_vertices(const std::string& path) {
 
 Points read_obj_vertices(const std::string& path) {
   Points out;
-  std::istringstream in(read_text(path));
+  std::istringstream in(test::read_file(path));
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("#", 0) == 0) out.header += line + "\n";
     if (line.rfind("v ", 0) != 0) continue;

@@ -21,6 +21,7 @@
 #include "pipeline/output/depth_mesh.h"
 #include "pipeline/output/mesh_obj.h"
 #include "pipeline/output/mesh_ply.h"
+#include "read_file.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
@@ -73,13 +74,6 @@ Eigen::Vector3d centroid(const TriangleMesh& m, const TriangleMesh::Face& f) {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   for (int v : f.v) s += m.positions[v].cast<double>();
   return s / 3.0;
-}
-
-std::string read_text(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 }  // namespace
@@ -225,7 +219,7 @@ TEST(DepthMesh, PlyAndObjReadBack) {
   write_mesh_ply(ply, m, {"hello"});
   write_mesh_obj(obj, mtl, "m.texture.png", m, {"axes line"});
   // PLY: header counts, then the binary body at the stated sizes; a vertex and a face read back.
-  const std::string bytes = read_text(ply);
+  const std::string bytes = test::read_file(ply);
   const size_t end = bytes.find("end_header\n") + 11;
   const std::string header = bytes.substr(0, end);
   EXPECT_NE(header.find("comment hello\n"), std::string::npos);
@@ -242,7 +236,7 @@ TEST(DepthMesh, PlyAndObjReadBack) {
   std::memcpy(idx, bytes.data() + f0 + 1, 12);
   EXPECT_EQ((std::array<int32_t, 3>{idx[0], idx[1], idx[2]}), m.faces[5].v);
   // OBJ: counts of v / vt / f lines, 1-based indices, positions exact (shortest float text).
-  std::istringstream in(read_text(obj));
+  std::istringstream in(test::read_file(obj));
   size_t nv = 0, nt = 0, nf = 0;
   bool mtllib = false;
   for (std::string line; std::getline(in, line);) {
@@ -270,7 +264,7 @@ TEST(DepthMesh, PlyAndObjReadBack) {
   EXPECT_EQ(nv, m.positions.size());
   EXPECT_EQ(nt, m.uvs.size());
   EXPECT_EQ(nf, m.faces.size());
-  EXPECT_EQ(read_text(obj).rfind("# axes line\n", 0), 0u);
-  EXPECT_NE(read_text(mtl).find("map_Kd m.texture.png\n"), std::string::npos);
+  EXPECT_EQ(test::read_file(obj).rfind("# axes line\n", 0), 0u);
+  EXPECT_NE(test::read_file(mtl).find("map_Kd m.texture.png\n"), std::string::npos);
   fs::remove_all(dir);
 }

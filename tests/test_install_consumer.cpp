@@ -3,7 +3,6 @@
 // prefix and run on the tiny golden model with the validation layer on when it is installed.
 #include <gtest/gtest.h>
 #include <stdlib.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cstdio>
@@ -13,37 +12,26 @@
 #include <sstream>
 #include <string>
 
+#include "child_process.h"
+
 namespace fs = std::filesystem;
+using pagc::test::shell_quote;
 
 namespace {
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Command {
-  int rc = -1;
-  std::string output;  // stdout and stderr
+// A command's result and how long it took.
+struct Command : pagc::test::RunResult {
   double seconds = 0;
 };
 
-// Prints the command, runs it through the shell, and prints what it wrote.
+// Prints the command, runs it through the shell (stderr into the output), and prints what it wrote.
 Command run(const std::string& cmd) {
   std::printf("$ %s\n", cmd.c_str());
   std::fflush(stdout);
-  Command r;
   const auto t0 = std::chrono::steady_clock::now();
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  Command r{pagc::test::run_command(cmd, pagc::test::Stderr::merged)};
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%s[exit %d, %.1f s]\n", r.output.c_str(), r.rc, r.seconds);
+  std::printf("%s[%s, %.1f s]\n", r.output.c_str(), r.how_it_ended().c_str(), r.seconds);
   std::fflush(stdout);
   return r;
 }
@@ -73,9 +61,9 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   ASSERT_NE(mkdtemp(tmpl.data()), nullptr) << "mkdtemp " << tmpl;
   const fs::path tmp = tmpl, prefix = tmp / "prefix", build = tmp / "consumer";
 
-  const Command install = run(quote(cmake) + " --install " + quote(bin) + " --prefix " + quote(prefix) +
-                          (config.empty() ? "" : " --config " + quote(config)));
-  ASSERT_EQ(install.rc, 0) << "cmake --install failed";
+  const Command install = run(shell_quote(cmake) + " --install " + shell_quote(bin) + " --prefix " +
+                              shell_quote(prefix) + (config.empty() ? "" : " --config " + shell_quote(config)));
+  ASSERT_EQ(install.exit_code, 0) << "cmake --install failed";
   for (const char* f : {"include/pagc/pipeline/api/pagc.h", "include/pagc/engine/context.h",
                         "include/pagc/ops/gemm.h", "include/pagc/pipeline/geometry/layout_decode.h",
                         "bin/pagc", "bin/pagc-bench", "bin/pagc-synth"})
@@ -90,18 +78,18 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   for (const char* f : {"pagcConfigVersion.cmake", "pagcTargets.cmake"})
     EXPECT_TRUE(fs::exists(config_file.parent_path() / f)) << "not installed: " << f;
 
-  const Command configure = run(quote(cmake) + " -S " + quote(std::string(src) + "/tests/consumer") +
-                            " -B " + quote(build) + " -G " + quote(PAGC_CMAKE_GENERATOR) +
-                            " -DCMAKE_CXX_COMPILER=" + quote(PAGC_CXX_COMPILER) +
-                            (config.empty() ? "" : " -DCMAKE_BUILD_TYPE=" + quote(config)) +
-                            " -DCMAKE_PREFIX_PATH=" + quote(prefix));
-  ASSERT_EQ(configure.rc, 0) << "configuring tests/consumer failed";
+  const Command configure = run(shell_quote(cmake) + " -S " + shell_quote(std::string(src) + "/tests/consumer") +
+                                " -B " + shell_quote(build) + " -G " + shell_quote(PAGC_CMAKE_GENERATOR) +
+                                " -DCMAKE_CXX_COMPILER=" + shell_quote(PAGC_CXX_COMPILER) +
+                                (config.empty() ? "" : " -DCMAKE_BUILD_TYPE=" + shell_quote(config)) +
+                                " -DCMAKE_PREFIX_PATH=" + shell_quote(prefix));
+  ASSERT_EQ(configure.exit_code, 0) << "configuring tests/consumer failed";
   const std::string found = cache_value(build / "CMakeCache.txt", "pagc_DIR");
   EXPECT_TRUE(under(found, prefix)) << "find_package(pagc) used " << found << ", not the install in " << prefix;
 
-  const Command compile = run(quote(cmake) + " --build " + quote(build) +
-                          (config.empty() ? "" : " --config " + quote(config)));
-  ASSERT_EQ(compile.rc, 0) << "building tests/consumer failed";
+  const Command compile = run(shell_quote(cmake) + " --build " + shell_quote(build) +
+                              (config.empty() ? "" : " --config " + shell_quote(config)));
+  ASSERT_EQ(compile.exit_code, 0) << "building tests/consumer failed";
   fs::path exe = build / "pagc_consumer";
   if (!fs::exists(exe) && !config.empty()) exe = build / config / "pagc_consumer";  // multi-config
   ASSERT_TRUE(fs::exists(exe));
@@ -110,16 +98,18 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   const char* v = std::getenv("PAGC_VALIDATION");
   const bool validation = v && v[0] == '1';
   const std::string data = std::string(src) + "/tests/data/golden_tiny/";
-  const Command consumer = run(quote(exe) + " " + quote(data + "weights.safetensors") + " " + quote(data + "image.png"));
-  EXPECT_EQ(consumer.rc, 0);
+  const Command consumer =
+      run(shell_quote(exe) + " " + shell_quote(data + "weights.safetensors") + " " + shell_quote(data + "image.png"));
+  EXPECT_EQ(consumer.exit_code, 0);
   EXPECT_NE(consumer.output.find("fused depth: 64x128, 8192 values, 8192 finite"), std::string::npos);
   EXPECT_NE(consumer.output.find("consumer ok"), std::string::npos);
   const std::string clean = std::string("validation: ") + (validation ? "on" : "off") + ", 0 errors, 0 warnings";
   EXPECT_NE(consumer.output.find(clean), std::string::npos) << "expected the line '" << clean << "'";
 
   // A pagc::Error reaches the application as its one-line message and a nonzero exit.
-  const Command missing = run(quote(exe) + " " + quote(data + "no_such_model.safetensors") + " " + quote(data + "image.png"));
-  EXPECT_NE(missing.rc, 0);
+  const Command missing = run(shell_quote(exe) + " " + shell_quote(data + "no_such_model.safetensors") + " " +
+                              shell_quote(data + "image.png"));
+  EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.output.find("pagc error: "), std::string::npos);
   EXPECT_NE(missing.output.find("no_such_model.safetensors"), std::string::npos);
 

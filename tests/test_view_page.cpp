@@ -13,7 +13,6 @@
 // The installed pagc finds the installed viewer files. Without chromium the browser parts are
 // skipped, saying why.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -32,10 +31,14 @@
 #include "pipeline/output/npy_writer.h"
 #include "pipeline/safetensors.h"
 #include "pipeline/safetensors_writer.h"
+#include "child_process.h"
+#include "read_file.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
+using test::read_file;
+using test::shell_quote;
 
 namespace {
 
@@ -49,44 +52,24 @@ std::string pagc_binary() { return binary_dir() + "/bin/pagc"; }
 std::string tiny_model() { return test::source_dir() + "/tests/data/golden_tiny/weights.safetensors"; }
 std::string tiny_image() { return test::source_dir() + "/tests/data/golden_tiny/image.png"; }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 struct ChildRun {
   int rc = -1;
   std::string out, err;
   std::vector<std::string> err_lines;  // without the "pagc: validation: ..." report
 };
 
-// `command` through the shell with stdout and stderr in files under `dir`.
-ChildRun run_shell(const std::string& command, const fs::path& dir) {
-  static int counter = 0;
-  const std::string tag = std::to_string(++counter);
-  const fs::path out = dir / ("stdout" + tag), err = dir / ("stderr" + tag);
-  const std::string cmd = command + " > " + quote(out.string()) + " 2> " + quote(err.string());
-  const int status = std::system(cmd.c_str());
-  ChildRun r;
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = read_text(out);
-  r.err = read_text(err);
+// `command` through the shell.
+ChildRun run_shell(const std::string& command) {
+  test::RunResult run = test::run_command(command);
+  ChildRun r{run.exit_code, std::move(run.output), std::move(run.error), {}};
   std::istringstream ss(r.err);
   for (std::string line; std::getline(ss, line);)
     if (line.rfind("pagc: validation:", 0) != 0) r.err_lines.push_back(line);
   return r;
 }
 
-ChildRun pagc(const std::string& args, const fs::path& dir, const std::string& env = "") {
-  return run_shell((env.empty() ? "" : env + " ") + quote(pagc_binary()) + " " + args, dir);
+ChildRun pagc(const std::string& args, const std::string& env = "") {
+  return run_shell((env.empty() ? "" : env + " ") + shell_quote(pagc_binary()) + " " + args);
 }
 
 void expect_failure(const ChildRun& r, int code, const std::string& needle, const std::string& what) {
@@ -133,14 +116,14 @@ BrowserRun open_in_chromium(const std::string& chromium, const fs::path& page, c
                             const fs::path& work) {
   static int counter = 0;
   const fs::path profile = work / ("chromium-profile-" + std::to_string(++counter));
-  const std::string cmd = "timeout 300 " + quote(chromium) +
+  const std::string cmd = "timeout 300 " + shell_quote(chromium) +
                           " --headless=new --no-sandbox --disable-gpu --use-angle=swiftshader"
                           " --enable-unsafe-swiftshader --enable-logging=stderr --v=0 --no-first-run"
                           " --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir=" +
-                          quote(profile.string()) + " --window-size=" + std::to_string(kWindowW) + "," +
+                          shell_quote(profile.string()) + " --window-size=" + std::to_string(kWindowW) + "," +
                           std::to_string(kWindowH) + " --virtual-time-budget=30000 " + mode + " " +
-                          quote("file://" + fs::absolute(page).string());
-  const ChildRun r = run_shell(cmd, work);
+                          shell_quote("file://" + fs::absolute(page).string());
+  const ChildRun r = run_shell(cmd);
   BrowserRun b;
   b.rc = r.rc;
   b.dom = r.out;
@@ -187,9 +170,8 @@ class ViewPage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     work_ = new fs::path(make_temp_dir("pagc_view_"));
-    const ChildRun r = pagc("infer " + quote(tiny_model()) + " " + quote(tiny_image()) + " -o " +
-                           quote((*work_ / "out").string()),
-                       *work_);
+    const ChildRun r = pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " -o " +
+                            shell_quote((*work_ / "out").string()));
     infer_rc_ = r.rc;
     infer_err_ = r.err;
   }
@@ -212,12 +194,12 @@ int ViewPage::infer_rc_ = -1;
 std::string ViewPage::infer_err_;
 
 TEST_F(ViewPage, RendersInHeadlessChromium) {
-  const ChildRun v = pagc("view " + quote(out().string()), work());
+  const ChildRun v = pagc("view " + shell_quote(out().string()));
   ASSERT_EQ(v.rc, 0) << v.err;
   const fs::path page = out() / "image.view.html";
   ASSERT_TRUE(fs::is_regular_file(page));
   EXPECT_NE(v.out.find(page.string() + ": "), std::string::npos) << v.out;
-  const std::string html = read_text(page);
+  const std::string html = read_file(page);
   EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)\\s*=\\s*[\"']?(https?:)?//"))) << "the page links outside itself";
 
   // The scene data against the files it came from.
@@ -241,8 +223,8 @@ TEST_F(ViewPage, RendersInHeadlessChromium) {
   EXPECT_EQ(scene["points"]["color_source"], "panorama");
   EXPECT_EQ(scene["image"]["found"], true);
   EXPECT_EQ(scene["layout_decoder"], true);
-  const nlohmann::json layout = nlohmann::json::parse(read_text(out() / "image.layout.json"));
-  const nlohmann::json summary = nlohmann::json::parse(read_text(out() / "image.summary.json"));
+  const nlohmann::json layout = nlohmann::json::parse(read_file(out() / "image.layout.json"));
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out() / "image.summary.json"));
   ASSERT_TRUE(layout["decode"]["valid"].get<bool>()) << "the tiny model's layout decodes (test premise)";
   const auto& unit = layout["decode"]["floor_plan_unit"];
   const double h_c = summary["camera_height_m"]["value"], h_u = summary["ceiling_distance_m"]["value"];
@@ -311,14 +293,15 @@ TEST_F(ViewPage, ModelWithoutLayoutDecoderHasNoRoomAndSaysSo) {
   const fs::path model = work() / "backbone_only.safetensors";
   write_backbone_only_model(model.string());
   const fs::path dir = work() / "no_layout";
-  const ChildRun inf = pagc("infer " + quote(model.string()) + " " + quote(tiny_image()) + " -o " + quote(dir.string()), work());
+  const ChildRun inf = pagc("infer " + shell_quote(model.string()) + " " + shell_quote(tiny_image()) + " -o " +
+                            shell_quote(dir.string()));
   ASSERT_EQ(inf.rc, 0) << inf.err;
   ASSERT_FALSE(fs::exists(dir / "image.layout.json"));
   const fs::path page = work() / "no_layout.html";
-  const ChildRun v = pagc("view " + quote(dir.string()) + " -o " + quote(page.string()), work());
+  const ChildRun v = pagc("view " + shell_quote(dir.string()) + " -o " + shell_quote(page.string()));
   ASSERT_EQ(v.rc, 0) << v.err;
   EXPECT_NE(v.out.find("no room mesh: the model has no layout decoder"), std::string::npos) << v.out;
-  const nlohmann::json scene = page_scene(read_text(page));
+  const nlohmann::json scene = page_scene(read_file(page));
   ASSERT_TRUE(scene.is_object());
   EXPECT_EQ(scene["layout_decoder"], false);
   EXPECT_TRUE(scene["room"].is_null());
@@ -344,46 +327,46 @@ TEST_F(ViewPage, ModelWithoutLayoutDecoderHasNoRoomAndSaysSo) {
 TEST_F(ViewPage, StemChoiceAndErrors) {
   // Two results in one directory: --stem is needed, and picks.
   const fs::path two = work() / "two";
-  const ChildRun inf = pagc("infer " + quote(tiny_model()) + " " + quote(tiny_image()) + " " + quote(tiny_image()) +
-                           " -o " + quote(two.string()),
-                       work());
+  const ChildRun inf = pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " " +
+                            shell_quote(tiny_image()) + " -o " + shell_quote(two.string()));
   ASSERT_EQ(inf.rc, 0) << inf.err;
-  expect_failure(pagc("view " + quote(two.string()), work()), 2, "holds 2 results (image, image-2); pick one with --stem",
+  expect_failure(pagc("view " + shell_quote(two.string())), 2, "holds 2 results (image, image-2); pick one with --stem",
                  "two stems");
-  const ChildRun picked = pagc("view " + quote(two.string()) + " --stem image-2", work());
+  const ChildRun picked = pagc("view " + shell_quote(two.string()) + " --stem image-2");
   EXPECT_EQ(picked.rc, 0) << picked.err;
   EXPECT_TRUE(fs::is_regular_file(two / "image-2.view.html"));
   EXPECT_FALSE(fs::exists(two / "image.view.html"));
-  expect_failure(pagc("view " + quote(two.string()) + " --stem nope", work()), 3,
+  expect_failure(pagc("view " + shell_quote(two.string()) + " --stem nope"), 3,
                  "no result 'nope' in '" + two.string() + "' (it holds: image, image-2)", "unknown stem");
 
   const fs::path empty = work() / "empty";
   fs::create_directories(empty);
-  expect_failure(pagc("view " + quote(empty.string()), work()), 3, "no result in", "empty directory");
-  expect_failure(pagc("view " + quote((work() / "absent").string()), work()), 3, "is not a directory", "no directory");
-  expect_failure(pagc("view", work()), 2, "OUT_DIR", "no argument");
+  expect_failure(pagc("view " + shell_quote(empty.string())), 3, "no result in", "empty directory");
+  expect_failure(pagc("view " + shell_quote((work() / "absent").string())), 3, "is not a directory", "no directory");
+  expect_failure(pagc("view"), 2, "OUT_DIR", "no argument");
 
   // Help and a bad option.
-  const ChildRun help = pagc("--help", work());
+  const ChildRun help = pagc("--help");
   EXPECT_NE(help.out.find("view"), std::string::npos) << help.out;
-  const ChildRun view_help = pagc("view --help", work());
+  const ChildRun view_help = pagc("view --help");
   EXPECT_EQ(view_help.rc, 0);
   for (const char* f : {"OUT_DIR", "--stem", "--output", "--max-points", "PAGC_VIEWER_DIR", "Exit codes:"})
     EXPECT_NE(view_help.out.find(f), std::string::npos) << f << " not in\n" << view_help.out;
-  expect_failure(pagc("view " + quote(out().string()) + " --max-points 0", work()), 2, "max-points", "zero points");
+  expect_failure(pagc("view " + shell_quote(out().string()) + " --max-points 0"), 2, "max-points", "zero points");
 
   // A result without its depth.
   const fs::path partial = work() / "partial";
   fs::create_directories(partial);
   fs::copy_file(out() / "image.summary.json", partial / "image.summary.json");
-  expect_failure(pagc("view " + quote(partial.string()), work()), 3, "image.depth.npy", "missing depth");
+  expect_failure(pagc("view " + shell_quote(partial.string())), 3, "image.depth.npy", "missing depth");
 
   // No viewer files (a build without npm): the missing file is named.
-  expect_failure(pagc("view " + quote(out().string()), work(), "PAGC_VIEWER_DIR=" + quote((work() / "nowhere").string())),
+  expect_failure(pagc("view " + shell_quote(out().string()),
+                      "PAGC_VIEWER_DIR=" + shell_quote((work() / "nowhere").string())),
                  3, "nowhere/viewer.html.in' is missing", "no viewer directory");
   // An output that cannot be written.
-  expect_failure(pagc("view " + quote(out().string()) + " -o " + quote((out() / "image.summary.json" / "x.html").string()),
-                      work()),
+  expect_failure(pagc("view " + shell_quote(out().string()) + " -o " +
+                      shell_quote((out() / "image.summary.json" / "x.html").string())),
                  5, "image.summary.json", "output under a file");
 }
 
@@ -394,12 +377,12 @@ TEST_F(ViewPage, MissingPanoramaColoursByDepthAndSaysSo) {
   fs::create_directories(dir);
   for (const char* f : {"image.depth.npy", "image.preview.png", "image.layout.json", "image.layout.png"})
     fs::copy_file(out() / f, dir / f);
-  nlohmann::json summary = nlohmann::json::parse(read_text(out() / "image.summary.json"));
+  nlohmann::json summary = nlohmann::json::parse(read_file(out() / "image.summary.json"));
   summary["image"]["path"] = (work() / "gone" / "room.png").string();
   std::ofstream(dir / "image.summary.json") << summary.dump();
-  const ChildRun v = pagc("view " + quote(dir.string()), work());
+  const ChildRun v = pagc("view " + shell_quote(dir.string()));
   ASSERT_EQ(v.rc, 0) << v.err;
-  const nlohmann::json scene = page_scene(read_text(dir / "image.view.html"));
+  const nlohmann::json scene = page_scene(read_file(dir / "image.view.html"));
   ASSERT_TRUE(scene.is_object());
   EXPECT_EQ(scene["image"]["found"], false);
   EXPECT_EQ(scene["points"]["color_source"], "depth preview");
@@ -414,21 +397,20 @@ TEST_F(ViewPage, MissingPanoramaColoursByDepthAndSaysSo) {
 // PAGC_VIEWER_DIR, finds <prefix>/share/pagc/viewer and writes the same page as build/bin/pagc.
 TEST_F(ViewPage, InstalledPagcFindsItsViewerFiles) {
   const fs::path prefix = work() / "prefix";
-  const ChildRun inst = run_shell(quote(PAGC_CMAKE_COMMAND) + " --install " + quote(binary_dir()) + " --prefix " +
-                                      quote(prefix.string()),
-                                  work());
+  const ChildRun inst = run_shell(shell_quote(PAGC_CMAKE_COMMAND) + " --install " + shell_quote(binary_dir()) +
+                                  " --prefix " + shell_quote(prefix.string()));
   ASSERT_EQ(inst.rc, 0) << "cmake --install failed:\n" << inst.err;
   for (const char* f : {"viewer.html.in", "viewer.js", "three/three.core.js", "three/three.module.js",
                         "three/OrbitControls.js", "three/LICENSE"})
     EXPECT_TRUE(fs::is_regular_file(prefix / "share/pagc/viewer" / f)) << "not installed: share/pagc/viewer/" << f;
   const fs::path from_build = work() / "from_build.html", from_install = work() / "from_install.html";
-  const ChildRun a = pagc("view " + quote(out().string()) + " -o " + quote(from_build.string()), work(), "env -u PAGC_VIEWER_DIR");
+  const ChildRun a =
+      pagc("view " + shell_quote(out().string()) + " -o " + shell_quote(from_build.string()), "env -u PAGC_VIEWER_DIR");
   ASSERT_EQ(a.rc, 0) << a.err;
-  const ChildRun b = run_shell("env -u PAGC_VIEWER_DIR " + quote((prefix / "bin/pagc").string()) + " view " +
-                                   quote(out().string()) + " -o " + quote(from_install.string()),
-                               work());
+  const ChildRun b = run_shell("env -u PAGC_VIEWER_DIR " + shell_quote((prefix / "bin/pagc").string()) + " view " +
+                               shell_quote(out().string()) + " -o " + shell_quote(from_install.string()));
   ASSERT_EQ(b.rc, 0) << b.err;
-  EXPECT_EQ(read_text(from_install), read_text(from_build));
+  EXPECT_EQ(read_file(from_install), read_file(from_build));
 }
 
 }  // namespace
