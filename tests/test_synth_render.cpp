@@ -36,6 +36,7 @@
 #include "pipeline/output/npy_writer.h"
 #include "pipeline/synth/sample_files.h"
 #include "pipeline/synth/synth_sample.h"
+#include "read_file.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
@@ -59,13 +60,6 @@ class TempDir {
  private:
   fs::path path_;
 };
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 RenderOptions size(int h, int samples = 1) {
   RenderOptions o;
@@ -157,8 +151,8 @@ void check_sample(const SynthSample& s, Stats& st) {
 void check_files(const std::string& dir, const SynthSample& s) {
   const int w = s.image.width, h = s.image.height;
   for (const char* f : kFiles) ASSERT_TRUE(fs::exists(dir + "/" + f)) << f;
-  const nlohmann::json meta = nlohmann::json::parse(read_bytes(dir + "/meta.json"));
-  const nlohmann::json layout = nlohmann::json::parse(read_bytes(dir + "/layout.json"));
+  const nlohmann::json meta = nlohmann::json::parse(test::read_file(dir + "/meta.json"));
+  const nlohmann::json layout = nlohmann::json::parse(test::read_file(dir + "/layout.json"));
   EXPECT_EQ(meta["seed"].get<uint64_t>(), s.scene.seed);
   EXPECT_EQ(meta["generator"], kSynthGeneratorVersion);
   const double h_c = meta["camera_height_m"].get<double>(), h_u = meta["ceiling_distance_m"].get<double>();
@@ -270,12 +264,12 @@ TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
   write_synth_sample(tmp.str() + "/b", make_synth_sample(7, o));
   write_synth_sample(tmp.str() + "/c", make_synth_sample(8, o));
   for (const char* f : kFiles) {
-    const std::string a = read_bytes(tmp.str() + "/a/" + f), b = read_bytes(tmp.str() + "/b/" + f);
+    const std::string a = test::read_file(tmp.str() + "/a/" + f), b = test::read_file(tmp.str() + "/b/" + f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, b) << f;
   }
   for (const char* f : {"rgb.png", "depth.npy", "layout.txt", "meta.json"})
-    EXPECT_NE(read_bytes(tmp.str() + "/a/" + f), read_bytes(tmp.str() + "/c/" + f)) << f;
+    EXPECT_NE(test::read_file(tmp.str() + "/a/" + f), test::read_file(tmp.str() + "/c/" + f)) << f;
   // No temporaries left behind by the atomic writes.
   for (const auto& e : fs::directory_iterator(tmp.str() + "/a")) EXPECT_NE(e.path().filename().string()[0], '.');
 }
