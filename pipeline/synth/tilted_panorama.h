@@ -3,8 +3,7 @@
 // §1.2) looks along R·d in the scene's upright frame (R as in align/gravity_rotation.h, photo →
 // upright). Colour exactly as render_panorama makes it (stratified rgb_samples², gamma 1/2.2,
 // the same dither), so an identity R gives the same image up to the rounding of the ray round
-// trip. Used to test levelling with a known
-// pitch/roll without resampling an upright render.
+// trip. Used to test levelling with a known pitch/roll without resampling an upright render.
 #include <Eigen/Core>
 
 #include "pipeline/image_input.h"
