@@ -129,8 +129,12 @@ std::vector<float> upsample_depth_edge_aware(const std::vector<float>& depth, co
             best = n;
           }
         }
-        float value = nan;
-        if (best >= 0) {
+        float value = 0.0f;
+        if (best < 0) {
+          // No valid tap: plain bilinear of what is there (NaN stays NaN; a non-positive depth the
+          // model gave stays as it was, which the writers treat as invalid).
+          for (int n = 0; n < 4; ++n) value += wy[n >> 1] * wx[n & 1] * depth[q[n]];
+        } else {
           const float ref = log_depth[q[best]];
           float sum_w = 0.0f, sum_wd = 0.0f;
           for (int n = 0; n < 4; ++n) {

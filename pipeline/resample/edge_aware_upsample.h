@@ -21,7 +21,7 @@
 // rooms (tests/test_edge_aware_upsample.cpp): at depth jumps, mean absolute error 37 % below
 // bilinear, RMSE about the same (a wrong side costs the whole jump), elsewhere equal to bilinear.
 // Source depths that are not finite and > 0 take no part; a pixel none of whose 4 (of non-zero
-// bilinear weight) is valid is NaN.
+// bilinear weight) is valid gets their plain bilinear value (NaN if one is NaN).
 // Cost: 4 taps per output pixel, rows split over cv::parallel_for_.
 #include <vector>
 

@@ -310,7 +310,9 @@ def evaluate_synth(args, model, out, metas, seeds):
         links = make_links(out / "synth_links", [(f"{s:08d}", data / f"{s:08d}" / "rgb.png") for s in seeds])
         if infer_dir.exists():
             shutil.rmtree(infer_dir)
-        cmd = [resolve(args.pagc), "infer", model, *links, "-o", infer_dir, "--save-raw", "--mode", args.mode]
+        # --output-size model: the .npy files are compared with the model-size GT of the set.
+        cmd = [resolve(args.pagc), "infer", model, *links, "-o", infer_dir, "--save-raw", "--mode", args.mode,
+               "--output-size", "model"]
         if args.device:
             cmd += ["--device", args.device]
         _, timings["infer_s"] = run_logged(cmd, out / "synth_infer.log", "pagc infer")
@@ -576,7 +578,7 @@ def evaluate_real(args, model, out):
     else:
         if infer_dir.exists():
             shutil.rmtree(infer_dir)
-        cmd = [resolve(args.pagc), "infer", model, *links, "-o", infer_dir, "--mode", args.mode]
+        cmd = [resolve(args.pagc), "infer", model, *links, "-o", infer_dir, "--mode", args.mode, "--output-size", "model"]
         if args.device:
             cmd += ["--device", args.device]
         run_logged(cmd, rdir / "infer.log", "pagc infer (real)")
