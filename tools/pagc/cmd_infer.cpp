@@ -16,10 +16,15 @@
 // With --save-raw, also float32 .npy of every per-pixel fusion input (evaluation, ablations):
 //   <stem>.background.npy / .valid.npy / .weight.npy   D_b (metres), valid(D_b), w
 //   <stem>.prob_bg.npy / .prob_ir.npy                  σ(z_bg), σ(z_ir)
+// Per-pixel files are at the image's size (--output-size original, the default: model-size maps
+// upsampled by pipeline/api/result_resample.h) or the model's (model). --vfov DEG: a partial
+// panorama placed on its 2:1 canvas (pipeline/resample/partial_panorama.h), padding invalid in every
+// file (docs/RESAMPLING.md).
 // A failed image is reported and skipped (exit 1 at the end); a device or output failure stops.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -90,7 +95,8 @@ std::optional<double> finite_or_null(double v) { return v; }  // NaN is written 
 int point_cloud_stride(int given, int grid_width) { return given > 0 ? given : std::max(1, (grid_width + 1023) / 1024); }
 int depth_mesh_stride(int given, int grid_width) { return given > 0 ? given : std::max(2, (grid_width + 511) / 512); }
 
-// --vfov: the band's plan (partial_panorama.h); a bad value fails this image (exit 2).
+// --vfov: the band's plan (partial_panorama.h); a value this image does not fit fails the image
+// (reported, the batch goes on, exit 1 at the end).
 std::optional<resample::PanoramaBand> plan_band(const RgbImage& image, double vfov) {
   if (vfov <= 0.0) return std::nullopt;
   try {
@@ -446,7 +452,14 @@ Command add_infer_command(CLI::App& app) {
                   "partial panorama: the image covers 360 degrees across and DEG (0 < DEG < 180) of latitude, centred "
                   "on the horizon (its aspect must agree, square pixels); it is padded to 2:1 for the network and the "
                   "padding is invalid in every output")
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            const double d = std::strtod(v.c_str(), &end);
+            return (end != v.c_str() && *end == '\0' && d > 0.0 && d < 180.0) ? std::string()
+                                                                              : "DEG " + v + " is not in (0, 180)";
+          },
+          "DEG in (0, 180)"));
   sub->add_flag("--align{auto}", o->align, kAlignHelp)->check(CLI::IsMember({"auto", "xmp", "lines"}));
   sub->add_flag("--save-raw", o->save_raw,
                 "also write float32 .npy of D_b, valid, w, σ(z_bg), σ(z_ir) (evaluation, ablations)");
@@ -494,9 +507,11 @@ Command add_infer_command(CLI::App& app) {
       "  the per-pixel and 3D files are then in the photo's frame, room numbers and room.obj upright\n"
       "3D files and room numbers: metres, camera frame x right, y DOWN (floor at y = +h_c), z forward (the\n"
       "panorama's centre column); each PLY/OBJ header says so. --camera-height rescales all of them.\n"
-      "layout.json rows and the overlay refer to the whole 2:1 panorama at the output width (--vfov: the canvas).\n"
+      "layout.json rows refer to the whole 2:1 panorama at the output width (--vfov: its canvas); the overlay\n"
+      "is drawn on the photo (--vfov: on its canvas).\n"
       "--vfov padding: depth 0 in the PNGs and NaN in the .npy, masks and w 0, no points or mesh faces;\n"
-      "summary.json \"valid_band\" gives the rows. Without --vfov an image that is not 2:1 is an error.\n\n" +
+      "summary.json \"valid_band\" gives the rows. Without --vfov an image that is not 2:1 is an error\n"
+      "(unless --force-resize, which stretches it).\n\n" +
       std::string(exit_code_help()));
   return {sub, [o] { return run_infer(*o); }};
 }
