@@ -146,6 +146,30 @@ TEST(VerticalVanishing, FeaturelessImageGivesNoEstimateAndAWarning) {
   EXPECT_NE(warnings[0].find("no vertical vanishing point"), std::string::npos) << warnings[0];
 }
 
+// A --vfov canvas: the photo's band in the middle, its edge rows replicated into the padding.
+// Edge rows with strong columns make exactly vertical streaks in the padding that are no edges;
+// with the band's rows given they are not used (no candidate is left).
+TEST(VerticalVanishing, PaddingRowsOfAPartialPanoramaAreIgnored) {
+  RgbImage canvas;
+  canvas.width = 1024;
+  canvas.height = 512;
+  canvas.rgb.assign(3 * 1024 * 512, 128);
+  const int top = 171, bottom = 341;  // a 60° band: the padding lies inside the perspective views
+  for (int y = 0; y < 512; ++y) {
+    if (y >= top + 3 && y < bottom - 3) continue;  // the band's inside is featureless
+    for (int x = 0; x < 1024; ++x)
+      for (int c = 0; c < 3; ++c) canvas.rgb[3 * (static_cast<size_t>(y) * 1024 + x) + c] = (x / 32) % 2 ? 230 : 20;
+  }
+  const VerticalEstimate all = estimate_vertical(canvas);
+  EXPECT_GT(all.candidates, 0) << all.note;  // without the rows, the streaks are taken for vertical edges
+  VanishingOptions o;
+  o.valid_row_begin = top;
+  o.valid_row_end = bottom;
+  const VerticalEstimate band = estimate_vertical(canvas, o);
+  EXPECT_FALSE(band.found);
+  EXPECT_EQ(band.candidates, 0) << band.note;
+}
+
 // A minimal JPEG header with one XMP APP1 segment (the estimate never decodes the image).
 std::vector<uint8_t> jpeg_with_xmp(const std::string& xmp) {
   std::vector<uint8_t> b = {0xFF, 0xD8};
