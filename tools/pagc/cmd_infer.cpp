@@ -167,9 +167,11 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
   if (!original && band) invalidate_outside_band(r, *band);
   const double upsample_ms = ms_since(tu);
   const int OW = r.width, OH = r.height;  // the per-pixel files' grid
-  // The 3D files need a whole-sphere 2:1 grid: a band result goes back onto its canvas (padding NaN).
-  const std::vector<float> depth_3d =
-      original && band ? resample::band_to_canvas(r.fused_depth, *band, NAN) : r.fused_depth;
+  // The 3D files need a whole-sphere 2:1 grid: a band result goes back onto its canvas (padding
+  // NaN). Called when writing, after --camera-height has rescaled r.
+  const auto depth_for_3d = [&] {
+    return original && band ? resample::band_to_canvas(r.fused_depth, *band, NAN) : r.fused_depth;
+  };
   const RgbImage& colour_3d = original ? canvas : sized;
   const int layout_height = original ? canvas.height : H;  // layout.json rows: that 2:1 grid
   const int ply_stride = point_cloud_stride(o.ply_stride, colour_3d.width);
@@ -230,6 +232,7 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     output::write_depth_preview_png(p, r.fused_depth, OW, OH, po);
     wrote("preview_png", p);
     const geometry::PoleMask pole_mask{o.mask_zenith, o.mask_nadir};
+    const std::vector<float> depth_3d = depth_for_3d();
     output::PointCloudOptions pc;
     pc.stride = ply_stride;
     pc.mask = pole_mask;
