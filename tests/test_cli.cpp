@@ -237,7 +237,7 @@ class Cli : public testing::Test {
     inputs_ = new Inputs(make_inputs(*dir_));
     std::string args = "infer " + shell_quote(tiny_model());
     for (const auto& n : inputs_->names) args += " " + shell_quote(inputs_->path[n]);
-    args += " -o " + shell_quote(dir_->file("out")) + " --force-resize --progress --save-raw";
+    args += " -o " + shell_quote(dir_->file("out")) + " --force-resize --progress --save-raw --output-size model";
     const auto t0 = std::chrono::steady_clock::now();
     infer_ = new CliRun(pagc_cli(args));
     infer_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
