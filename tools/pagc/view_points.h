@@ -20,7 +20,9 @@ struct ViewPoints {
 int point_stride(int width, int height, std::int64_t max_points);
 
 // depth: height×width metres, row-major; colors: the same size (CliError(kInternal) otherwise).
+// rows_vfov_deg: the latitude range the rows cover, centred on the horizon: 180 for a whole
+// panorama, less for the band of a `--vfov` partial panorama written at its own size.
 ViewPoints make_view_points(const std::vector<float>& depth, int width, int height, const RgbImage& colors,
-                            std::int64_t max_points);
+                            std::int64_t max_points, double rows_vfov_deg = 180.0);
 
 }  // namespace pagc::cli

@@ -11,6 +11,7 @@
 #include "pipeline/output/npy_writer.h"
 #include "pipeline/output/png_file.h"
 #include "tools/pagc/base64.h"
+#include "tools/pagc/cli_common.h"
 #include "tools/pagc/exit_codes.h"
 #include "tools/pagc/view_image_embed.h"
 #include "tools/pagc/view_points.h"
@@ -140,8 +141,19 @@ ViewScene make_view_scene(const std::string& dir_text, const std::string& stem, 
     notes.push_back("panorama: " + problem + "; the points are coloured by the " + color_source);
   }
 
+  // A --vfov partial panorama written at its own size: the rows span only the band's latitudes
+  // (summary.json "valid_band"); at the model's size the grid is the whole 2:1 sphere.
+  double rows_vfov_deg = 180.0;
+  if (const auto b = summary.find("valid_band"); b != summary.end() && b->is_object() && 2 * H != W) {
+    const double band = number_at(summary, "valid_band", "band_vfov_deg");
+    if (!(band > 0.0 && band < 180.0))
+      throw CliError(kBadInput, "summary '" + file(".summary.json") + "': valid_band.band_vfov_deg is missing or not in (0, 180)");
+    rows_vfov_deg = band;
+    notes.push_back("partial panorama: the depth rows cover latitudes ±" + format_number(band / 2, 4) + "°");
+  }
+
   ViewScene scene;
-  const ViewPoints pts = make_view_points(depth.values, W, H, colors, o.max_points);
+  const ViewPoints pts = make_view_points(depth.values, W, H, colors, o.max_points, rows_vfov_deg);
   scene.points = pts.count;
   scene.stride = pts.stride;
 
