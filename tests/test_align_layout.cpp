@@ -119,8 +119,8 @@ TEST(AlignLayout, MappedBackBoundariesLieOnTheTiltedPhotosBoundaries) {
   const double n = static_cast<double>(std::size(cases));
   std::printf("mean boundary error: %.2f px aligned (worst %.2f), %.2f px without alignment\n", sum_aligned / n,
               worst_aligned, sum_plain / n);
-  // Measured (lavapipe): 9.00, 3.60, 6.35, 3.23 px aligned (mean 5.54); 18.56, 16.35, 19.93,
-  // 18.35 px without (mean 18.30). The aligned error is the model's own boundary error at its
+  // Measured with the retrained default model (lavapipe): 8.92, 2.44, 8.46, 3.84 px aligned (mean
+  // 5.92); 19.49, 15.97, 21.07, 16.02 px without (mean 18.14). The aligned error is the model's own boundary error at its
   // 256×128 grid (one model pixel = 4 photo pixels; the estimate adds under 0.1°, 0.3 px), so the
   // bounds are 3 model pixels for any room and a mean under 2; without levelling, at least twice
   // the aligned mean.
