@@ -49,7 +49,7 @@ PhotoLayout map_layout_to_photo(const output::LayoutColumns& up, const geometry:
   output::require_layout_columns(up, "layout", "(aligned)");
   if (w < 2 || h < 1) throw Error(ErrorKind::InvalidArgument, "photo layout: bad photo size");
   const Eigen::Matrix3d back = rot.transpose();
-  const int wl = up.width(), hl = up.height;
+  const int wl = up.width();
   PhotoLayout out;
   out.width = w;
   out.height = h;
