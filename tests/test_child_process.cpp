@@ -2,6 +2,7 @@
 // codes and signals told apart, stdout and stderr captured apart or merged in order, shell
 // quoting that survives the shell, and a child that cannot be started failing the test, not
 // crashing it.
+// pagc-sanitize: test support
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 

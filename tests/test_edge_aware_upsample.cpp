@@ -11,6 +11,7 @@
 //   - invalid source depths and bad sizes;
 // and times the default model's 256×128 output upsampled to 2048×1024 (median of 5; the number
 // in docs/PERFORMANCE.md).
+// pagc-sanitize: host resampling
 #include <gtest/gtest.h>
 
 #include <algorithm>

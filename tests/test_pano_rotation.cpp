@@ -10,6 +10,7 @@
 //   tilted render:   rotate_panorama(upright render, Rᵀ) ≈ the ray-cast tilted render
 //   depth maps:      depth-aware sampling never invents a depth between two sides of a jump,
 //                    nearest returns only source values, identity is exact
+// pagc-sanitize: host resampling
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -8,6 +8,7 @@
 //   - a synthetic model-size Result upsampled to a 2:1 photo and to a band: sizes, the fusion
 //     identity D_f = w·D_b + (1 − w)·D_p at every output pixel, valid stays 0/1, the layout's
 //     columns and corners rescaled; invalidate_outside_band clears exactly the padded rows.
+// pagc-sanitize: host band placement
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -3,6 +3,7 @@
 // (element form), files without the tags, and corrupt XMP (truncated packet, a non-number, a
 // value out of range, a segment running past the end, a compressed iTXt): each is ignored with a
 // warning and never throws. The crafted files still decode as images.
+// pagc-sanitize: XMP parser (untrusted bytes)
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
