@@ -28,6 +28,7 @@ set(PAGC_FUZZ_HOST_SOURCES
   pipeline/geometry/room_polygon.cpp
   pipeline/geometry/layout_corners.cpp
   pipeline/geometry/dataset_layouts.cpp
+  pipeline/align/xmp_gpano.cpp
 )
 set(HOST_SOURCES "")
 foreach(SRC ${PAGC_FUZZ_HOST_SOURCES})
