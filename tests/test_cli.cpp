@@ -33,6 +33,7 @@
 #include "pipeline/output/npy_writer.h"
 #include "child_process.h"
 #include "read_file.h"
+#include "temp_dir.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -62,21 +63,8 @@ struct CliRun {
   std::vector<std::string> err_lines;  // stderr without the validation report line
 };
 
-class TempDir {
- public:
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "pagc_cli_XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
+struct TempDir : test::TempDir {
+  TempDir() : test::TempDir("pagc_cli_") {}
 };
 
 // Runs `pagc <args>`; checks the validation report when the layer is on.

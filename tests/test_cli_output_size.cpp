@@ -29,6 +29,7 @@
 #include "pipeline/output/npy_writer.h"
 #include "child_process.h"
 #include "read_file.h"
+#include "temp_dir.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -58,21 +59,8 @@ CliRun pagc_cli(const std::string& args) {
   return {run.exit_code, std::move(run.output), std::move(run.error)};
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "pagc_cli_size_XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
+struct TempDir : test::TempDir {
+  TempDir() : test::TempDir("pagc_cli_size_") {}
 };
 
 // The points of a binary PLY written by point_cloud_ply.h (x, y, z float; r, g, b uchar).

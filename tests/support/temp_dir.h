@@ -1,0 +1,24 @@
+#pragma once
+// A fresh directory under the system temporary directory, removed with everything in it when the
+// object goes out of scope (tests that write files).
+#include <filesystem>
+#include <string>
+
+namespace pagc::test {
+
+class TempDir {
+ public:
+  // prefix names the directory (prefix + "XXXXXX", made by mkdtemp); throws when it cannot be made.
+  explicit TempDir(const std::string& prefix = "pagc_test_");
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace pagc::test
