@@ -16,6 +16,12 @@ learning rate (cosine warm-up over 10 %, cosine decay to lr/1e3). With --hours t
 follows elapsed time (so a budget on a shared CPU ends on time); with --steps it follows steps
 (reproducible; what a GPU run should use).
 
+Fine-tuning: --init-from MODEL.safetensors (or the config's train.init_from; an exported model, e.g. the committed default) or a
+checkpoint.pt starts from those weights with a fresh optimizer and a fresh schedule (warm
+restart); the config must describe the same network. Its `pagc.training` metadata then records
+the base model and the cumulative steps and minutes. A fine-tune config normally sets
+layout_pretrain_frac 0 (the layout decoder was pre-trained in the base run).
+
 Writes to --out: train_log.jsonl (one JSON object per logged step), checkpoint.pt (resumable
 with --resume), model.safetensors (F16, `pagc.config` + `pagc.training` metadata) at every
 checkpoint and at the end.
@@ -36,7 +42,10 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tools", "reference"))
 sys.path.insert(0, HERE)
 
+import hashlib  # noqa: E402
+
 import pagcnet  # noqa: E402
+import safetensors_io  # noqa: E402
 from export_weights import export_safetensors  # noqa: E402
 from losses import total_loss  # noqa: E402
 from model_init import build_model  # noqa: E402
@@ -80,6 +89,41 @@ def batches(ds, batch, seed, device):
         ds.epoch += 1
 
 
+def init_weights(model, opt, path, device):
+    """Loads a base model's weights for fine-tuning; returns what pagc.training records of it.
+    From a checkpoint.pt the Adam moments come too: a fresh Adam moves every weight by ~lr on
+    its first steps (m/sqrt(v) = ±1), which here raised the validation depth loss 18 % in 3
+    steps at lr 8e-6; with the base run's moments the restart is smooth."""
+    if not os.path.isfile(path):
+        raise SystemExit(f"train: --init-from {path}: no such file")
+    with open(path, "rb") as f:
+        sha = hashlib.sha256(f.read()).hexdigest()
+    info = {"path": os.path.relpath(os.path.abspath(path), ROOT), "sha256": sha}
+    if path.endswith(".safetensors"):
+        sd, meta = safetensors_io.load(path, with_metadata=True)
+        base_cfg = json.loads(meta.get("pagc.config", "{}"))
+        want = json.loads(pagcnet.config_json(model.cfg))
+        if base_cfg and base_cfg != want:
+            raise SystemExit(f"train: --init-from {path}: its pagc.config {base_cfg} differs "
+                             f"from this config's network {want}")
+        trained = json.loads(meta.get("pagc.training", "{}"))
+        sd = {k: v.astype(np.float32) if v.dtype == np.float16 else v for k, v in sd.items()}
+    else:
+        ck = torch.load(path, map_location="cpu")
+        sd = ck["model"]
+        trained = {"steps": ck["step"], "minutes": round(ck["elapsed"] / 60, 1)}
+        trained.update((ck.get("base") and {"total_steps": ck["base"]["steps"] + ck["step"],
+                        "total_minutes": round(ck["base"]["minutes"] + ck["elapsed"] / 60, 1)})
+                       or {})
+    model.load_pagc_state_dict(sd, strict=True)
+    model.to(device)
+    if not path.endswith(".safetensors"):
+        opt.load_state_dict(ck["opt"])
+    info["steps"] = trained.get("total_steps", trained.get("steps", 0))
+    info["minutes"] = trained.get("total_minutes", trained.get("minutes", 0.0))
+    return info
+
+
 @torch.no_grad()
 def validate(model, ds, device, batch=8):
     model.eval()
@@ -109,6 +153,7 @@ def main():
     ap.add_argument("--threads", type=int, default=int(os.environ.get("PAGC_TRAIN_THREADS", 2)))
     ap.add_argument("--synth", default=os.path.join(ROOT, "build", "bin", "pagc-synth"))
     ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--init-from", help="start from these weights (.safetensors or checkpoint.pt)")
     args = ap.parse_args()
     with open(args.config) as f:
         cfg = json.load(f)
@@ -135,17 +180,25 @@ def main():
     opt = torch.optim.Adam(model.parameters(), lr=tr["lr"], weight_decay=tr.get("weight_decay", 0))
     step, elapsed0 = 0, 0.0
     ckpt_path = os.path.join(args.out, "checkpoint.pt")
+    base = None
+    init_from = args.init_from or (tr.get("init_from") and data_path(tr["init_from"]))
+    if init_from and not (args.resume and os.path.isfile(ckpt_path)):
+        base = init_weights(model, opt, init_from, device)
+        print(f"initialised from {init_from} ({base['steps']} steps, "
+              f"{base['minutes']} min)", flush=True)
     if args.resume and os.path.isfile(ckpt_path):
         ck = torch.load(ckpt_path, map_location=device)
         model.load_state_dict(ck["model"])
         opt.load_state_dict(ck["opt"])
         step, elapsed0 = ck["step"], ck["elapsed"]
         train_ds.epoch = ck.get("epoch", 0)
+        base = ck.get("base")
         print(f"resumed at step {step}, {elapsed0 / 60:.1f} min", flush=True)
     log = open(os.path.join(args.out, "train_log.jsonl"), "a")
     header = {"event": "start", "device": device, "threads": args.threads, "params": nparam,
               "train_samples": len(train_ds), "val_samples": len(val_ds), "config": cfg,
-              "budget": {"hours": args.hours, "steps": args.steps}, "torch": torch.__version__}
+              "budget": {"hours": args.hours, "steps": args.steps}, "torch": torch.__version__,
+              "init_from": base}
     log.write(json.dumps(header) + "\n")
     log.flush()
     print(f"device {device}, {args.threads} threads, {nparam / 1e6:.2f} M parameters, "
@@ -159,18 +212,23 @@ def main():
     it = batches(train_ds, tr["batch"], tr["seed"] + step, device)
 
     def progress():
-        if args.steps:
-            return step / args.steps
+        if args.steps is not None:  # --steps 0: evaluate and export the initial weights
+            return step / args.steps if args.steps > 0 else 1.0
         return (time.time() - t0) / (args.hours * 3600.0)
 
     def save(final=False):
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "step": step,
-                    "elapsed": time.time() - t0, "epoch": train_ds.epoch}, ckpt_path + ".tmp")
+                    "elapsed": time.time() - t0, "epoch": train_ds.epoch, "base": base},
+                   ckpt_path + ".tmp")
         os.replace(ckpt_path + ".tmp", ckpt_path)
         v = validate(model, val_ds, device)
         info = {"steps": step, "minutes": round((time.time() - t0) / 60, 1), "device": device,
                 "train_samples": len(train_ds), "final": final,
                 "val": {k: round(x, 5) for k, x in v.items()}}
+        if base:
+            info["init_from"] = base
+            info["total_steps"] = base["steps"] + step
+            info["total_minutes"] = round(base["minutes"] + (time.time() - t0) / 60, 1)
         export_safetensors(model, os.path.join(args.out, "model.safetensors"), info,
                            dtype=cfg["export"]["dtype"])
         rec = {"event": "checkpoint", "step": step, "elapsed_s": round(time.time() - t0, 1),
