@@ -9,19 +9,17 @@
 //     (the default model's size) upsampled to 512×256 against the same room rendered at
 //     512×256, mean absolute error and RMSE at depth jumps and elsewhere against plain bilinear;
 //   - invalid source depths and bad sizes;
-// and times the default model's 256×128 output upsampled to 2048×1024 (median of 5; the number
-// in docs/PERFORMANCE.md).
+// and the default model's 256×128 output upsampled to 2048×1024 stays in range (its timing is
+// `pagc-bench upsample`).
 // pagc-sanitize: host resampling
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
 
-#include <opencv2/core.hpp>
 
 #include "engine/error.h"
 #include "pipeline/geometry/conventions.h"
@@ -293,7 +291,10 @@ TEST(EdgeAwareUpsample, BeatsBilinearAtDepthJumpsOnRenderedRooms) {
   EXPECT_LT(rmse(far_up, n_far), 1.05 * rmse(far_bl, n_far) + 5e-4);
 }
 
-TEST(EdgeAwareUpsample, TimingDefaultModelTo2048) {
+// The default model's size to a 2048×1024 photo: every output is a weighted mean of positive
+// weights, so it stays within the room's depth range (no overshoot). Its time is measured by
+// `pagc-bench upsample` (docs/PERFORMANCE.md), not here.
+TEST(EdgeAwareUpsample, DefaultModelSizeTo2048StaysInRange) {
   synth::RenderOptions lo;
   lo.width = 256;
   lo.height = 128;
@@ -301,26 +302,8 @@ TEST(EdgeAwareUpsample, TimingDefaultModelTo2048) {
   const std::vector<float> depth(a.image.depth.begin(), a.image.depth.end());
   const RgbImage guide = resize_rgb(a.image.rgb, 2048, 1024);  // a 2048×1024 photo of the room
   const SampleGrid g = scaled_grid(256, 128, 2048, 1024);
-  std::vector<double> ms;
-  std::vector<float> up;
-  for (int i = 0; i < 5; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    up = upsample_depth_edge_aware(depth, g, guide, resize_area_rgb(guide, 256, 128));
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(ms.begin(), ms.end());
-  std::vector<double> bl_ms;
-  for (int i = 0; i < 5; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<float> b = upsample_bilinear(depth, g);
-    bl_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(bl_ms.begin(), bl_ms.end());
-  std::printf("[upsample] 256x128 -> 2048x1024: edge-aware median %.1f ms (min %.1f, max %.1f), bilinear "
-              "median %.1f ms, one depth map, %d threads\n",
-              ms[2], ms[0], ms[4], bl_ms[2], cv::getNumThreads());
-  // Sanity of the result: finite and within the room's depth range everywhere (no overshoot: a
-  // weighted mean of positive weights).
+  const std::vector<float> up = upsample_depth_edge_aware(depth, g, guide, resize_area_rgb(guide, 256, 128));
+  ASSERT_EQ(up.size(), size_t(2048) * 1024);
   const auto [mn, mx] = std::minmax_element(depth.begin(), depth.end());
   for (float v : up) ASSERT_TRUE(v >= *mn - 1e-5f && v <= *mx + 1e-5f);
 }

@@ -1,17 +1,16 @@
-// pagc-bench: op micro-benchmarks on the selected Vulkan device.
+// pagc-bench: op, network and host-upsampling benchmarks.
 //   pagc-bench ops [--filter SUBSTR] [--runs N] [--warmup N] [--rounds N] [--list]
+//   pagc-bench network ... (network_bench.h), pagc-bench upsample ... (upsample_bench.h)
 // Each case is recorded once with profiling on and submitted warmup + runs times per round; the
 // GPU time of a submit is the sum of its dispatches' timestamp intervals. Rounds interleave all
 // selected cases (case 1, case 2, ..., case 1, case 2, ...) so that variants of one shape are
 // compared under the same machine load; medians and minima are over all rounds' runs.
 #include <CLI/CLI.hpp>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,11 +20,16 @@
 #include "engine/error.h"
 #include "engine/recording.h"
 #include "tools/bench/bench_registry.h"
+#include "tools/bench/bench_stats.h"
 #include "tools/bench/network_bench.h"
+#include "tools/bench/upsample_bench.h"
 
 namespace {
 
 using namespace pagc;
+using bench::cpu_model;
+using bench::median;
+using bench::process_cpu_ms;
 
 struct Options {
   std::string filter, device;
@@ -42,31 +46,6 @@ struct Result {
   uint32_t dispatches = 0;
   double setup_s = 0, setup_cpu_s = 0;  // first round: includes pipeline creation (JIT)
 };
-
-// User + system CPU time of this process (lavapipe's worker threads included), in ms.
-double process_cpu_ms() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string cpu_model() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      return colon == std::string::npos ? line : line.substr(colon + 2);
-    }
-  return "unknown CPU";
-}
 
 void run_case(Context& ctx, Arena& arena, const bench::Case& c, const Options& o, Result& res, bool first) {
   RecordingOptions ro;
@@ -206,6 +185,15 @@ int main(int argc, char** argv) {
                 "also run tools/reference/bench_reference.py (/usr/bin/python3 + python3-torch) each round");
   net->add_option("--threads", n.threads, "torch threads of the reference")->capture_default_str();
   net->add_option("--device", n.device, "device index or name substring (default: $PAGC_DEVICE / best)");
+  bench::UpsampleBenchOptions u;
+  auto* ups = app.add_subcommand("upsample",
+                                 "time the host upsampling of --output-size original (edge-aware vs bilinear)");
+  ups->add_option("--from", u.from, "the model's output size WxH")->capture_default_str();
+  ups->add_option("--to", u.to, "the photo's size WxH")->capture_default_str();
+  ups->add_option("--runs", u.runs, "timed runs per round")->capture_default_str();
+  ups->add_option("--warmup", u.warmup, "untimed runs first")->capture_default_str();
+  ups->add_option("--rounds", u.rounds, "rounds, each timing all variants in turn")->capture_default_str();
+  ups->add_option("--seed", u.seed, "the rendered room")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -214,6 +202,7 @@ int main(int argc, char** argv) {
   try {
     if (*ops) return cmd_ops(o);
     if (*net) return bench::cmd_network(n);
+    if (*ups) return bench::cmd_upsample(u);
   } catch (const Error& e) {
     std::fprintf(stderr, "pagc-bench: %s\n", e.what());
     return 3;

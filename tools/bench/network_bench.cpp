@@ -16,6 +16,7 @@
 #include "engine/profile_table.h"
 #include "pipeline/pagcnet_model.h"
 #include "pipeline/test_pattern.h"
+#include "tools/bench/bench_stats.h"
 
 #ifndef PAGC_SOURCE_DIR
 #define PAGC_SOURCE_DIR "."
@@ -27,13 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double peak_rss_gib() {
   rusage u{};
