@@ -61,6 +61,11 @@ if(TARGET test_cli)
   add_dependencies(test_cli pagc_cli)
 endif()
 
+# test_bench_upsample_cli runs the built pagc-bench binary.
+if(TARGET test_bench_upsample_cli AND TARGET pagc_bench)
+  add_dependencies(test_bench_upsample_cli pagc_bench)
+endif()
+
 # test_view_page runs `pagc infer` and `pagc view`, installs the build, opens the page in Chromium.
 if(TARGET test_view_page)
   add_dependencies(test_view_page pagc_cli pagc_viewer_assets)
