@@ -415,6 +415,8 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
     for (const char* k : {"value", "pose", "source"}) EXPECT_TRUE(sj.at("camera_height_m").contains(k)) << k;
     EXPECT_TRUE(sj.at("ceiling_distance_m").contains("value"));
     EXPECT_EQ(sj.at("layout").at("mode"), "raw");
+    EXPECT_EQ(sj.at("layout").at("corner_threshold"), 0.05);  // HorizonNet's min_v
+    EXPECT_EQ(sj.at("layout").at("corner_threshold_source"), "default");
     for (const char* k : {"decode", "preprocess", "gpu", "write", "total"})
       EXPECT_TRUE(sj.at("timings_ms").contains(k)) << k;
     // Meshes: the PLY is exactly its counts long, the OBJ has the same vertices and faces, and
@@ -438,6 +440,33 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
     const bool warned_stretch = sj.contains("warnings") && sj["warnings"].dump().find("not 2:1") != std::string::npos;
     EXPECT_EQ(warned_stretch, name == "wide");
   }
+}
+
+// --corner-threshold P: every decoded corner peak has a probability above P (unless the decoding
+// fell back to the cuboid, which takes the top 4 peaks whatever their height, as HorizonNet's
+// force_cuboid does), summary.json says which threshold was used; out of [0, 1) is a usage error.
+TEST_F(Cli, CornerThresholdDecidesWhichPeaksAreCorners) {
+  TempDir dir;
+  const std::string m = shell_quote(tiny_model()), img = shell_quote(inputs_->path.at("rgb8"));
+  for (double t : {0.0, 0.3, 0.99}) {
+    SCOPED_TRACE(t);
+    const std::string o = dir.file("t" + std::to_string(int(t * 100)));
+    const CliRun r = pagc_cli("infer " + m + " " + img + " -o " + shell_quote(o) + " --output-size model --corner-threshold " +
+                              std::to_string(t));
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto sj = read_json(o + "/rgb8.summary.json");
+    EXPECT_DOUBLE_EQ(sj.at("layout").at("corner_threshold").get<double>(), t);
+    EXPECT_EQ(sj.at("layout").at("corner_threshold_source"), "option");
+    const auto lj = read_json(o + "/rgb8.layout.json");
+    const auto& prob = lj.at("columns").at("corner_prob");
+    const auto& dec = lj.at("decode");
+    if (dec.at("cuboid").get<bool>()) continue;
+    ASSERT_FALSE(dec.at("peaks").empty());
+    for (const auto& p : dec.at("peaks")) EXPECT_GT(prob.at(p.get<int>()).get<double>(), t) << "peak " << p;
+  }
+  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("bad")) + " --corner-threshold 1.5"),
+                 2, "corner-threshold", "threshold above 1");
+  expect_failure(pagc_cli("eval " + m + " x.txt --corner-threshold -0.1"), 2, "corner-threshold", "negative threshold");
 }
 
 // --camera-height M: depth.npy is the unscaled run's times factor = M / h_c (within 1e-6

@@ -50,6 +50,17 @@ void Model::prepare() {
   mo.fusion_options.mode = options_.mode;
   mo.fusion_options.background = options_.background;
   mo.fusion_options.decode = options_.decode;
+  if (options_.corner_threshold) {
+    const double t = *options_.corner_threshold;
+    if (!(t >= 0 && t < 1))
+      throw Error(ErrorKind::InvalidArgument, "corner threshold " + std::to_string(t) + " is not in [0, 1)");
+    corner_threshold_ = t;
+    corner_threshold_source_ = "option";
+  } else {
+    corner_threshold_ = options_.decode.min_peak_general;
+    corner_threshold_source_ = "default";
+  }
+  mo.fusion_options.decode.min_peak_general = corner_threshold_;
   model_->prepare(options_.input_height, mo);
 }
 

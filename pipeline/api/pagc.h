@@ -53,6 +53,9 @@ struct ModelLoadOptions {
   FusionMode mode = FusionMode::Raw;
   geometry::BackgroundDepthOptions background;  // PA-BDR/fusion options (GEOMETRY.md defaults)
   geometry::LayoutDecodeOptions decode;
+  // The corner-peak threshold of the layout decoding (HorizonNet's --min_v). nullopt:
+  // decode.min_peak_general (HorizonNet's 0.05).
+  std::optional<double> corner_threshold;
   bool profile = false;       // per-dispatch GPU timestamps (Result::dispatches)
   ImageLoadOptions image;     // for run(path)
 };
@@ -112,10 +115,16 @@ class Model {
   uint64_t parameters() const;
   uint64_t device_bytes() const;  // weights + planned activations
   const ModelLoadOptions& options() const { return options_; }
+  // The corner-peak threshold the layout decoding uses, and where it came from: "option"
+  // (ModelLoadOptions::corner_threshold) or "default".
+  double corner_threshold() const { return corner_threshold_; }
+  const std::string& corner_threshold_source() const { return corner_threshold_source_; }
 
  private:
   void prepare();
   ModelLoadOptions options_;
+  double corner_threshold_ = 0;
+  std::string corner_threshold_source_;
   std::unique_ptr<PagcnetModel> model_;
   std::mutex mutex_;
 };

@@ -70,6 +70,8 @@ struct InferenceSummary {
   std::optional<bool> layout_valid;
   std::optional<int> layout_corners;
   std::string layout_note;
+  std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
+  std::string layout_corner_threshold_source;     // "option" or "default"
   std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon
 
   std::vector<std::pair<std::string, double>> timings_ms;  // stage → milliseconds

@@ -26,6 +26,17 @@ void add_device_option(CLI::App& sub, std::string& device) {
   sub.add_option("--device", device, "Vulkan device index or name substring (default: $PAGC_DEVICE, else the best)");
 }
 
+void add_corner_threshold_option(CLI::App& sub, double& threshold) {
+  sub.add_option("--corner-threshold", threshold,
+                 "layout decoding: a corner-probability peak must exceed this, in [0, 1) (HorizonNet's --min_v; "
+                 "default 0.05)")
+      ->check(CLI::Range(0.0, 0.999));
+}
+
+std::optional<double> given_corner_threshold(double threshold) {
+  return std::isnan(threshold) ? std::nullopt : std::optional<double>(threshold);
+}
+
 FusionMode parse_mode(const std::string& mode) {
   return mode == "manhattan" ? FusionMode::Manhattan : FusionMode::Raw;
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "pipeline/api/pagc.h"
@@ -30,6 +31,11 @@ Command add_align_command(CLI::App& app);
 // `--mode raw|manhattan` and `--device N` as every model command declares them.
 void add_mode_option(CLI::App& sub, std::string& mode);
 void add_device_option(CLI::App& sub, std::string& device);
+// `--corner-threshold P`: the layout decoder's corner-peak threshold (HorizonNet's --min_v). NaN
+// (the default) keeps HorizonNet's 0.05 (ModelLoadOptions::corner_threshold).
+void add_corner_threshold_option(CLI::App& sub, double& threshold);
+// NaN → nullopt.
+std::optional<double> given_corner_threshold(double threshold);
 FusionMode parse_mode(const std::string& mode);
 // Option checks with short messages ("must be a number > 0").
 CLI::Validator positive_number();

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -60,6 +61,7 @@ struct InferOptions {
   std::vector<std::string> images;
   std::string output = ".";
   std::string mode = "raw";
+  double corner_threshold = std::numeric_limits<double>::quiet_NaN();
   std::string device;
   bool force_resize = false;
   bool progress = false;
@@ -350,6 +352,8 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     s.layout_valid = dec.valid;
     s.layout_corners = static_cast<int>(dec.corners.corners.size());
     s.layout_note = dec.note;
+    s.layout_corner_threshold = model.corner_threshold();
+    s.layout_corner_threshold_source = model.corner_threshold_source();
     if (!s.room) s.warnings.push_back("room numbers and room mesh left out: no valid layout polygon or an undefined h_c / h_u");
     if (o.mode == "manhattan" && !r.used_polygon)
       s.warnings.push_back("manhattan: no valid polygon, the raw per-column layout was used");
@@ -396,6 +400,7 @@ int run_infer(const InferOptions& o) {
   auto engine = open_engine(o.device);
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
+  mo.corner_threshold = given_corner_threshold(o.corner_threshold);
   mo.image.force_resize = o.force_resize;
   auto model = open_model(*engine, o.model, mo);
 
@@ -444,6 +449,7 @@ Command add_infer_command(CLI::App& app) {
       ->required();
   sub->add_option("-o,--output", o->output, "output directory (created if missing)")->capture_default_str();
   add_mode_option(*sub, o->mode);
+  add_corner_threshold_option(*sub, o->corner_threshold);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1 (stretched to the input)");
   sub->add_option("--output-size", o->output_size,
