@@ -32,12 +32,14 @@
 #include "pipeline/metrics/layout_metrics.h"
 #include "pipeline/output/npy_writer.h"
 #include "child_process.h"
+#include "pagc_cli.h"
 #include "read_file.h"
 #include "temp_dir.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
+using test::CliRun;
 using test::read_file;
 using test::shell_quote;
 
@@ -45,10 +47,6 @@ namespace {
 
 constexpr int kH = 64, kW = 128;
 
-std::string binary() {
-  const char* b = std::getenv("PAGC_BINARY_DIR");
-  return std::string(b ? b : "build") + "/bin/pagc";
-}
 std::string tiny_model() { return test::source_dir() + "/tests/data/golden_tiny/weights.safetensors"; }
 std::string tiny_image() { return test::source_dir() + "/tests/data/golden_tiny/image.png"; }
 
@@ -57,32 +55,18 @@ bool validation_on() {
   return v && v[0] == '1';
 }
 
-struct CliRun {
-  int rc = -1;
-  std::string out, err;
-  std::vector<std::string> err_lines;  // stderr without the validation report line
-};
-
 struct TempDir : test::TempDir {
   TempDir() : test::TempDir("pagc_cli_") {}
 };
 
 // Runs `pagc <args>`; checks the validation report when the layer is on.
 CliRun pagc_cli(const std::string& args) {
-  test::RunResult run = test::run_command(shell_quote(binary()) + " " + args);
-  CliRun r{run.exit_code, std::move(run.output), std::move(run.error), {}};
-  std::istringstream ss(r.err);
-  bool reported = false;
-  for (std::string line; std::getline(ss, line);) {
-    std::smatch m;
-    if (std::regex_match(line, m, std::regex("pagc: validation: (\\d+) errors, (\\d+) warnings"))) {
-      reported = true;
-      EXPECT_EQ(m[1], "0") << "validation errors in: pagc " << args << "\n" << r.err;
-      EXPECT_EQ(m[2], "0") << "validation warnings in: pagc " << args << "\n" << r.err;
-    } else {
-      r.err_lines.push_back(line);
-    }
+  CliRun r = test::run_pagc(args);
+  for (const auto& [errors, warnings] : r.validation_reports) {
+    EXPECT_EQ(errors, "0") << "validation errors in: pagc " << args << "\n" << r.err;
+    EXPECT_EQ(warnings, "0") << "validation warnings in: pagc " << args << "\n" << r.err;
   }
+  const bool reported = !r.validation_reports.empty();
   if (validation_on()) EXPECT_TRUE(reported) << "no validation report from: pagc " << args << "\n" << r.err;
   return r;
 }

@@ -28,13 +28,16 @@
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/output/npy_writer.h"
 #include "child_process.h"
+#include "pagc_cli.h"
 #include "read_file.h"
 #include "temp_dir.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
+using test::CliRun;
 using test::read_file;
+using test::run_pagc;
 using test::shell_quote;
 
 namespace {
@@ -42,22 +45,8 @@ namespace {
 constexpr int kModelW = 128, kModelH = 64;  // the golden tiny model's input
 constexpr int kW = 512, kH = 256;          // the photo
 
-std::string binary() {
-  const char* b = std::getenv("PAGC_BINARY_DIR");
-  return std::string(b ? b : "build") + "/bin/pagc";
-}
 std::string tiny_model() { return test::source_dir() + "/tests/data/golden_tiny/weights.safetensors"; }
 std::string photo() { return test::source_dir() + "/models/example/synth-00990003.png"; }
-
-struct CliRun {
-  int rc = -1;
-  std::string out, err;
-};
-
-CliRun pagc_cli(const std::string& args) {
-  test::RunResult run = test::run_command(shell_quote(binary()) + " " + args);
-  return {run.exit_code, std::move(run.output), std::move(run.error)};
-}
 
 struct TempDir : test::TempDir {
   TempDir() : test::TempDir("pagc_cli_size_") {}
@@ -99,12 +88,12 @@ class CliOutputSize : public testing::Test {
     const std::string base = "infer " + shell_quote(tiny_model()) + " ";
     const std::string band = shell_quote(dir_->file("band.png"));
     runs_ = new std::map<std::string, CliRun>;
-    (*runs_)["original"] = pagc_cli(base + shell_quote(photo()) + " -o " + shell_quote(dir_->file("original")) + " --save-raw");
+    (*runs_)["original"] = run_pagc(base + shell_quote(photo()) + " -o " + shell_quote(dir_->file("original")) + " --save-raw");
     (*runs_)["model"] =
-        pagc_cli(base + shell_quote(photo()) + " -o " + shell_quote(dir_->file("model")) + " --save-raw --output-size model");
-    (*runs_)["band"] = pagc_cli(base + band + " -o " + shell_quote(dir_->file("band")) + " --save-raw --vfov 90");
+        run_pagc(base + shell_quote(photo()) + " -o " + shell_quote(dir_->file("model")) + " --save-raw --output-size model");
+    (*runs_)["band"] = run_pagc(base + band + " -o " + shell_quote(dir_->file("band")) + " --save-raw --vfov 90");
     (*runs_)["band_model"] =
-        pagc_cli(base + band + " -o " + shell_quote(dir_->file("band_model")) + " --save-raw --vfov 90 --output-size model");
+        run_pagc(base + band + " -o " + shell_quote(dir_->file("band_model")) + " --save-raw --vfov 90 --output-size model");
   }
   static void TearDownTestSuite() {
     delete runs_;
@@ -290,18 +279,18 @@ TEST_F(CliOutputSize, BadInputsAreClearErrors) {
   const std::string m = shell_quote(tiny_model()), band = shell_quote(dir_->file("band.png"));
   const std::string o = " -o " + shell_quote(dir.file("out"));
   // A failed image is exit 1 (some failed) with its one-line reason.
-  CliRun r = pagc_cli("infer " + m + " " + band + o);
+  CliRun r = run_pagc("infer " + m + " " + band + o);
   EXPECT_EQ(r.rc, 1) << r.err;
   EXPECT_NE(r.err.find("2:1"), std::string::npos) << r.err;
-  r = pagc_cli("infer " + m + " " + band + o + " --vfov 60");
+  r = run_pagc("infer " + m + " " + band + o + " --vfov 60");
   EXPECT_EQ(r.rc, 1) << r.err;
   EXPECT_NE(r.err.find("--vfov: 60 degrees does not match image 512x128"), std::string::npos) << r.err;
-  r = pagc_cli("infer " + m + " " + shell_quote(dir.file("tall.png")) + o + " --vfov 90");
+  r = run_pagc("infer " + m + " " + shell_quote(dir.file("tall.png")) + o + " --vfov 90");
   EXPECT_EQ(r.rc, 1) << r.err;
   EXPECT_NE(r.err.find("taller than 2:1"), std::string::npos) << r.err;
   // Flags out of range: usage errors (exit 2) before anything runs.
   for (const char* bad : {" --vfov 200", " --vfov 0", " --vfov -5", " --output-size huge"}) {
-    r = pagc_cli("infer " + m + " " + band + o + bad);
+    r = run_pagc("infer " + m + " " + band + o + bad);
     EXPECT_EQ(r.rc, 2) << bad << ": " << r.err;
     EXPECT_NE(r.err.find(std::string(bad).substr(1, std::string(bad).find(' ', 1) - 1)), std::string::npos)
         << bad << ": " << r.err;

@@ -18,6 +18,7 @@
 
 #include "pipeline/safetensors.h"
 #include "pipeline/safetensors_writer.h"
+#include "temp_dir.h"
 
 using namespace pagc;
 
@@ -28,24 +29,10 @@ std::string shared_dir() {
   return "../shared";
 }
 
-// A private directory for the files these tests write, removed (once emptied) at exit.
-struct TempDir {
-  std::string path;
-  TempDir() {
-    const char* b = std::getenv("PAGC_BINARY_DIR");
-    std::string tmpl = std::string(b ? b : "/tmp") + "/test_safetensors.XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    if (mkdtemp(buf.data())) path = buf.data();
-  }
-  ~TempDir() {
-    if (!path.empty()) rmdir(path.c_str());
-  }
-};
-
+// A private directory for the files these tests write, removed with what is left in it at exit.
 std::string temp_dir() {
-  static TempDir dir;
-  return dir.path.empty() ? "/tmp" : dir.path;
+  static test::TempDir dir("test_safetensors.");
+  return dir.path().string();
 }
 
 bool file_exists(const std::string& p) { return access(p.c_str(), F_OK) == 0; }

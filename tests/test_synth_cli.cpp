@@ -14,6 +14,7 @@
 #include "pipeline/synth/synth_sample.h"
 #include "child_process.h"
 #include "read_file.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
@@ -26,23 +27,6 @@ std::string binary() {
   const char* b = std::getenv("PAGC_BINARY_DIR");
   return std::string(b ? b : "build") + "/bin/pagc-synth";
 }
-
-class TempDir {
- public:
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "pagc_synth_cli_XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string str() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
 
 test::RunResult run(const std::string& args) { return test::run_command(shell_quote(binary()) + " " + args); }
 
@@ -59,8 +43,8 @@ class SynthCli : public ::testing::Test {
 };
 
 TEST_F(SynthCli, WritesSamplesNamedBySeedWithTheLibrarysBytes) {
-  TempDir tmp;
-  const std::string out = tmp.str() + "/out";
+  test::TempDir tmp("pagc_synth_cli_");
+  const std::string out = tmp.path().string() + "/out";
   const test::RunResult r = run("--out " + shell_quote(out) + " --seed 41 --count 2 --height 32 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.error;
   EXPECT_NE(r.output.find("2 samples at 64x32"), std::string::npos) << r.output;
@@ -71,7 +55,7 @@ TEST_F(SynthCli, WritesSamplesNamedBySeedWithTheLibrarysBytes) {
   o.rgb_samples = 2;  // the CLI's default
   for (uint64_t seed : {41ULL, 42ULL}) {
     const std::string dir = out + "/000000" + std::to_string(seed);
-    const std::string ref = tmp.str() + "/ref" + std::to_string(seed);
+    const std::string ref = tmp.path().string() + "/ref" + std::to_string(seed);
     synth::write_synth_sample(ref, synth::make_synth_sample(seed, o));
     for (const char* f : kFiles) {
       ASSERT_TRUE(fs::exists(dir + "/" + f)) << dir << "/" << f;
@@ -82,15 +66,15 @@ TEST_F(SynthCli, WritesSamplesNamedBySeedWithTheLibrarysBytes) {
 }
 
 TEST_F(SynthCli, BadCommandLinesAndUnwritableOutput) {
-  TempDir tmp;
+  test::TempDir tmp("pagc_synth_cli_");
   EXPECT_EQ(run("--seed 1").exit_code, 2);  // --out is required
-  EXPECT_EQ(run("--out " + shell_quote(tmp.str()) + " --height 3").exit_code, 2);
-  EXPECT_EQ(run("--out " + shell_quote(tmp.str()) + " --rgb-samples 9").exit_code, 2);
-  EXPECT_EQ(run("--out " + shell_quote(tmp.str()) + " --count 0").exit_code, 2);
-  EXPECT_EQ(run("--out " + shell_quote(tmp.str()) + " --bogus").exit_code, 2);
+  EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --height 3").exit_code, 2);
+  EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --rgb-samples 9").exit_code, 2);
+  EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --count 0").exit_code, 2);
+  EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --bogus").exit_code, 2);
   // The output "directory" is a regular file: the sample directory cannot be created.
-  std::ofstream(tmp.str() + "/file") << "x";
-  const test::RunResult r = run("--out " + shell_quote(tmp.str() + "/file") + " --height 16 --quiet");
+  std::ofstream(tmp.path().string() + "/file") << "x";
+  const test::RunResult r = run("--out " + shell_quote(tmp.path().string() + "/file") + " --height 16 --quiet");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.error.find("pagc-synth: sample"), std::string::npos) << r.error;
   EXPECT_EQ(std::count(r.error.begin(), r.error.end(), '\n'), 1) << r.error;

@@ -37,29 +37,13 @@
 #include "pipeline/synth/sample_files.h"
 #include "pipeline/synth/synth_sample.h"
 #include "read_file.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
 using namespace pagc::synth;
 
 namespace {
-
-class TempDir {
- public:
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "pagc_synth_XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string str() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
 
 RenderOptions size(int h, int samples = 1) {
   RenderOptions o;
@@ -226,12 +210,12 @@ void check_files(const std::string& dir, const SynthSample& s) {
 
 TEST(SynthRender, GroundTruthIsSelfConsistent) {
   Stats st;
-  TempDir tmp;
+  test::TempDir tmp("pagc_synth_");
   auto run = [&](uint64_t seed, int height) {
     SCOPED_TRACE("seed " + std::to_string(seed) + " at H " + std::to_string(height));
     const SynthSample s = make_synth_sample(seed, size(height));
     check_sample(s, st);
-    const std::string dir = tmp.str() + "/" + std::to_string(seed) + "_" + std::to_string(height);
+    const std::string dir = tmp.path().string() + "/" + std::to_string(seed) + "_" + std::to_string(height);
     write_synth_sample(dir, s);
     check_files(dir, s);
   };
@@ -258,20 +242,23 @@ TEST(SynthRender, GroundTruthIsSelfConsistent) {
 }
 
 TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
-  TempDir tmp;
+  test::TempDir tmp("pagc_synth_");
   const RenderOptions o = size(64, 2);
-  write_synth_sample(tmp.str() + "/a", make_synth_sample(7, o));
-  write_synth_sample(tmp.str() + "/b", make_synth_sample(7, o));
-  write_synth_sample(tmp.str() + "/c", make_synth_sample(8, o));
+  write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o));
+  write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o));
+  write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o));
   for (const char* f : kFiles) {
-    const std::string a = test::read_file(tmp.str() + "/a/" + f), b = test::read_file(tmp.str() + "/b/" + f);
+    const std::string a = test::read_file(tmp.path().string() + "/a/" + f),
+                      b = test::read_file(tmp.path().string() + "/b/" + f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_EQ(a, b) << f;
   }
   for (const char* f : {"rgb.png", "depth.npy", "layout.txt", "meta.json"})
-    EXPECT_NE(test::read_file(tmp.str() + "/a/" + f), test::read_file(tmp.str() + "/c/" + f)) << f;
+    EXPECT_NE(test::read_file(tmp.path().string() + "/a/" + f), test::read_file(tmp.path().string() + "/c/" + f))
+        << f;
   // No temporaries left behind by the atomic writes.
-  for (const auto& e : fs::directory_iterator(tmp.str() + "/a")) EXPECT_NE(e.path().filename().string()[0], '.');
+  for (const auto& e : fs::directory_iterator(tmp.path().string() + "/a"))
+    EXPECT_NE(e.path().filename().string()[0], '.');
 }
 
 TEST(SynthRender, SameRoomAtEveryResolution) {
@@ -298,12 +285,12 @@ TEST(SynthRender, TimePerSample) {
   for (int h : {256, 512}) {
     const int count = h == 256 ? 4 : 2;
     double render_ms = 0.0, write_ms = 0.0;
-    TempDir tmp;
+    test::TempDir tmp("pagc_synth_");
     for (int i = 0; i < count; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const SynthSample s = make_synth_sample(500 + i, size(h, 2));
       const auto t1 = std::chrono::steady_clock::now();
-      write_synth_sample(tmp.str() + "/" + std::to_string(i), s);
+      write_synth_sample(tmp.path().string() + "/" + std::to_string(i), s);
       const auto t2 = std::chrono::steady_clock::now();
       render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
       write_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();

@@ -32,12 +32,16 @@
 #include "pipeline/safetensors.h"
 #include "pipeline/safetensors_writer.h"
 #include "child_process.h"
+#include "pagc_cli.h"
 #include "read_file.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;
+using test::CliRun;
 using test::read_file;
+using test::run_cli;
+using test::run_pagc;
 using test::shell_quote;
 
 namespace {
@@ -48,31 +52,10 @@ std::string binary_dir() {
   const char* b = std::getenv("PAGC_BINARY_DIR");
   return b ? b : "build";
 }
-std::string pagc_binary() { return binary_dir() + "/bin/pagc"; }
 std::string tiny_model() { return test::source_dir() + "/tests/data/golden_tiny/weights.safetensors"; }
 std::string tiny_image() { return test::source_dir() + "/tests/data/golden_tiny/image.png"; }
 
-struct ChildRun {
-  int rc = -1;
-  std::string out, err;
-  std::vector<std::string> err_lines;  // without the "pagc: validation: ..." report
-};
-
-// `command` through the shell.
-ChildRun run_shell(const std::string& command) {
-  test::RunResult run = test::run_command(command);
-  ChildRun r{run.exit_code, std::move(run.output), std::move(run.error), {}};
-  std::istringstream ss(r.err);
-  for (std::string line; std::getline(ss, line);)
-    if (line.rfind("pagc: validation:", 0) != 0) r.err_lines.push_back(line);
-  return r;
-}
-
-ChildRun pagc(const std::string& args, const std::string& env = "") {
-  return run_shell((env.empty() ? "" : env + " ") + shell_quote(pagc_binary()) + " " + args);
-}
-
-void expect_failure(const ChildRun& r, int code, const std::string& needle, const std::string& what) {
+void expect_failure(const CliRun& r, int code, const std::string& needle, const std::string& what) {
   EXPECT_EQ(r.rc, code) << what << "\nstderr:\n" << r.err;
   ASSERT_EQ(r.err_lines.size(), 1u) << what << ": expected one error line\n" << r.err;
   EXPECT_EQ(r.err_lines[0].rfind("pagc: ", 0), 0u) << r.err_lines[0];
@@ -123,7 +106,7 @@ BrowserRun open_in_chromium(const std::string& chromium, const fs::path& page, c
                           shell_quote(profile.string()) + " --window-size=" + std::to_string(kWindowW) + "," +
                           std::to_string(kWindowH) + " --virtual-time-budget=30000 " + mode + " " +
                           shell_quote("file://" + fs::absolute(page).string());
-  const ChildRun r = run_shell(cmd);
+  const CliRun r = run_cli(cmd);
   BrowserRun b;
   b.rc = r.rc;
   b.dom = r.out;
@@ -170,8 +153,8 @@ class ViewPage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     work_ = new fs::path(make_temp_dir("pagc_view_"));
-    const ChildRun r = pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " -o " +
-                            shell_quote((*work_ / "out").string()));
+    const CliRun r = run_pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " -o " +
+                              shell_quote((*work_ / "out").string()));
     infer_rc_ = r.rc;
     infer_err_ = r.err;
   }
@@ -194,7 +177,7 @@ int ViewPage::infer_rc_ = -1;
 std::string ViewPage::infer_err_;
 
 TEST_F(ViewPage, RendersInHeadlessChromium) {
-  const ChildRun v = pagc("view " + shell_quote(out().string()));
+  const CliRun v = run_pagc("view " + shell_quote(out().string()));
   ASSERT_EQ(v.rc, 0) << v.err;
   const fs::path page = out() / "image.view.html";
   ASSERT_TRUE(fs::is_regular_file(page));
@@ -293,12 +276,12 @@ TEST_F(ViewPage, ModelWithoutLayoutDecoderHasNoRoomAndSaysSo) {
   const fs::path model = work() / "backbone_only.safetensors";
   write_backbone_only_model(model.string());
   const fs::path dir = work() / "no_layout";
-  const ChildRun inf = pagc("infer " + shell_quote(model.string()) + " " + shell_quote(tiny_image()) + " -o " +
-                            shell_quote(dir.string()));
+  const CliRun inf = run_pagc("infer " + shell_quote(model.string()) + " " + shell_quote(tiny_image()) + " -o " +
+                              shell_quote(dir.string()));
   ASSERT_EQ(inf.rc, 0) << inf.err;
   ASSERT_FALSE(fs::exists(dir / "image.layout.json"));
   const fs::path page = work() / "no_layout.html";
-  const ChildRun v = pagc("view " + shell_quote(dir.string()) + " -o " + shell_quote(page.string()));
+  const CliRun v = run_pagc("view " + shell_quote(dir.string()) + " -o " + shell_quote(page.string()));
   ASSERT_EQ(v.rc, 0) << v.err;
   EXPECT_NE(v.out.find("no room mesh: the model has no layout decoder"), std::string::npos) << v.out;
   const nlohmann::json scene = page_scene(read_file(page));
@@ -327,46 +310,46 @@ TEST_F(ViewPage, ModelWithoutLayoutDecoderHasNoRoomAndSaysSo) {
 TEST_F(ViewPage, StemChoiceAndErrors) {
   // Two results in one directory: --stem is needed, and picks.
   const fs::path two = work() / "two";
-  const ChildRun inf = pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " " +
-                            shell_quote(tiny_image()) + " -o " + shell_quote(two.string()));
+  const CliRun inf = run_pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " " +
+                              shell_quote(tiny_image()) + " -o " + shell_quote(two.string()));
   ASSERT_EQ(inf.rc, 0) << inf.err;
-  expect_failure(pagc("view " + shell_quote(two.string())), 2, "holds 2 results (image, image-2); pick one with --stem",
-                 "two stems");
-  const ChildRun picked = pagc("view " + shell_quote(two.string()) + " --stem image-2");
+  expect_failure(run_pagc("view " + shell_quote(two.string())), 2,
+                 "holds 2 results (image, image-2); pick one with --stem", "two stems");
+  const CliRun picked = run_pagc("view " + shell_quote(two.string()) + " --stem image-2");
   EXPECT_EQ(picked.rc, 0) << picked.err;
   EXPECT_TRUE(fs::is_regular_file(two / "image-2.view.html"));
   EXPECT_FALSE(fs::exists(two / "image.view.html"));
-  expect_failure(pagc("view " + shell_quote(two.string()) + " --stem nope"), 3,
+  expect_failure(run_pagc("view " + shell_quote(two.string()) + " --stem nope"), 3,
                  "no result 'nope' in '" + two.string() + "' (it holds: image, image-2)", "unknown stem");
 
   const fs::path empty = work() / "empty";
   fs::create_directories(empty);
-  expect_failure(pagc("view " + shell_quote(empty.string())), 3, "no result in", "empty directory");
-  expect_failure(pagc("view " + shell_quote((work() / "absent").string())), 3, "is not a directory", "no directory");
-  expect_failure(pagc("view"), 2, "OUT_DIR", "no argument");
+  expect_failure(run_pagc("view " + shell_quote(empty.string())), 3, "no result in", "empty directory");
+  expect_failure(run_pagc("view " + shell_quote((work() / "absent").string())), 3, "is not a directory", "no directory");
+  expect_failure(run_pagc("view"), 2, "OUT_DIR", "no argument");
 
   // Help and a bad option.
-  const ChildRun help = pagc("--help");
+  const CliRun help = run_pagc("--help");
   EXPECT_NE(help.out.find("view"), std::string::npos) << help.out;
-  const ChildRun view_help = pagc("view --help");
+  const CliRun view_help = run_pagc("view --help");
   EXPECT_EQ(view_help.rc, 0);
   for (const char* f : {"OUT_DIR", "--stem", "--output", "--max-points", "PAGC_VIEWER_DIR", "Exit codes:"})
     EXPECT_NE(view_help.out.find(f), std::string::npos) << f << " not in\n" << view_help.out;
-  expect_failure(pagc("view " + shell_quote(out().string()) + " --max-points 0"), 2, "max-points", "zero points");
+  expect_failure(run_pagc("view " + shell_quote(out().string()) + " --max-points 0"), 2, "max-points", "zero points");
 
   // A result without its depth.
   const fs::path partial = work() / "partial";
   fs::create_directories(partial);
   fs::copy_file(out() / "image.summary.json", partial / "image.summary.json");
-  expect_failure(pagc("view " + shell_quote(partial.string())), 3, "image.depth.npy", "missing depth");
+  expect_failure(run_pagc("view " + shell_quote(partial.string())), 3, "image.depth.npy", "missing depth");
 
   // No viewer files (a build without npm): the missing file is named.
-  expect_failure(pagc("view " + shell_quote(out().string()),
-                      "PAGC_VIEWER_DIR=" + shell_quote((work() / "nowhere").string())),
+  expect_failure(run_pagc("view " + shell_quote(out().string()),
+                          "PAGC_VIEWER_DIR=" + shell_quote((work() / "nowhere").string())),
                  3, "nowhere/viewer.html.in' is missing", "no viewer directory");
   // An output that cannot be written.
-  expect_failure(pagc("view " + shell_quote(out().string()) + " -o " +
-                      shell_quote((out() / "image.summary.json" / "x.html").string())),
+  expect_failure(run_pagc("view " + shell_quote(out().string()) + " -o " +
+                          shell_quote((out() / "image.summary.json" / "x.html").string())),
                  5, "image.summary.json", "output under a file");
 }
 
@@ -380,7 +363,7 @@ TEST_F(ViewPage, MissingPanoramaColoursByDepthAndSaysSo) {
   nlohmann::json summary = nlohmann::json::parse(read_file(out() / "image.summary.json"));
   summary["image"]["path"] = (work() / "gone" / "room.png").string();
   std::ofstream(dir / "image.summary.json") << summary.dump();
-  const ChildRun v = pagc("view " + shell_quote(dir.string()));
+  const CliRun v = run_pagc("view " + shell_quote(dir.string()));
   ASSERT_EQ(v.rc, 0) << v.err;
   const nlohmann::json scene = page_scene(read_file(dir / "image.view.html"));
   ASSERT_TRUE(scene.is_object());
@@ -397,18 +380,18 @@ TEST_F(ViewPage, MissingPanoramaColoursByDepthAndSaysSo) {
 // PAGC_VIEWER_DIR, finds <prefix>/share/pagc/viewer and writes the same page as build/bin/pagc.
 TEST_F(ViewPage, InstalledPagcFindsItsViewerFiles) {
   const fs::path prefix = work() / "prefix";
-  const ChildRun inst = run_shell(shell_quote(PAGC_CMAKE_COMMAND) + " --install " + shell_quote(binary_dir()) +
-                                  " --prefix " + shell_quote(prefix.string()));
+  const CliRun inst = run_cli(shell_quote(PAGC_CMAKE_COMMAND) + " --install " + shell_quote(binary_dir()) +
+                              " --prefix " + shell_quote(prefix.string()));
   ASSERT_EQ(inst.rc, 0) << "cmake --install failed:\n" << inst.err;
   for (const char* f : {"viewer.html.in", "viewer.js", "three/three.core.js", "three/three.module.js",
                         "three/OrbitControls.js", "three/LICENSE"})
     EXPECT_TRUE(fs::is_regular_file(prefix / "share/pagc/viewer" / f)) << "not installed: share/pagc/viewer/" << f;
   const fs::path from_build = work() / "from_build.html", from_install = work() / "from_install.html";
-  const ChildRun a =
-      pagc("view " + shell_quote(out().string()) + " -o " + shell_quote(from_build.string()), "env -u PAGC_VIEWER_DIR");
+  const CliRun a =
+      run_pagc("view " + shell_quote(out().string()) + " -o " + shell_quote(from_build.string()), "env -u PAGC_VIEWER_DIR");
   ASSERT_EQ(a.rc, 0) << a.err;
-  const ChildRun b = run_shell("env -u PAGC_VIEWER_DIR " + shell_quote((prefix / "bin/pagc").string()) + " view " +
-                               shell_quote(out().string()) + " -o " + shell_quote(from_install.string()));
+  const CliRun b = run_cli("env -u PAGC_VIEWER_DIR " + shell_quote((prefix / "bin/pagc").string()) + " view " +
+                           shell_quote(out().string()) + " -o " + shell_quote(from_install.string()));
   ASSERT_EQ(b.rc, 0) << b.err;
   EXPECT_EQ(read_file(from_install), read_file(from_build));
 }
