@@ -3,6 +3,7 @@
 // object goes out of scope (tests that write files).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace pagc::test {
 
@@ -16,6 +17,9 @@ class TempDir {
 
   std::string file(const std::string& name) const { return (path_ / name).string(); }
   const std::filesystem::path& path() const { return path_; }
+  // The names of every entry directly in the directory (temporaries included), sorted: what
+  // a writer left behind.
+  std::vector<std::string> entries() const;
 
  private:
   std::filesystem::path path_;
