@@ -119,8 +119,8 @@ TEST(AlignLayout, MappedBackBoundariesLieOnTheTiltedPhotosBoundaries) {
   const double n = static_cast<double>(std::size(cases));
   std::printf("mean boundary error: %.2f px aligned (worst %.2f), %.2f px without alignment\n", sum_aligned / n,
               worst_aligned, sum_plain / n);
-  // Measured with the retrained default model (lavapipe): 8.92, 2.44, 8.46, 3.84 px aligned (mean
-  // 5.92); 19.49, 15.97, 21.07, 16.02 px without (mean 18.14). The aligned error is the model's own boundary error at its
+  // Measured with the fine-tuned default model (lavapipe): 7.22, 2.25, 5.33, 3.78 px aligned (mean
+  // 4.64); 19.89, 15.77, 19.45, 17.08 px without (mean 18.05). The aligned error is the model's own boundary error at its
   // 256×128 grid (one model pixel = 4 photo pixels; the estimate adds under 0.1°, 0.3 px), so the
   // bounds are 3 model pixels for any room and a mean under 2; without levelling, at least twice
   // the aligned mean.

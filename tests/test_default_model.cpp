@@ -69,16 +69,17 @@ TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
               "RMSE %.4f; layout 2D IoU %.4f 3D IoU %.4f; |h_c - gt| %.4f m (pose alone %.4f m)\n",
               rooms, mp.delta1, mp.abs_rel, mp.rmse, mf.delta1, mf.abs_rel, mf.rmse, ml.iou2d, ml.iou3d, h_err,
               h_pose_err);
-  // Measured with the committed model (lavapipe): D_p δ1 0.912, AbsRel 0.113, RMSE 0.328; D_f δ1
-  // 0.873, AbsRel 0.132, RMSE 0.372; layout 2D IoU 0.650, 3D IoU 0.632; |h_c − gt| 0.114 m (pose
-  // alone 0.081 m). Over the 300 rooms of docs/RESULTS.md fusion costs 5 % RMSE (issue 7's target
-  // "D_f better than D_p" is not met); on these 8 it costs 13 %, so the fusion bound is a guard
-  // against a fusion regression (1.2×), not that target.
-  EXPECT_GE(mp.delta1, 0.85);
-  EXPECT_LE(mp.abs_rel, 0.14);
-  EXPECT_GE(mf.delta1, 0.83);
+  // Measured with the committed (fine-tuned) model (lavapipe): D_p δ1 0.947, AbsRel 0.090, RMSE
+  // 0.278; D_f δ1 0.905, AbsRel 0.103, RMSE 0.324; layout 2D IoU 0.702, 3D IoU 0.686; |h_c − gt|
+  // 0.101 m (pose alone 0.078 m). Over the 300 rooms of docs/RESULTS.md fusion costs 7 % RMSE
+  // (issue 7's target "D_f better than D_p" is not met); on these 8 it costs 16 %, so the fusion
+  // bound is a guard against a fusion regression (1.2×), not that target. The other bounds sit
+  // about 0.04–0.09 below what was measured.
+  EXPECT_GE(mp.delta1, 0.90);
+  EXPECT_LE(mp.abs_rel, 0.12);
+  EXPECT_GE(mf.delta1, 0.86);
   EXPECT_LE(mf.rmse, 1.2 * mp.rmse);
-  EXPECT_GE(ml.iou3d, 0.55);
+  EXPECT_GE(ml.iou3d, 0.60);
   EXPECT_LE(h_err, 0.15);
 }
 
