@@ -17,8 +17,8 @@ follows elapsed time (so a budget on a shared CPU ends on time); with --steps it
 (reproducible; what a GPU run should use).
 
 Fine-tuning: --init-from MODEL.safetensors (or the config's train.init_from; an exported model, e.g. the committed default) or a
-checkpoint.pt starts from those weights with a fresh optimizer and a fresh schedule (warm
-restart); the config must describe the same network. Its `pagc.training` metadata then records
+checkpoint.pt starts from those weights (from a checkpoint also its Adam moments) with a fresh
+schedule (warm restart); the config must describe the same network. Its `pagc.training` metadata then records
 the base model and the cumulative steps and minutes. A fine-tune config normally sets
 layout_pretrain_frac 0 (the layout decoder was pre-trained in the base run).
 
@@ -112,9 +112,9 @@ def init_weights(model, opt, path, device):
         ck = torch.load(path, map_location="cpu")
         sd = ck["model"]
         trained = {"steps": ck["step"], "minutes": round(ck["elapsed"] / 60, 1)}
-        trained.update((ck.get("base") and {"total_steps": ck["base"]["steps"] + ck["step"],
-                        "total_minutes": round(ck["base"]["minutes"] + ck["elapsed"] / 60, 1)})
-                       or {})
+        if ck.get("base"):  # a fine-tune's checkpoint: count its own base too
+            trained["total_steps"] = ck["base"]["steps"] + ck["step"]
+            trained["total_minutes"] = round(ck["base"]["minutes"] + ck["elapsed"] / 60, 1)
     model.load_pagc_state_dict(sd, strict=True)
     model.to(device)
     if not path.endswith(".safetensors"):
