@@ -14,7 +14,8 @@ std::unique_ptr<PagcnetModel> PagcnetModel::from_file(Context& ctx, const std::s
   std::vector<std::string> warnings;
   ModelConfig cfg = load_model_config(st, &warnings);
   for (const auto& w : warnings) log_warning(path + ": " + w);
-  return std::make_unique<PagcnetModel>(ctx, cfg, HostWeights::from_safetensors(st));
+  ModelCalibration calibration = load_model_calibration(st);
+  return std::make_unique<PagcnetModel>(ctx, cfg, HostWeights::from_safetensors(st), std::move(calibration));
 }
 
 std::unique_ptr<PagcnetModel> PagcnetModel::seeded(Context& ctx, const ModelConfig& config, uint64_t seed) {
@@ -22,8 +23,8 @@ std::unique_ptr<PagcnetModel> PagcnetModel::seeded(Context& ctx, const ModelConf
   return std::make_unique<PagcnetModel>(ctx, config, seeded_weights(config, seed));
 }
 
-PagcnetModel::PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights)
-    : ctx_(ctx), config_(std::move(config)), host_(std::move(weights)), device_(ctx),
+PagcnetModel::PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration)
+    : ctx_(ctx), config_(std::move(config)), host_(std::move(weights)), calibration_(std::move(calibration)), device_(ctx),
       activations_(ctx, "activations", VkDeviceSize(64) << 20) {}
 
 PagcnetModel::~PagcnetModel() {

@@ -13,6 +13,7 @@
 #include "engine/context.h"
 #include "engine/recording.h"
 #include "pipeline/check_run.h"
+#include "pipeline/model_calibration.h"
 #include "pipeline/model_config.h"
 #include "pipeline/pagcnet_graph.h"
 #include "pipeline/room_fusion_stage.h"
@@ -48,11 +49,13 @@ class PagcnetModel {
   // The project's seeded weights for a config (docs/SEEDED_WEIGHTS.md).
   static std::unique_ptr<PagcnetModel> seeded(Context& ctx, const ModelConfig& config, uint64_t seed);
 
-  PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights);
+  PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration = {});
   ~PagcnetModel();
 
   const ModelConfig& config() const { return config_; }
   const HostWeights& host_weights() const { return host_; }
+  // The file's pagc.calibration (empty for seeded weights and files without one).
+  const ModelCalibration& calibration() const { return calibration_; }
   // Builds, plans and records the graph for an H×2H input (default: the config's img_h).
   void prepare(int H = 0, const ModelOptions& options = {});
   bool prepared() const { return graph_ != nullptr; }
@@ -88,6 +91,7 @@ class PagcnetModel {
   Context& ctx_;
   ModelConfig config_;
   HostWeights host_;
+  ModelCalibration calibration_;
   DeviceWeights device_;
   Arena activations_;
   std::unique_ptr<PagcnetGraph> graph_;

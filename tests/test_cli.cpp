@@ -401,6 +401,8 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
     EXPECT_EQ(sj.at("layout").at("mode"), "raw");
     EXPECT_EQ(sj.at("layout").at("corner_threshold"), 0.05);  // HorizonNet's min_v
     EXPECT_EQ(sj.at("layout").at("corner_threshold_source"), "default");
+    EXPECT_EQ(sj.at("fusion").at("weight_max"), 1.0);  // the tiny model has no pagc.calibration
+    EXPECT_EQ(sj.at("fusion").at("weight_max_source"), "default");
     for (const char* k : {"decode", "preprocess", "gpu", "write", "total"})
       EXPECT_TRUE(sj.at("timings_ms").contains(k)) << k;
     // Meshes: the PLY is exactly its counts long, the OBJ has the same vertices and faces, and
@@ -451,6 +453,11 @@ TEST_F(Cli, CornerThresholdDecidesWhichPeaksAreCorners) {
   expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("bad")) + " --corner-threshold 1.5"),
                  2, "corner-threshold", "threshold above 1");
   expect_failure(pagc_cli("eval " + m + " x.txt --corner-threshold -0.1"), 2, "corner-threshold", "negative threshold");
+  // --fusion-weight-max (test_model_calibration covers what it does): refused outside (0, 1].
+  for (const char* bad : {"0", "1.01", "nan", "x"})
+    expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("bad")) + " --fusion-weight-max " + bad),
+                   2, "fusion-weight-max", bad);
+  expect_failure(pagc_cli("eval " + m + " x.txt --fusion-weight-max -0.5"), 2, "fusion-weight-max", "negative");
 }
 
 // --camera-height M: depth.npy is the unscaled run's times factor = M / h_c (within 1e-6

@@ -61,6 +61,21 @@ void Model::prepare() {
     corner_threshold_source_ = "default";
   }
   mo.fusion_options.decode.min_peak_general = corner_threshold_;
+  const ModelCalibration& cal = model_->calibration();
+  if (options_.fusion_weight_max) {
+    const double w = *options_.fusion_weight_max;
+    if (!(w > 0 && w <= 1))
+      throw Error(ErrorKind::InvalidArgument, "fusion weight max " + std::to_string(w) + " is not in (0, 1]");
+    fusion_weight_max_ = w;
+    fusion_weight_max_source_ = "option";
+  } else if (cal.fusion_weight_max) {
+    fusion_weight_max_ = *cal.fusion_weight_max;
+    fusion_weight_max_source_ = "model";
+  } else {
+    fusion_weight_max_ = options_.background.w_max;
+    fusion_weight_max_source_ = "default";
+  }
+  mo.fusion_options.background.w_max = fusion_weight_max_;
   model_->prepare(options_.input_height, mo);
 }
 
@@ -68,6 +83,7 @@ const ModelConfig& Model::config() const { return model_->config(); }
 int Model::input_height() const { return model_->input_height(); }
 uint64_t Model::flops() const { return model_->flops(); }
 uint64_t Model::device_bytes() const { return model_->device_bytes(); }
+const ModelCalibration& Model::calibration() const { return model_->calibration(); }
 uint64_t Model::parameters() const { return model_->host_weights().parameter_count(); }
 
 Result Model::run(const std::string& image_path) { return run(load_panorama(image_path, options_.image)); }

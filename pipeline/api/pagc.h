@@ -20,6 +20,7 @@
 #include "engine/error.h"
 #include "pipeline/geometry/layout_decode.h"
 #include "pipeline/image_input.h"
+#include "pipeline/model_calibration.h"
 #include "pipeline/model_config.h"
 #include "pipeline/room_fusion_stage.h"
 
@@ -56,6 +57,9 @@ struct ModelLoadOptions {
   // The corner-peak threshold of the layout decoding (HorizonNet's --min_v). nullopt:
   // decode.min_peak_general (HorizonNet's 0.05).
   std::optional<double> corner_threshold;
+  // The fusion weight's cap w_max (GEOMETRY.md §5.1), in (0, 1]. nullopt: the model file's
+  // pagc.calibration (pipeline/model_calibration.h), else background.w_max (the paper's 1).
+  std::optional<double> fusion_weight_max;
   bool profile = false;       // per-dispatch GPU timestamps (Result::dispatches)
   ImageLoadOptions image;     // for run(path)
 };
@@ -119,12 +123,20 @@ class Model {
   // (ModelLoadOptions::corner_threshold) or "default".
   double corner_threshold() const { return corner_threshold_; }
   const std::string& corner_threshold_source() const { return corner_threshold_source_; }
+  // The fusion weight's cap w_max in use, and where it came from: "option"
+  // (ModelLoadOptions::fusion_weight_max), "model" (the file's pagc.calibration) or "default".
+  double fusion_weight_max() const { return fusion_weight_max_; }
+  const std::string& fusion_weight_max_source() const { return fusion_weight_max_source_; }
+  // The file's pagc.calibration (empty for seeded weights and files without one).
+  const ModelCalibration& calibration() const;
 
  private:
   void prepare();
   ModelLoadOptions options_;
   double corner_threshold_ = 0;
   std::string corner_threshold_source_;
+  double fusion_weight_max_ = 1;
+  std::string fusion_weight_max_source_;
   std::unique_ptr<PagcnetModel> model_;
   std::mutex mutex_;
 };

@@ -101,6 +101,12 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
     put(g, "corner_threshold_source", s.layout_corner_threshold_source);
     put_group(j, "layout", g);
   }
+  {
+    ojson g = ojson::object();
+    put(g, "weight_max", s.fusion_weight_max);
+    put(g, "weight_max_source", s.fusion_weight_max_source);
+    put_group(j, "fusion", g);
+  }
   if (s.room) {
     const geometry::RoomMeasurements& m = *s.room;
     const auto num = [](double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); };

@@ -73,6 +73,10 @@ struct InferenceSummary {
   std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
   std::string layout_corner_threshold_source;     // "option" or "default"
   std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon
+  // Fusion (GEOMETRY.md §5.1): the weight's cap w_max and where it came from ("option", "model":
+  // the file's pagc.calibration, or "default"); left out without fusion.
+  std::optional<double> fusion_weight_max;
+  std::string fusion_weight_max_source;
 
   std::vector<std::pair<std::string, double>> timings_ms;  // stage → milliseconds
   std::optional<double> total_ms;

@@ -22,6 +22,7 @@ set(PAGC_FUZZ_HOST_SOURCES
   pipeline/safetensors.cpp
   pipeline/safetensors_writer.cpp
   pipeline/model_config.cpp
+  pipeline/model_calibration.cpp
   pipeline/image_input.cpp
   pipeline/geometry/conventions.cpp
   pipeline/geometry/prism_depth.cpp

@@ -1,10 +1,11 @@
 // libFuzzer target: any byte string given to the safetensors reader either opens or throws
-// pagc::Error; an opened file's tensors can all be read, and the model-config check on it
-// either passes or throws pagc::Error. Any other exception, a crash or a sanitizer report is a
+// pagc::Error; an opened file's tensors can all be read, and the model-config check and the
+// pagc.calibration parse on it either pass or throw pagc::Error. Any other exception, a crash or a sanitizer report is a
 // finding.
 #include <cstddef>
 #include <cstdint>
 
+#include "pipeline/model_calibration.h"
 #include "pipeline/model_config.h"
 #include "pipeline/safetensors.h"
 
@@ -24,6 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const pagc::ModelConfig c = pagc::load_model_config(st);
       (void)pagc::describe(c);
       (void)pagc::to_json(c);
+    } catch (const pagc::Error&) {
+    }
+    try {
+      const pagc::ModelCalibration c = pagc::load_model_calibration(st);
+      (void)pagc::calibration_json(c);
     } catch (const pagc::Error&) {
     }
   } catch (const pagc::Error&) {

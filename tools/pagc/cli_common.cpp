@@ -37,28 +37,52 @@ std::optional<double> given_corner_threshold(double threshold) {
   return std::isnan(threshold) ? std::nullopt : std::optional<double>(threshold);
 }
 
+std::optional<double> given_fusion_weight_max(double w_max) {
+  return std::isnan(w_max) ? std::nullopt : std::optional<double>(w_max);
+}
+
 FusionMode parse_mode(const std::string& mode) {
   return mode == "manhattan" ? FusionMode::Manhattan : FusionMode::Raw;
 }
 
 namespace {
+// The whole text as a finite number, else nothing (CLI11's own checks accept "1e400", "nan").
+std::optional<double> whole_number(const std::string& text) {
+  double v = 0;
+  size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 CLI::Validator number_check(bool allow_zero) {
   return CLI::Validator(
       [allow_zero](std::string& text) -> std::string {
-        double v = 0;
-        size_t used = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != text.size() || !std::isfinite(v) || (allow_zero ? v < 0 : v <= 0))
+        const auto v = whole_number(text);
+        if (!v || (allow_zero ? *v < 0 : *v <= 0))
           return "'" + text + "' must be a number " + (allow_zero ? ">= 0" : "> 0");
         return std::string();
       },
       allow_zero ? "NONNEGATIVE" : "POSITIVE");
 }
 }  // namespace
+
+void add_fusion_weight_max_option(CLI::App& sub, double& w_max) {
+  sub.add_option("--fusion-weight-max", w_max,
+                 "fusion: cap w_max of the weight w = w_max*sigma(z_bg)*[not irregular]*valid, in (0, 1] "
+                 "(default: the model's pagc.calibration, else 1 as in the paper)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            const auto v = whole_number(text);
+            if (!v || !(*v > 0 && *v <= 1)) return "'" + text + "' must be a number in (0, 1]";
+            return std::string();
+          },
+          "(0, 1]"));
+}
 
 CLI::Validator positive_number() { return number_check(false); }
 CLI::Validator non_negative_number() { return number_check(true); }

@@ -28,6 +28,7 @@ struct EvalOptions {
   std::string root;
   std::string mode = "raw";
   double corner_threshold = std::numeric_limits<double>::quiet_NaN();
+  double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
   std::string device;
   double depth_scale = 1000.0;
   double min_depth = 0.0, max_depth = 10.0;
@@ -214,6 +215,7 @@ int run_eval(const EvalOptions& o) {
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_corner_threshold(o.corner_threshold);
+  mo.fusion_weight_max = given_fusion_weight_max(o.fusion_weight_max);
   auto model = open_model(*engine, o.model, mo);
 
   ProgressBar bar(entries.size(), o.progress, "eval");
@@ -267,6 +269,7 @@ Command add_eval_command(CLI::App& app) {
   sub->add_option("--max-depth", o->max_depth, "GT must be at most this (metres)")->capture_default_str();
   add_mode_option(*sub, o->mode);
   add_corner_threshold_option(*sub, o->corner_threshold);
+  add_fusion_weight_max_option(*sub, o->fusion_weight_max);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1");
   sub->add_flag("--progress", o->progress, "show the progress bar also when stderr is not a terminal");

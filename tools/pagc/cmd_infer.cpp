@@ -62,6 +62,7 @@ struct InferOptions {
   std::string output = ".";
   std::string mode = "raw";
   double corner_threshold = std::numeric_limits<double>::quiet_NaN();
+  double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
   std::string device;
   bool force_resize = false;
   bool progress = false;
@@ -354,6 +355,8 @@ ImageReport infer_one(Model& model, const Engine& engine, const InferOptions& o,
     s.layout_note = dec.note;
     s.layout_corner_threshold = model.corner_threshold();
     s.layout_corner_threshold_source = model.corner_threshold_source();
+    s.fusion_weight_max = model.fusion_weight_max();
+    s.fusion_weight_max_source = model.fusion_weight_max_source();
     if (!s.room) s.warnings.push_back("room numbers and room mesh left out: no valid layout polygon or an undefined h_c / h_u");
     if (o.mode == "manhattan" && !r.used_polygon)
       s.warnings.push_back("manhattan: no valid polygon, the raw per-column layout was used");
@@ -401,6 +404,7 @@ int run_infer(const InferOptions& o) {
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_corner_threshold(o.corner_threshold);
+  mo.fusion_weight_max = given_fusion_weight_max(o.fusion_weight_max);
   mo.image.force_resize = o.force_resize;
   auto model = open_model(*engine, o.model, mo);
 
@@ -450,6 +454,7 @@ Command add_infer_command(CLI::App& app) {
   sub->add_option("-o,--output", o->output, "output directory (created if missing)")->capture_default_str();
   add_mode_option(*sub, o->mode);
   add_corner_threshold_option(*sub, o->corner_threshold);
+  add_fusion_weight_max_option(*sub, o->fusion_weight_max);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1 (stretched to the input)");
   sub->add_option("--output-size", o->output_size,

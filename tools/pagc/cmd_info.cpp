@@ -85,6 +85,12 @@ int run_info(const InfoOptions& o) {
               model->input_height());
   std::printf("  peak device memory: %.2f MiB (weights as uploaded + planned activations, %s mode)\n",
               model->device_bytes() / 1048576.0, o.mode.c_str());
+  if (c.decoders.layout) {
+    const ModelCalibration& cal = model->calibration();
+    std::printf("  fusion weight max: %.3g (%s%s%s)\n", model->fusion_weight_max(),
+                model->fusion_weight_max_source() == "model" ? "the file's pagc.calibration" : "the paper's default",
+                cal.tuning_set.empty() ? "" : ", tuned on ", cal.tuning_set.c_str());
+  }
   std::printf("  load + prepare: %.0f ms\n", load_ms);
   return kOk;
 }

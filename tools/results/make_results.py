@@ -102,7 +102,7 @@ def model_metadata(path):
         header = json.loads(f.read(n))
     meta = header.get("__metadata__", {}) or {}
     out = {}
-    for k in ("pagc.config", "pagc.training"):
+    for k in ("pagc.config", "pagc.training", "pagc.calibration"):
         if k in meta:
             try:
                 out[k] = json.loads(meta[k])
@@ -351,6 +351,7 @@ def evaluate_synth(args, model, out, metas, seeds):
     rows, failed = [], []
     seg = {"bg": np.zeros((2, 3), np.int64), "ir": np.zeros((2, 3), np.int64)}
     worst = {"metrics": 0.0, "fusion": 0.0, "weight": 0.0, "h_c": 0.0}
+    fusion_info = set()  # (w_max, its source) per image: one value expected
     device = None
     gpu_ms = []
     t0 = time.monotonic()
@@ -387,19 +388,27 @@ def evaluate_synth(args, model, out, metas, seeds):
         def fuse(w):
             return w * Db64 + (1.0 - w) * Dp64
 
+        # w_max: the model's pagc.calibration (or 1, the paper's); summary.json says which.
+        fusion = summ.get("fusion") or {}
+        w_max = fusion.get("weight_max")
+        if w_max is None or not 0 < w_max <= 1:
+            raise CheckFailed(f"{stem}: summary.json has no fusion weight_max in (0, 1]: {fusion}")
+        fusion_info.add((w_max, fusion.get("weight_max_source")))
+        w_paper = pbg.astype(np.float64) * (~b_ir).astype(np.float64) * valid
         variants = {
             "dp": Dp64,
             "bgrep": np.where(valid, Db64, Dp64),                                           # w = valid
             "fmg_hard": fuse((b_bg & ~b_ir & valid).astype(np.float64)),                     # hard FMG
-            "adaptive": fuse(pbg.astype(np.float64) * (~b_ir).astype(np.float64) * valid),   # = D_f
+            "adaptive_paper": fuse(w_paper),                                                 # w_max = 1
+            "adaptive": fuse(w_max * w_paper),                                               # = D_f
         }
         # Check: the recomputed adaptive weight and D_f equal the engine's.
-        w_rec = pbg.astype(np.float64) * (~b_ir) * valid
+        w_rec = w_max * w_paper
         worst["weight"] = max(worst["weight"], float(np.max(np.abs(w_rec - w_eng))))
         dfe = np.abs(variants["adaptive"] - Df.astype(np.float64)) - FUSION_TOL_REL * np.abs(Df.astype(np.float64))
         worst["fusion"] = max(worst["fusion"], float(np.max(np.abs(variants["adaptive"] - Df))))
         if not np.all(dfe <= FUSION_TOL_ABS):
-            raise CheckFailed(f"{stem}: w·D_b + (1−w)·D_p with w = σ(z_bg)·(1−[σ(z_ir)>0.5])·valid differs from the "
+            raise CheckFailed(f"{stem}: w·D_b + (1−w)·D_p with w = {w_max}·σ(z_bg)·(1−[σ(z_ir)>0.5])·valid differs from the "
                               f"engine's D_f by up to {np.max(np.abs(variants['adaptive'] - Df)):.3g} m")
 
         row = {"seed": s, "room_type": metas[s].get("room_type"), "gt_corners": metas[s].get("corners")}
@@ -507,8 +516,10 @@ def evaluate_synth(args, model, out, metas, seeds):
            worst["aggregates_vs_eval_table"]))
     gpu = [g for g in gpu_ms if g is not None]
     timings["gpu_ms_median"] = float(np.median(gpu)) if gpu else float("nan")
+    if len(fusion_info) != 1:
+        raise CheckFailed(f"the fusion weight max differs between images: {sorted(fusion_info)}")
     return {"rows": rows, "failed": failed, "seg": seg, "worst": worst, "eval_agg": eval_agg,
-            "timings": timings, "device": device}
+            "timings": timings, "device": device, "fusion": next(iter(fusion_info))}
 
 
 # ------------------------------------------------------------------------------------------------
@@ -707,6 +718,13 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A(f"| D_f RMSE < D_p RMSE | {f4(df_rmse)} m vs {f4(dp_rmse)} m | {yes(df_rmse < dp_rmse)} |")
     A(f"| layout 3D IoU ≥ {TARGET_IOU3D:.2f} | {f4(iou3d)} | {yes(iou3d >= TARGET_IOU3D)} |")
     A("")
+    w_max, w_src = synth["fusion"]
+    if w_max != 1:
+        paper_rmse, _ = mean_of(rows, "adaptive_paper_rmse")
+        paper_d1, _ = mean_of(rows, "adaptive_paper_delta1")
+        A(f"D_f is fused with w_max = {w_max:g} ({fusion_source_text(w_src, meta)}). With the paper's w_max = 1 "
+          f"(ablation row 4) D_f RMSE would be {f4(paper_rmse)} m and δ1 {f4(paper_d1)}.")
+        A("")
 
     # Depth.
     A("## Depth (pagc eval, GEOMETRY.md §6.1)")
@@ -730,15 +748,21 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A("")
     A("All four from the same inference: D_p, D_b (PA-BDR background depth), valid (D_b defined), "
       "σ(z_bg), σ(z_ir). Fusion D = w·D_b + (1−w)·D_p (GEOMETRY.md §5.1, eq. 5); masks binarised at σ > 0.5. "
-      "Row 4 recomputed from the arrays equals the engine's D_f (checked per pixel, below); the "
+      "Row 5 recomputed from the arrays equals the engine's D_f (checked per pixel, below); the "
       "definitions follow GEOMETRY.md §5.1 (w uses the complement of the irregular mask).")
+    A("")
+    A(f"The engine fuses with w_max = {w_max:g} ({fusion_source_text(w_src, meta)}); row 4 is the paper's "
+      "w_max = 1, row 5 the engine's D_f." if w_max != 1 else
+      "The engine fuses with w_max = 1, the paper's (rows 4 and 5 are the same).")
     A("")
     A("| # | variant | w | MAE | MRE | RMSE | δ1 | δ2 | δ3 |")
     A("|---|---|---|---|---|---|---|---|---|")
     abl = [("dp", "D_p alone", "0"),
            ("bgrep", "background replacement, no masks", "valid"),
            ("fmg_hard", "with FMG (hard masks)", "[σ(z_bg)>0.5]·(1−[σ(z_ir)>0.5])·valid"),
-           ("adaptive", "adaptive fusion (= engine D_f)", "σ(z_bg)·(1−[σ(z_ir)>0.5])·valid")]
+           ("adaptive_paper", "adaptive fusion, the paper's w_max = 1", "σ(z_bg)·(1−[σ(z_ir)>0.5])·valid"),
+           ("adaptive", f"adaptive fusion, w_max = {w_max:g} (= engine D_f)",
+            f"{w_max:g}·σ(z_bg)·(1−[σ(z_ir)>0.5])·valid")]
     for i, (k, name, w) in enumerate(abl, 1):
         vals = [mean_of(rows, f"{k}_{m}")[0] for m in ("mae", "abs_rel", "rmse", "delta1", "delta2", "delta3")]
         A(f"| {i} | {name} | {w} | " + " | ".join(f4(v) for v in vals) + " |")
@@ -892,6 +916,15 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     tmp.write_text(text)
     os.replace(tmp, res)
     log(f"wrote {res}")
+
+
+def fusion_source_text(source, meta):
+    """Where the engine's w_max came from, for the report."""
+    if source == "model":
+        cal = meta.get("pagc.calibration") if isinstance(meta.get("pagc.calibration"), dict) else {}
+        return ("the model's `pagc.calibration`, chosen by `tools/results/calibrate_fusion.py` on "
+                f"{cal.get('tuning_set', 'its tuning set')}: {cal.get('criterion', '?')}")
+    return "`--fusion-weight-max`" if source == "option" else "the default"
 
 
 def shown_path(p):
