@@ -746,7 +746,7 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     # Ablation.
     A("## Ablation (paper Table XII), from the `--save-raw` arrays")
     A("")
-    A("All four from the same inference: D_p, D_b (PA-BDR background depth), valid (D_b defined), "
+    A("Every row from the same inference: D_p, D_b (PA-BDR background depth), valid (D_b defined), "
       "σ(z_bg), σ(z_ir). Fusion D = w·D_b + (1−w)·D_p (GEOMETRY.md §5.1, eq. 5); masks binarised at σ > 0.5. "
       "Row 5 recomputed from the arrays equals the engine's D_f (checked per pixel, below); the "
       "definitions follow GEOMETRY.md §5.1 (w uses the complement of the irregular mask).")
