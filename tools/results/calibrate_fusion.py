@@ -45,10 +45,9 @@ def log(msg):
 
 
 def check_seeds(seed, count):
-    mr.check_seeds(seed, count)
-    a, b, what = RESULTS_SEEDS
-    if seed < b and a < seed + count:
-        raise SystemExit(f"seeds {seed}..{seed + count - 1} overlap the {what} seeds {a}..{b - 1}: refusing")
+    """Refuses the training, validation and results seeds (the calibration range itself is the default)."""
+    ranges = [r for r in mr.used_seed_ranges() if r != mr.CALIBRATION_SEEDS] + [RESULTS_SEEDS]
+    mr.refuse_overlap(seed, count, ranges)
 
 
 def run_engine(args, model, out, seeds):

@@ -229,8 +229,12 @@ def corner_group(n):  # pipeline/metrics/layout_metrics.cpp group_of
 # Synthetic set
 
 
-def check_seeds(seed, count):
-    ranges = list(USED_SEED_RANGES)
+CALIBRATION_SEEDS = (810000, 810200, "fusion calibration (calibrate_fusion.py)")
+
+
+def used_seed_ranges():
+    """(first, end, what) of every seed range the project uses for something other than results."""
+    ranges = list(USED_SEED_RANGES) + [CALIBRATION_SEEDS]
     cfg = REPO / "tools/train/config_default.json"
     try:
         d = json.loads(cfg.read_text())["data"]
@@ -238,11 +242,18 @@ def check_seeds(seed, count):
         ranges.append((d["val_seed"], d["val_seed"] + d["val_count"], "validation (config_default.json)"))
     except (OSError, ValueError, KeyError):
         pass
+    return ranges
+
+
+def refuse_overlap(seed, count, ranges):
     lo, hi = seed, seed + count
     for a, b, what in ranges:
         if lo < b and a < hi:
             raise SystemExit(f"seeds {lo}..{hi - 1} overlap the {what} seeds {a}..{b - 1}: refusing")
-    return ranges
+
+
+def check_seeds(seed, count):
+    refuse_overlap(seed, count, used_seed_ranges())
 
 
 def ensure_synth(data, seeds, synth_bin, height):
@@ -693,7 +704,7 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     gen = synth.get("generator", "?")
     A(f"- **Synthetic test set**: {N} panoramas rendered by `pagc-synth` ({gen}) at "
       f"{2 * args.height}×{args.height}, seeds {min(seeds)}–{max(seeds)} (held out: training used 100000–103999, "
-      f"validation 800000–800047); data `{shown_path(resolve(args.data))}`; fusion mode `{args.mode}`"
+      f"validation 800000–800047, the fusion calibration 810000–810199); data `{shown_path(resolve(args.data))}`; fusion mode `{args.mode}`"
       + (f"; **{len(synth['failed'])} failed and are left out**: {synth['failed'][:5]}" if synth["failed"] else ""))
     t = synth["timings"]
     A(f"- **Time**: pagc infer {t['infer_s']:.0f} s and pagc eval {t['eval_s']:.0f} s for {N} panoramas "
