@@ -1,7 +1,8 @@
 // The committed default model (models/pagc-synth128.safetensors, trained by tools/train, F16) on
 // held-out synthetic rooms rendered in-process at its 256×128 input (seeds 990000–990007, never
 // used in training; 990003 is the panorama models/example ships): the network depth, the fused
-// depth, the decoded layout and the camera height against the renderer's exact ground truth.
+// depth (fused with the w_max of the file's pagc.calibration), the decoded layout and the camera
+// height against the renderer's exact ground truth.
 // The bounds sit below what this model measured (in the comments), so a broken F16 load, a
 // layout-decode or fusion regression, or a retrained model that got worse fails here.
 #include <gtest/gtest.h>
@@ -32,6 +33,10 @@ TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
   Engine engine;  // validation follows $PAGC_VALIDATION, which the test harness sets
   Model model(engine, default_model());
   ASSERT_EQ(model.input_height(), 128);
+  // The file's pagc.calibration (tools/results/calibrate_fusion.py) sets the fusion weight cap.
+  EXPECT_EQ(model.fusion_weight_max_source(), "model");
+  EXPECT_GT(model.fusion_weight_max(), 0.0);
+  EXPECT_LT(model.fusion_weight_max(), 1.0);
   synth::RenderOptions ro;
   ro.width = model.input_width();
   ro.height = model.input_height();
@@ -69,16 +74,16 @@ TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
               "RMSE %.4f; layout 2D IoU %.4f 3D IoU %.4f; |h_c - gt| %.4f m (pose alone %.4f m)\n",
               rooms, mp.delta1, mp.abs_rel, mp.rmse, mf.delta1, mf.abs_rel, mf.rmse, ml.iou2d, ml.iou3d, h_err,
               h_pose_err);
-  // Measured with the committed (fine-tuned) model (lavapipe): D_p δ1 0.947, AbsRel 0.090, RMSE
-  // 0.278; D_f δ1 0.905, AbsRel 0.103, RMSE 0.324; layout 2D IoU 0.702, 3D IoU 0.686; |h_c − gt|
-  // 0.101 m (pose alone 0.078 m). Over the 300 rooms of docs/RESULTS.md fusion costs 7 % RMSE
-  // (issue 7's target "D_f better than D_p" is not met); on these 8 it costs 16 %, so the fusion
-  // bound is a guard against a fusion regression (1.2×), not that target. The other bounds sit
-  // about 0.04–0.09 below what was measured.
+  // Measured with the committed (fine-tuned, w_max-calibrated) model (lavapipe): D_p δ1 0.947,
+  // AbsRel 0.090, RMSE 0.278; D_f δ1 0.954, AbsRel 0.091, RMSE 0.279; layout 2D IoU 0.702, 3D IoU
+  // 0.686; |h_c − gt| 0.101 m (pose alone 0.078 m). Over the 300 rooms of docs/RESULTS.md D_f
+  // beats D_p by 2.8 % RMSE; on these 8 they are level (with the paper's w_max = 1 fusion cost 16 %
+  // here), so the fusion bound guards against a regression (1.05×) rather than restating that
+  // target. The other bounds sit about 0.04–0.09 below what was measured.
   EXPECT_GE(mp.delta1, 0.90);
   EXPECT_LE(mp.abs_rel, 0.12);
-  EXPECT_GE(mf.delta1, 0.86);
-  EXPECT_LE(mf.rmse, 1.2 * mp.rmse);
+  EXPECT_GE(mf.delta1, 0.90);
+  EXPECT_LE(mf.rmse, 1.05 * mp.rmse);
   EXPECT_GE(ml.iou3d, 0.60);
   EXPECT_LE(h_err, 0.15);
 }
