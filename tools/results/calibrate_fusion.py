@@ -143,18 +143,7 @@ def write_calibration(model, calibration):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    ap.add_argument("--model", default=str(REPO / "models/pagc-synth128.safetensors"), help="PAGCNet .safetensors")
-    ap.add_argument("--data", default=str(REPO / "build/calibrate/synth"),
-                    help="tuning set (DIR/<seed 8 digits>/); panoramas missing there are rendered")
-    ap.add_argument("--seed", type=int, default=810000, help="first tuning seed")
-    ap.add_argument("--count", type=int, default=200, help="number of panoramas")
-    ap.add_argument("--height", type=int, default=128, help="panorama height (the model's input height)")
-    ap.add_argument("--out", default=str(REPO / "build/calibrate"), help="work folder (engine outputs, logs)")
-    ap.add_argument("--mode", default="raw", choices=["raw", "manhattan"], help="pagc fusion mode")
-    ap.add_argument("--max-depth", type=float, default=10.0, help="GT depth mask upper bound (pagc eval's default)")
-    ap.add_argument("--pagc", default=str(REPO / "build/bin/pagc"))
-    ap.add_argument("--synth", default=str(REPO / "build/bin/pagc-synth"))
-    ap.add_argument("--device", default="", help="pagc --device (default: $PAGC_DEVICE, else the best)")
+    mr.add_set_arguments(ap, "build/calibrate/synth", 810000, 200, "build/calibrate", "tuning set")
     ap.add_argument("--write", action="store_true", help="record the chosen w_max in the model's pagc.calibration")
     args = ap.parse_args()
 

@@ -960,24 +960,29 @@ def write_csv(path, rows):
             wr.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in keys})
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+def add_set_arguments(ap, data, seed, count, out, what):
+    """The options make_results and calibrate_fusion share: model, panorama set, engine binaries."""
     ap.add_argument("--model", default=str(REPO / "models/pagc-synth128.safetensors"), help="PAGCNet .safetensors")
-    ap.add_argument("--data", default=str(REPO / "build/results/synth"),
-                    help="synthetic test set (DIR/<seed 8 digits>/); panoramas missing there are rendered")
-    ap.add_argument("--seed", type=int, default=900000, help="first held-out seed")
-    ap.add_argument("--count", type=int, default=300, help="number of panoramas")
+    ap.add_argument("--data", default=str(REPO / data),
+                    help=f"{what} (DIR/<seed 8 digits>/); panoramas missing there are rendered")
+    ap.add_argument("--seed", type=int, default=seed, help="first seed")
+    ap.add_argument("--count", type=int, default=count, help="number of panoramas")
     ap.add_argument("--height", type=int, default=128, help="panorama height (the model's input height)")
-    ap.add_argument("--out", default=str(REPO / "build/results"), help="work folder (engine outputs, CSVs, logs)")
-    ap.add_argument("--results", default=str(REPO / "docs/RESULTS.md"), help="Markdown report to write")
+    ap.add_argument("--out", default=str(REPO / out), help="work folder (engine outputs, logs)")
     ap.add_argument("--mode", default="raw", choices=["raw", "manhattan"], help="pagc fusion mode")
     ap.add_argument("--max-depth", type=float, default=10.0, help="GT depth mask upper bound (pagc eval's default)")
-    ap.add_argument("--real-data", default=str(REPO.parent / "shared/data"), help="real panoramas (skipped if absent)")
-    ap.add_argument("--no-real", action="store_true", help="skip the real panoramas")
     ap.add_argument("--pagc", default=str(REPO / "build/bin/pagc"))
     ap.add_argument("--synth", default=str(REPO / "build/bin/pagc-synth"))
     ap.add_argument("--device", default="", help="pagc --device (default: $PAGC_DEVICE, else the best)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    add_set_arguments(ap, "build/results/synth", 900000, 300, "build/results", "synthetic test set")
+    ap.add_argument("--results", default=str(REPO / "docs/RESULTS.md"), help="Markdown report to write")
+    ap.add_argument("--real-data", default=str(REPO.parent / "shared/data"), help="real panoramas (skipped if absent)")
+    ap.add_argument("--no-real", action="store_true", help="skip the real panoramas")
     ap.add_argument("--reuse", action="store_true",
                     help="reuse engine outputs in --out made with the same model, mode, seeds and pagc binary")
     args = ap.parse_args()
