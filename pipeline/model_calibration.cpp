@@ -62,7 +62,11 @@ ModelCalibration load_model_calibration(const SafeTensors& st) {
   const auto& meta = st.metadata();
   const auto it = meta.find(kMetadataKey);
   if (it == meta.end()) return {};
-  return parse_calibration_json(it->second);
+  try {
+    return parse_calibration_json(it->second);
+  } catch (const Error& e) {
+    throw Error(e.kind(), "safetensors '" + st.path() + "': " + e.what());  // as pagc.config errors
+  }
 }
 
 std::string calibration_json(const ModelCalibration& calibration) {

@@ -6,11 +6,10 @@
 //
 //   {"fusion_weight_max": 0.35, "tuning_set": "pagc-synth seeds 810000-810199", ...}
 //
-// Only the fields below are read; other fields (provenance, the sweep) are kept as text for
-// `pagc info` and ignored.
+// Only the fields below are read (`pagc info` shows them); the others (the criterion, the sweep,
+// the date) are for people and ignored.
 #include <optional>
 #include <string>
-#include <vector>
 
 namespace pagc {
 
@@ -28,7 +27,8 @@ struct ModelCalibration {
 // Error(BadFile) naming the field ("pagc.calibration: 'fusion_weight_max' must be in (0, 1], found 1.5").
 ModelCalibration parse_calibration_json(const std::string& text);
 
-// The file's pagc.calibration, or an empty calibration when the file has none.
+// The file's pagc.calibration, or an empty calibration when the file has none. Errors name the
+// file: "safetensors 'm.safetensors': pagc.calibration: ...".
 ModelCalibration load_model_calibration(const SafeTensors& st);
 
 // The pagc.calibration JSON of a calibration (the fields above only).

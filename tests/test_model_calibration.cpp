@@ -144,7 +144,8 @@ TEST(ModelCalibration, ABadCalibrationOrOptionIsAClearError) {
     FAIL() << "a calibration of 1.5 was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::BadFile);
-    EXPECT_NE(std::string(e.what()).find("pagc.calibration: 'fusion_weight_max' must be in (0, 1]"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("safetensors '" + path + "': pagc.calibration: 'fusion_weight_max' must be in (0, 1]"),
+              std::string::npos)
         << e.what();
   }
   for (double w : {0.0, -1.0, 1.5, double(NAN)}) {
