@@ -45,7 +45,9 @@ target_include_directories(pagc SYSTEM PUBLIC $<BUILD_INTERFACE:${VOLK_INCLUDE_D
 target_link_libraries(pagc PUBLIC Vulkan::Headers Eigen3::Eigen nlohmann_json::nlohmann_json
                       ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
 target_compile_definitions(pagc PUBLIC VK_NO_PROTOTYPES)
-target_compile_options(pagc PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# Vulkan structs are written VkX x{VK_STRUCTURE_TYPE_X} (the rest value-initialised to zero), which
+# -Wextra's missing-field-initializers flags at every one.
+target_compile_options(pagc PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 set_target_properties(pagc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(tools)

@@ -81,6 +81,12 @@ void SafeTensorsWriter::add_raw(const std::string& name, DType dtype, const Shap
   entries_.push_back({name, dtype, shape, bytes});
 }
 
+void SafeTensorsWriter::add_copy(const SafeTensors& from, const std::string& name) {
+  const TensorInfo& t = from.info(name);
+  const std::uint8_t* p = from.raw_data(name);
+  add_raw(name, t.dtype, t.shape, std::vector<std::uint8_t>(p, p + (t.end - t.begin)));
+}
+
 void SafeTensorsWriter::set_metadata(const std::string& key, const std::string& value) {
   metadata_[key] = value;
 }

@@ -21,6 +21,8 @@ class SafeTensorsWriter {
   // Stores bytes as given, for any dtype (tests write I64 counters, F64 weights, ...).
   void add_raw(const std::string& name, DType dtype, const Shape& shape,
                const std::vector<std::uint8_t>& bytes);
+  // Stores tensor `name` of another file unchanged (its dtype, shape and bytes).
+  void add_copy(const SafeTensors& from, const std::string& name);
   void set_metadata(const std::string& key, const std::string& value);
 
   bool has(const std::string& name) const;

@@ -36,11 +36,7 @@ std::string refusal(const std::string& text) {
 void write_with_calibration(const std::string& path, const std::string& calibration) {
   const SafeTensors st = SafeTensors::open(tiny_model());
   SafeTensorsWriter w;
-  for (const auto& name : st.names()) {
-    const TensorInfo& t = st.info(name);
-    const std::uint8_t* p = st.raw_data(name);
-    w.add_raw(name, t.dtype, t.shape, std::vector<std::uint8_t>(p, p + (t.end - t.begin)));
-  }
+  for (const auto& name : st.names()) w.add_copy(st, name);
   for (const auto& [k, v] : st.metadata()) w.set_metadata(k, v);
   w.set_metadata("pagc.calibration", calibration);
   w.write(path);

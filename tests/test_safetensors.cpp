@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,11 +45,11 @@ std::vector<std::uint8_t> read_bytes(const std::string& path) {
 
 // A file from a literal header and data bytes.
 std::vector<std::uint8_t> make_file(const std::string& header, std::size_t data_bytes = 0) {
-  std::vector<std::uint8_t> out(8);
+  // Sized once and copied into: GCC 12 misreads vector::insert's reallocation (-Wstringop-overread).
+  std::vector<std::uint8_t> out(8 + header.size() + data_bytes, 0);
   const std::uint64_t n = header.size();
   for (int i = 0; i < 8; ++i) out[i] = static_cast<std::uint8_t>(n >> (8 * i));
-  out.insert(out.end(), header.begin(), header.end());
-  out.resize(out.size() + data_bytes, 0);
+  std::copy(header.begin(), header.end(), out.begin() + 8);
   return out;
 }
 
@@ -146,6 +147,31 @@ TEST(SafeTensors, RoundTripF32F16BF16AndMetadata) {
   w2.write(path);
   EXPECT_EQ(SafeTensors::open(path).names(), std::vector<std::string>{"z"});
   unlink(path.c_str());
+}
+
+// add_copy: another file's tensor, any dtype, byte for byte; a name it lacks or already has is refused.
+TEST(SafeTensors, WriterCopiesATensorOfAnotherFileUnchanged) {
+  SafeTensorsWriter a;
+  a.add("h", {2, 3}, {1.0f, -2.5f, 3.25f, 0.0f, 65504.0f, -1e-3f}, DType::F16);
+  a.add_raw("n", DType::I64, {}, std::vector<std::uint8_t>{7, 0, 0, 0, 0, 0, 0, 1});
+  const auto bytes_a = a.serialize();
+  const SafeTensors src = SafeTensors::open_memory(bytes_a.data(), bytes_a.size());
+  SafeTensorsWriter b;
+  b.add_copy(src, "n");
+  b.add_copy(src, "h");
+  EXPECT_THROW(b.add_copy(src, "h"), Error);
+  EXPECT_THROW(b.add_copy(src, "missing"), Error);
+  const auto bytes_b = b.serialize();
+  const SafeTensors dst = SafeTensors::open_memory(bytes_b.data(), bytes_b.size());
+  ASSERT_EQ(dst.size(), 2u);
+  for (const char* name : {"h", "n"}) {
+    SCOPED_TRACE(name);
+    const TensorInfo &s = src.info(name), &d = dst.info(name);
+    EXPECT_EQ(d.dtype, s.dtype);
+    EXPECT_EQ(d.shape, s.shape);
+    ASSERT_EQ(d.end - d.begin, s.end - s.begin);
+    EXPECT_EQ(std::memcmp(dst.raw_data(name), src.raw_data(name), s.end - s.begin), 0);
+  }
 }
 
 TEST(SafeTensors, WriterRefusesBadInput) {

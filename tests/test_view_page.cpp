@@ -34,6 +34,7 @@
 #include "child_process.h"
 #include "pagc_cli.h"
 #include "read_file.h"
+#include "temp_dir.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -60,12 +61,6 @@ void expect_failure(const CliRun& r, int code, const std::string& needle, const 
   ASSERT_EQ(r.err_lines.size(), 1u) << what << ": expected one error line\n" << r.err;
   EXPECT_EQ(r.err_lines[0].rfind("pagc: ", 0), 0u) << r.err_lines[0];
   EXPECT_NE(r.err_lines[0].find(needle), std::string::npos) << what << ": '" << needle << "' not in: " << r.err_lines[0];
-}
-
-fs::path make_temp_dir(const std::string& prefix) {
-  std::string t = (fs::temp_directory_path() / (prefix + "XXXXXX")).string();
-  if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-  return t;
 }
 
 // The scene JSON the page carries (<script type="application/json" id="pagc-data">).
@@ -140,10 +135,7 @@ void write_backbone_only_model(const std::string& path) {
   for (const auto& name : st.names()) {
     bool decoder = false;
     for (const char* p : {"seg_bg.", "seg_ir.", "layout.", "pose."}) decoder = decoder || name.rfind(p, 0) == 0;
-    if (decoder) continue;
-    const TensorInfo& t = st.info(name);
-    const std::uint8_t* data = st.raw_data(name);
-    w.add_raw(name, t.dtype, t.shape, std::vector<std::uint8_t>(data, data + (t.end - t.begin)));
+    if (!decoder) w.add_copy(st, name);
   }
   w.set_metadata("pagc.config", st.metadata().at("pagc.config"));
   w.write(path);
@@ -152,27 +144,26 @@ void write_backbone_only_model(const std::string& path) {
 class ViewPage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    work_ = new fs::path(make_temp_dir("pagc_view_"));
+    work_ = new test::TempDir("pagc_view_");
     const CliRun r = run_pagc("infer " + shell_quote(tiny_model()) + " " + shell_quote(tiny_image()) + " -o " +
-                              shell_quote((*work_ / "out").string()));
+                              shell_quote((work_->path() / "out").string()));
     infer_rc_ = r.rc;
     infer_err_ = r.err;
   }
   static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(*work_, ec);
-    delete work_;
+    delete work_;  // removes the directory
+    work_ = nullptr;
   }
   void SetUp() override { ASSERT_EQ(infer_rc_, 0) << "pagc infer failed:\n" << infer_err_; }
 
-  static fs::path out() { return *work_ / "out"; }
-  static fs::path work() { return *work_; }
+  static fs::path out() { return work_->path() / "out"; }
+  static fs::path work() { return work_->path(); }
 
-  static fs::path* work_;
+  static test::TempDir* work_;
   static int infer_rc_;
   static std::string infer_err_;
 };
-fs::path* ViewPage::work_ = nullptr;
+test::TempDir* ViewPage::work_ = nullptr;
 int ViewPage::infer_rc_ = -1;
 std::string ViewPage::infer_err_;
 
