@@ -69,7 +69,11 @@ Eigen::Vector2d source_pixel(const Eigen::Matrix3d& r, double x, double y, int w
 }
 
 Eigen::Vector2d map_pixel(const Eigen::Matrix3d& r, double x, double y, int w, int h) {
-  return source_pixel(r.transpose(), x, y, w, h);
+  // A copy transposed in place: constructing from r.transpose() trips GCC 12's
+  // -Wmaybe-uninitialized inside Eigen's aliasing assertion (builds without NDEBUG).
+  Eigen::Matrix3d rt = r;
+  rt.transposeInPlace();
+  return source_pixel(rt, x, y, w, h);
 }
 
 RgbImage rotate_panorama(const RgbImage& image, const Eigen::Matrix3d& r) {
