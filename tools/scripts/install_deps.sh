@@ -8,9 +8,10 @@ pkgs=(cmake g++ make pkg-config mesa-vulkan-drivers libvulkan-dev libvulkan-volk
       spirv-tools vulkan-tools vulkan-validationlayers libeigen3-dev libopencv-dev nlohmann-json3-dev
       libcli11-dev libgtest-dev)
 if [[ "${1:-}" == "--test" ]]; then
-  # python3-torch + OpenBLAS: the converter round-trip test runs the Python converter/reference.
+  # python3-torch + OpenBLAS: the converter round-trip test runs the Python converter/reference;
+  # python3-pil (with numpy): test_calibrate_fusion_tool runs tools/results/calibrate_fusion.py.
   # chromium: test_view_page opens the `pagc view` page headless (SwiftShader WebGL).
-  pkgs+=(libbenchmark-dev clang-14 libfuzzer-14-dev libclang-rt-14-dev python3-torch libopenblas0-pthread chromium)
+  pkgs+=(libbenchmark-dev clang-14 libfuzzer-14-dev libclang-rt-14-dev python3-torch libopenblas0-pthread python3-pil chromium)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
