@@ -22,6 +22,7 @@
 #include "pipeline/safetensors.h"
 #include "pipeline/synth/synth_sample.h"
 #include "child_process.h"
+#include "pagc_cli.h"
 #include "temp_dir.h"
 #include "test_support.h"
 
@@ -37,10 +38,8 @@ bool have_python() {
   return ok;
 }
 
-std::string bin_dir() {
-  const char* b = std::getenv("PAGC_BINARY_DIR");
-  return std::string(b && *b ? b : "build") + "/bin";
-}
+// pagc-synth is built beside pagc.
+std::string synth_binary() { return (fs::path(test::pagc_binary()).parent_path() / "pagc-synth").string(); }
 
 std::string tiny_model() { return test::source_dir() + "/tests/data/golden_tiny/weights.safetensors"; }
 
@@ -69,8 +68,8 @@ double mean_df_rmse(const std::string& model_path, double w_max) {
 
 test::RunResult run_tool(const std::string& args) {
   const std::string cmd = "/usr/bin/python3 " + test::shell_quote(test::source_dir() + "/tools/results/calibrate_fusion.py") +
-                          " --pagc " + test::shell_quote(bin_dir() + "/pagc") + " --synth " +
-                          test::shell_quote(bin_dir() + "/pagc-synth") + " --height 64 " + args;
+                          " --pagc " + test::shell_quote(test::pagc_binary()) + " --synth " +
+                          test::shell_quote(synth_binary()) + " --height 64 " + args;
   std::printf("  $ %s\n", cmd.c_str());
   return test::run_command(cmd);
 }

@@ -33,12 +33,8 @@ void add_corner_threshold_option(CLI::App& sub, double& threshold) {
       ->check(CLI::Range(0.0, 0.999));
 }
 
-std::optional<double> given_corner_threshold(double threshold) {
-  return std::isnan(threshold) ? std::nullopt : std::optional<double>(threshold);
-}
-
-std::optional<double> given_fusion_weight_max(double w_max) {
-  return std::isnan(w_max) ? std::nullopt : std::optional<double>(w_max);
+std::optional<double> given_option(double value) {
+  return std::isnan(value) ? std::nullopt : std::optional<double>(value);
 }
 
 FusionMode parse_mode(const std::string& mode) {

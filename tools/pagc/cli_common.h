@@ -34,12 +34,11 @@ void add_device_option(CLI::App& sub, std::string& device);
 // `--corner-threshold P`: the layout decoder's corner-peak threshold (HorizonNet's --min_v). NaN
 // (the default) keeps HorizonNet's 0.05 (ModelLoadOptions::corner_threshold).
 void add_corner_threshold_option(CLI::App& sub, double& threshold);
-// NaN → nullopt.
-std::optional<double> given_corner_threshold(double threshold);
 // --fusion-weight-max W in (0, 1]; NaN (the default) keeps the model's calibration, else 1
 // (ModelLoadOptions::fusion_weight_max).
 void add_fusion_weight_max_option(CLI::App& sub, double& w_max);
-std::optional<double> given_fusion_weight_max(double w_max);
+// An optional number option left at its NaN default → nullopt (the corner threshold, w_max).
+std::optional<double> given_option(double value);
 FusionMode parse_mode(const std::string& mode);
 // Option checks with short messages ("must be a number > 0").
 CLI::Validator positive_number();

@@ -214,8 +214,8 @@ int run_eval(const EvalOptions& o) {
   auto engine = open_engine(o.device);
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
-  mo.corner_threshold = given_corner_threshold(o.corner_threshold);
-  mo.fusion_weight_max = given_fusion_weight_max(o.fusion_weight_max);
+  mo.corner_threshold = given_option(o.corner_threshold);
+  mo.fusion_weight_max = given_option(o.fusion_weight_max);
   auto model = open_model(*engine, o.model, mo);
 
   ProgressBar bar(entries.size(), o.progress, "eval");

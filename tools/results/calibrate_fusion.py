@@ -23,7 +23,6 @@ Usage (from the repository root; /usr/bin/python3 with numpy and PIL; build firs
 import argparse
 import datetime
 import json
-import math
 import os
 import struct
 import sys
@@ -36,7 +35,6 @@ import make_results as mr  # noqa: E402  (its metrics, seed checks, rendering an
 
 REPO = mr.REPO
 GRID = [round(0.05 * k, 2) for k in range(1, 21)]  # 0.05 … 1.00
-RESULTS_SEEDS = (900000, 900300, "docs/RESULTS.md test")
 METADATA_KEY = "pagc.calibration"
 
 
@@ -46,7 +44,7 @@ def log(msg):
 
 def check_seeds(seed, count):
     """Refuses the training, validation and results seeds (the calibration range itself is the default)."""
-    ranges = [r for r in mr.used_seed_ranges() if r != mr.CALIBRATION_SEEDS] + [RESULTS_SEEDS]
+    ranges = [r for r in mr.used_seed_ranges() if r != mr.CALIBRATION_SEEDS] + [mr.RESULTS_SEEDS]
     mr.refuse_overlap(seed, count, ranges)
 
 
@@ -82,11 +80,10 @@ def load_set(infer_dir, data, seeds, max_depth):
         w1 = mr.load_npy(infer_dir / f"{stem}.weight.npy").astype(np.float64)
         if gt.shape != Dp.shape:
             raise SystemExit(f"{stem}: GT {gt.shape} vs prediction {Dp.shape}: the set must be at the model's size")
-        rec = w1 * Db + (1 - w1) * Dp
-        err = np.abs(rec - Df) - mr.FUSION_TOL_REL * np.abs(Df)
-        worst = max(worst, float(np.max(np.abs(rec - Df))))
-        if not np.all(err <= mr.FUSION_TOL_ABS):
-            raise SystemExit(f"{stem}: w·D_b + (1−w)·D_p differs from the engine's D_f by {np.max(np.abs(rec - Df)):.3g} m")
+        diff, ok = mr.fusion_mismatch(w1 * Db + (1 - w1) * Dp, Df)
+        worst = max(worst, diff)
+        if not ok:
+            raise SystemExit(f"{stem}: w·D_b + (1−w)·D_p differs from the engine's D_f by {diff:.3g} m")
         m = np.isfinite(gt) & (gt > 0) & (gt <= max_depth)
         if not m.any():
             raise SystemExit(f"{stem}: no GT depth within (0, {max_depth}] m")

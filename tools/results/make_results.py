@@ -54,6 +54,12 @@ class CheckFailed(Exception):
     pass
 
 
+def fusion_mismatch(recomposed, Df):
+    """Max |recomposed − D_f| in metres, and whether it is within FUSION_TOL_ABS + FUSION_TOL_REL·|D_f|."""
+    d = np.abs(recomposed - Df.astype(np.float64))
+    return float(np.max(d)), bool(np.all(d - FUSION_TOL_REL * np.abs(Df.astype(np.float64)) <= FUSION_TOL_ABS))
+
+
 def log(msg):
     print(f"[make_results] {msg}", flush=True)
 
@@ -230,6 +236,7 @@ def corner_group(n):  # pipeline/metrics/layout_metrics.cpp group_of
 
 
 CALIBRATION_SEEDS = (810000, 810200, "fusion calibration (calibrate_fusion.py)")
+RESULTS_SEEDS = (900000, 900300, "docs/RESULTS.md test")  # this script's default set
 
 
 def used_seed_ranges():
@@ -416,9 +423,9 @@ def evaluate_synth(args, model, out, metas, seeds):
         # Check: the recomputed adaptive weight and D_f equal the engine's.
         w_rec = w_max * w_paper
         worst["weight"] = max(worst["weight"], float(np.max(np.abs(w_rec - w_eng))))
-        dfe = np.abs(variants["adaptive"] - Df.astype(np.float64)) - FUSION_TOL_REL * np.abs(Df.astype(np.float64))
-        worst["fusion"] = max(worst["fusion"], float(np.max(np.abs(variants["adaptive"] - Df))))
-        if not np.all(dfe <= FUSION_TOL_ABS):
+        diff, ok = fusion_mismatch(variants["adaptive"], Df)
+        worst["fusion"] = max(worst["fusion"], diff)
+        if not ok:
             raise CheckFailed(f"{stem}: w·D_b + (1−w)·D_p with w = {w_max}·σ(z_bg)·(1−[σ(z_ir)>0.5])·valid differs from the "
                               f"engine's D_f by up to {np.max(np.abs(variants['adaptive'] - Df)):.3g} m")
 
@@ -979,7 +986,8 @@ def add_set_arguments(ap, data, seed, count, out, what):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    add_set_arguments(ap, "build/results/synth", 900000, 300, "build/results", "synthetic test set")
+    add_set_arguments(ap, "build/results/synth", RESULTS_SEEDS[0], RESULTS_SEEDS[1] - RESULTS_SEEDS[0], "build/results",
+                      "synthetic test set")
     ap.add_argument("--results", default=str(REPO / "docs/RESULTS.md"), help="Markdown report to write")
     ap.add_argument("--real-data", default=str(REPO.parent / "shared/data"), help="real panoramas (skipped if absent)")
     ap.add_argument("--no-real", action="store_true", help="skip the real panoramas")
