@@ -452,11 +452,17 @@ def evaluate_synth(args, model, out, metas, seeds):
                 row[f"eval_{tag}_{k}"] = fnum(er[f"{tag}_{k}"])
                 row[f"eval_{tag}_compat_{k}"] = fnum(er[f"{tag}_compat_{ck}"])
 
-        # D_b on regular background (Tab. VII): bg_gt ∧ ¬ir_gt ∧ valid.
-        m_db = depth_metrics(Db, gt, mask=bg_gt & ~ir_gt & valid, max_depth=args.max_depth)
-        for k in ("mae", "abs_rel", "rmse", "delta1"):
-            row[f"db_{k}"] = m_db[k] if m_db else float("nan")
-        row["db_count"] = m_db["count"] if m_db else 0
+        # D_b on regular background (Tab. VII): bg_gt ∧ ¬ir_gt ∧ valid; beside it D_p on the same
+        # pixels, and D_b with the GT camera height: D_b·h_GT/h_c, exact under the κ ceiling
+        # (GEOMETRY.md §3.2, D_b is linear in h_c), so it shows what the camera-height error costs.
+        regular = bg_gt & ~ir_gt & valid
+        h_c, h_gt = summ["camera_height_m"].get("value"), float(metas[s]["camera_height_m"])
+        scalable = h_c is not None and (summ.get("ceiling_distance_m") or {}).get("source") == "kappa"
+        for tag, D in (("db", Db), ("dp_regular", Dp), ("db_gt_height", Db * (h_gt / h_c) if scalable else None)):
+            m = depth_metrics(D, gt, mask=regular, max_depth=args.max_depth) if D is not None else None
+            for k in ("mae", "abs_rel", "rmse", "delta1"):
+                row[f"{tag}_{k}"] = m[k] if m else float("nan")
+            row[f"{tag}_count"] = m["count"] if m else 0
         row["valid_fraction"] = float(valid.mean())
 
         # Masks (GEOMETRY.md 6.3): binarised at σ > 0.5; ignore: GT depth invalid (none in pagc-synth).
@@ -789,10 +795,15 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A(f"D_b is defined on {100 * vf:.1f} % of the pixels on average. Background depth alone (Table VII's "
       "measure, §6.1.2: D_b vs GT on GT background ∧ ¬GT irregular ∧ valid):")
     A("")
-    A("| D_b on regular background | images | MAE | MRE | RMSE | δ1 |")
+    A("| on regular background | images | MAE | MRE | RMSE | δ1 |")
     A("|---|---|---|---|---|---|")
-    db = [mean_of(rows, f"db_{m}") for m in ("mae", "abs_rel", "rmse", "delta1")]
-    A(f"| D_b | {db[0][1]} | " + " | ".join(f4(v[0]) for v in db) + " |")
+    for tag, name in (("db", "D_b"), ("dp_regular", "D_p, same pixels"),
+                      ("db_gt_height", "D_b with the GT camera height (D_b·h_GT/h_c)")):
+        v = [mean_of(rows, f"{tag}_{m}") for m in ("mae", "abs_rel", "rmse", "delta1")]
+        A(f"| {name} | {v[0][1]} | " + " | ".join(f4(x[0]) for x in v) + " |")
+    A("")
+    A("The last row rescales D_b, which is exactly linear in h_c under the default κ ceiling "
+      "(GEOMETRY.md §3.2); it is what the camera-height error costs the background depth.")
     A("")
 
     # Layout.
