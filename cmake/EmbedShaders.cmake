@@ -1,6 +1,7 @@
 # pagc_embed_shaders(OUT_VAR DIR)
 # Compiles every DIR/*.comp to SPIR-V (Vulkan 1.1) with glslangValidator, checks it with
-# spirv-val, and turns it into a C++ array. A generated registry lists them all, so adding a
+# spirv-val, and turns it into a C++ array (a shader that includes read4.glsl twice: NAME and
+# NAME.storage, see shaders/read4.glsl). A generated registry lists them all, so adding a
 # shader file needs no edit anywhere. Shaders may #include DIR/*.glsl.
 function(pagc_embed_shaders OUT_VAR DIR)
   file(GLOB SHADERS CONFIGURE_DEPENDS ${DIR}/*.comp)
@@ -12,21 +13,36 @@ function(pagc_embed_shaders OUT_VAR DIR)
   set(ENTRIES "")
   foreach(SRC ${SHADERS})
     get_filename_component(NAME ${SRC} NAME_WE)
-    string(MAKE_C_IDENTIFIER ${NAME} ID)
-    set(SPV ${GEN}/${NAME}.spv)
-    set(CPP ${GEN}/${NAME}.spv.cpp)
-    add_custom_command(
-      OUTPUT ${CPP}
-      COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.1 -I${DIR} -o ${SPV} ${SRC}
-      COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${SPV}
-      COMMAND ${CMAKE_COMMAND} -DSPV=${SPV} -DCPP=${CPP} -DID=${ID}
-              -P ${CMAKE_SOURCE_DIR}/cmake/SpvToCpp.cmake
-      DEPENDS ${SRC} ${INCLUDES} ${CMAKE_SOURCE_DIR}/cmake/SpvToCpp.cmake
-      COMMENT "Compiling shader ${NAME}.comp"
-      VERBATIM)
-    list(APPEND SOURCES ${CPP})
-    string(APPEND DECLS "extern const uint32_t spv_${ID}[];\nextern const size_t spv_${ID}_words;\n")
-    string(APPEND ENTRIES "    {\"${NAME}\", spv_${ID}, spv_${ID}_words},\n")
+    # A shader that includes read4.glsl is also built with its vec4 inputs as storage buffers.
+    file(STRINGS ${SRC} READ4 REGEX "^#include \"read4.glsl\"")
+    set(BUILDS "${NAME}|")
+    if(READ4)
+      list(APPEND BUILDS "${NAME}.storage|-DPAGC_READ4_STORAGE")
+    endif()
+    foreach(BUILD ${BUILDS})
+      string(REPLACE "|" ";" PARTS "${BUILD}")
+      list(GET PARTS 0 VARIANT)
+      list(LENGTH PARTS NPARTS)
+      set(DEFINE "")
+      if(NPARTS GREATER 1)
+        list(GET PARTS 1 DEFINE)
+      endif()
+      string(MAKE_C_IDENTIFIER ${VARIANT} ID)
+      set(SPV ${GEN}/${VARIANT}.spv)
+      set(CPP ${GEN}/${VARIANT}.spv.cpp)
+      add_custom_command(
+        OUTPUT ${CPP}
+        COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.1 ${DEFINE} -I${DIR} -o ${SPV} ${SRC}
+        COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${SPV}
+        COMMAND ${CMAKE_COMMAND} -DSPV=${SPV} -DCPP=${CPP} -DID=${ID}
+                -P ${CMAKE_SOURCE_DIR}/cmake/SpvToCpp.cmake
+        DEPENDS ${SRC} ${INCLUDES} ${CMAKE_SOURCE_DIR}/cmake/SpvToCpp.cmake
+        COMMENT "Compiling shader ${VARIANT}"
+        VERBATIM)
+      list(APPEND SOURCES ${CPP})
+      string(APPEND DECLS "extern const uint32_t spv_${ID}[];\nextern const size_t spv_${ID}_words;\n")
+      string(APPEND ENTRIES "    {\"${VARIANT}\", spv_${ID}, spv_${ID}_words},\n")
+    endforeach()
   endforeach()
   set(REG ${GEN}/registry.cpp)
   file(WRITE ${REG}.in

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "engine/error.h"
+#include "engine/limits_profile.h"
 #include "engine/log.h"
 #include "engine/pipeline_cache_file.h"
 #include "engine/shader_registry.h"
@@ -99,13 +100,18 @@ DeviceCaps query_caps(VkPhysicalDevice pd) {
     c.driver_name = driver.driverName;
     c.driver_info = driver.driverInfo;
   }
+  // Measured on lavapipe: shaders/attention_softmax.comp, ops/reduce_mean.cpp (DeviceQuirks).
+  if (c.driver_id == VK_DRIVER_ID_MESA_LLVMPIPE) c.quirks.loop_iteration_cap = 65535;
   c.max_storage_buffer_range = p.limits.maxStorageBufferRange;
   c.max_texel_buffer_elements = p.limits.maxTexelBufferElements;
   c.min_storage_buffer_offset_alignment = p.limits.minStorageBufferOffsetAlignment;
   c.min_texel_buffer_offset_alignment = p.limits.minTexelBufferOffsetAlignment;
   c.max_compute_shared_memory = p.limits.maxComputeSharedMemorySize;
   c.max_workgroup_invocations = p.limits.maxComputeWorkGroupInvocations;
-  for (int i = 0; i < 3; ++i) c.max_workgroup_count[i] = p.limits.maxComputeWorkGroupCount[i];
+  for (int i = 0; i < 3; ++i) {
+    c.max_workgroup_count[i] = p.limits.maxComputeWorkGroupCount[i];
+    c.max_workgroup_size[i] = p.limits.maxComputeWorkGroupSize[i];
+  }
   c.max_push_constants_size = p.limits.maxPushConstantsSize;
   c.timestamp_period_ns = p.limits.timestampPeriod;
   c.subgroup_size = subgroup.subgroupSize;
@@ -184,7 +190,7 @@ Context::Context(const ContextOptions& options) {
     std::string selector = options.device;
     if (selector.empty())
       if (const char* e = std::getenv("PAGC_DEVICE")) selector = e;
-    pick_device(selector);
+    pick_device(selector, requested_limits_profile(options.limits_profile));
     fill_caps();
     create_device();
     load_pipeline_cache(options.cache_dir);
@@ -218,7 +224,7 @@ void Context::destroy() {
   instance_ = VK_NULL_HANDLE;
 }
 
-std::vector<DeviceSummary> Context::list_devices() {
+std::vector<DeviceSummary> Context::list_devices(const std::string& limits_profile) {
   ensure_loader();
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "pagc";
@@ -233,7 +239,17 @@ std::vector<DeviceSummary> Context::list_devices() {
   std::vector<VkPhysicalDevice> pds(n);
   vkEnumeratePhysicalDevices(inst, &n, pds.data());
   std::vector<DeviceSummary> out;
-  for (uint32_t i = 0; i < n; ++i) out.push_back({i, query_caps(pds[i])});
+  const std::string profile = requested_limits_profile(limits_profile);
+  for (uint32_t i = 0; i < n; ++i) {
+    DeviceCaps caps = query_caps(pds[i]);
+    try {
+      apply_limits_profile(caps, profile);
+    } catch (...) {
+      vkDestroyInstance(inst, nullptr);
+      throw;
+    }
+    out.push_back({i, std::move(caps)});
+  }
   vkDestroyInstance(inst, nullptr);
   return out;
 }
@@ -305,7 +321,7 @@ void Context::create_instance(bool validation) {
   }
 }
 
-void Context::pick_device(const std::string& selector) {
+void Context::pick_device(const std::string& selector, const std::string& profile) {
   uint32_t n = 0;
   vkEnumeratePhysicalDevices(instance_, &n, nullptr);
   if (n == 0)
@@ -314,7 +330,10 @@ void Context::pick_device(const std::string& selector) {
   std::vector<VkPhysicalDevice> pds(n);
   vkEnumeratePhysicalDevices(instance_, &n, pds.data());
   std::vector<DeviceCaps> all;
-  for (auto pd : pds) all.push_back(query_caps(pd));
+  for (auto pd : pds) {
+    all.push_back(query_caps(pd));
+    apply_limits_profile(all.back(), profile);
+  }
 
   auto names = [&] {
     std::string s;

@@ -25,6 +25,9 @@ struct ContextOptions {
   // Pipeline-cache directory; empty = PipelineCacheFile::default_directory(). "-" disables it.
   std::string cache_dir;
   bool quiet = false;  // no banner line
+  // Clamp the device's limits to a named profile (engine/limits_profile.h); empty =
+  // $PAGC_DEVICE_LIMITS, "none" = as reported.
+  std::string limits_profile;
 };
 
 // "device 'X' lacks Vulkan 1.1 (it has 1.0.0), a compute queue (it has none)": the message a
@@ -44,7 +47,8 @@ class Context {
   Context& operator=(const Context&) = delete;
 
   // Every Vulkan device the loader sees, in enumeration order.
-  static std::vector<DeviceSummary> list_devices();
+  // Every device's caps, clamped to `limits_profile` (empty = $PAGC_DEVICE_LIMITS) as a Context would.
+  static std::vector<DeviceSummary> list_devices(const std::string& limits_profile = "");
 
   const DeviceCaps& caps() const { return caps_; }
   VkInstance instance() const { return instance_; }
@@ -82,7 +86,7 @@ class Context {
  private:
   void destroy();
   void create_instance(bool validation);
-  void pick_device(const std::string& selector);
+  void pick_device(const std::string& selector, const std::string& profile);
   void fill_caps();
   void create_device();
   void load_pipeline_cache(const std::string& dir);

@@ -1,5 +1,6 @@
 #include "engine/device_caps.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace pagc {
@@ -17,7 +18,8 @@ std::string DeviceCaps::type_name() const {
 std::vector<std::string> DeviceCaps::unmet_requirements() const {
   // The minimums the Vulkan spec guarantees, which every shader and op here may assume; a driver
   // reporting less is broken or not a compute device.
-  constexpr uint32_t kWorkgroupInvocations = 256;  // the largest local_size in shaders/
+  // Shaders size their workgroups from these limits; 128 is the spec minimum.
+  constexpr uint32_t kWorkgroupInvocations = 128;
   constexpr uint32_t kSharedMemory = 16384;
   constexpr uint32_t kPushConstants = 128;
   constexpr uint64_t kStorageRange = uint64_t(1) << 27;
@@ -43,6 +45,15 @@ std::vector<std::string> DeviceCaps::unmet_requirements() const {
   return out;
 }
 
+std::string DeviceQuirks::describe() const {
+  if (loop_iteration_cap) return "loop_iteration_cap " + std::to_string(loop_iteration_cap);
+  return "none";
+}
+
+uint64_t DeviceCaps::read_binding_alignment() const {
+  return std::max<uint64_t>({16, min_texel_buffer_offset_alignment, min_storage_buffer_offset_alignment});
+}
+
 std::string DeviceCaps::banner() const {
   std::ostringstream s;
   s << name << " [" << type_name() << "] driver " << (driver_name.empty() ? "?" : driver_name);
@@ -58,6 +69,31 @@ std::string DeviceCaps::banner() const {
   s << " | timestamps " << (timestamps ? "yes" : "no");
   s << " | " << (unified_memory ? "unified memory" : "discrete memory") << " "
     << (device_local_bytes >> 20) << " MiB";
+  if (!limits_profile.empty()) s << " | limits profile " << limits_profile;
+  return s.str();
+}
+
+std::string DeviceCaps::limits_report() const {
+  std::ostringstream s;
+  auto yes = [](bool b) { return b ? "yes" : "no"; };
+  s << "limits profile: " << (limits_profile.empty() ? "none (as the driver reports)" : limits_profile) << "\n";
+  s << "maxStorageBufferRange: " << max_storage_buffer_range << "\n";
+  s << "maxTexelBufferElements: " << max_texel_buffer_elements << "\n";
+  s << "minStorageBufferOffsetAlignment: " << min_storage_buffer_offset_alignment << "\n";
+  s << "minTexelBufferOffsetAlignment: " << min_texel_buffer_offset_alignment << "\n";
+  s << "maxComputeSharedMemorySize: " << max_compute_shared_memory << "\n";
+  s << "maxComputeWorkGroupInvocations: " << max_workgroup_invocations << "\n";
+  s << "maxComputeWorkGroupSize: " << max_workgroup_size[0] << " " << max_workgroup_size[1] << " "
+    << max_workgroup_size[2] << "\n";
+  s << "maxComputeWorkGroupCount: " << max_workgroup_count[0] << " " << max_workgroup_count[1] << " "
+    << max_workgroup_count[2] << "\n";
+  s << "maxPushConstantsSize: " << max_push_constants_size << "\n";
+  s << "subgroupSize: " << subgroup_size << " (arithmetic " << yes(subgroup_arithmetic) << ")\n";
+  s << "shaderFloat16: " << yes(fp16_arithmetic) << ", shaderInt8: " << yes(int8_arithmetic) << "\n";
+  s << "storageBuffer16BitAccess: " << yes(storage_16bit) << ", storageBuffer8BitAccess: " << yes(storage_8bit)
+    << "\n";
+  s << "push descriptors: " << yes(push_descriptors) << ", timestamps: " << yes(timestamps) << "\n";
+  s << "quirks: " << quirks.describe() << "\n";
   return s.str();
 }
 

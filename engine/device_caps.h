@@ -9,6 +9,21 @@
 
 namespace pagc {
 
+// Driver behaviours the engine works around (ncnn's bug_* flags), each set from the driver's
+// identity with the reason it exists and the test that shows it; docs/PORTABILITY.md lists them.
+// Limits and features go in DeviceCaps; only behaviours no query reports go here.
+struct DeviceQuirks {
+  // lavapipe (gallivm) ends every shader loop after 65535 iterations, silently: a longer loop
+  // computes a partial result. Ops whose loop trip count grows with the shape (reduce_mean's
+  // reduction, multi_head_attention's softmax rows) refuse shapes past it, or unroll blocks to
+  // stay under it. Shown by test_reduce_mean (LongOffsetRowKeepsFp32Accuracy and the refusal in
+  // BadShapesAreClearErrors). 0 = no cap known.
+  uint32_t loop_iteration_cap = 0;
+
+  // One line naming the quirks that are set ("none" otherwise).
+  std::string describe() const;
+};
+
 struct DeviceCaps {
   std::string name;
   std::string driver_name;
@@ -26,6 +41,7 @@ struct DeviceCaps {
   uint64_t max_memory_allocation_size = 0;
   uint32_t max_compute_shared_memory = 0;
   uint32_t max_workgroup_invocations = 0;
+  uint32_t max_workgroup_size[3] = {};
   uint32_t max_workgroup_count[3] = {};
   uint32_t max_push_constants_size = 0;
   uint64_t device_local_bytes = 0;
@@ -53,8 +69,19 @@ struct DeviceCaps {
 
   bool compute_queue = false;  // some queue family supports compute
 
-  // Known driver traits
+  DeviceQuirks quirks;
+
+  // The limits profile these caps were clamped to (engine/limits_profile.h); empty: as reported.
+  std::string limits_profile;
+
+  // A performance preference only: ops choose among variants that all fit the limits above.
   bool is_cpu_driver() const { return type == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+
+  // Whether one read-only binding of `bytes` may be an RGBA32F uniform texel buffer here
+  // (maxTexelBufferElements); else the kernel's storage-buffer build reads it (shaders/read4.glsl).
+  bool texel_binding_fits(uint64_t bytes) const { return (bytes + 15) / 16 <= max_texel_buffer_elements; }
+  // Offset alignment that suits both a texel view and a storage binding of the same range.
+  uint64_t read_binding_alignment() const;
 
   // What pagc needs of every device, each unmet one as a phrase ("Vulkan 1.1 (it has 1.0.0)");
   // empty when the device is usable. Ops check their own, shape-dependent limits.
@@ -63,6 +90,8 @@ struct DeviceCaps {
   std::string type_name() const;
   // One line: name, type, driver, limits and features.
   std::string banner() const;
+  // Several lines, one limit or feature each, as the engine uses them (after any profile).
+  std::string limits_report() const;
 };
 
 }  // namespace pagc

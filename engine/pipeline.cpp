@@ -20,4 +20,18 @@ std::string PipelineDesc::key() const {
   return s.str();
 }
 
+PipelineDesc with_storage_reads(PipelineDesc desc) {
+  if (!uses_texel_reads(desc)) return desc;
+  for (BindKind& b : desc.bindings)
+    if (b == BindKind::UniformTexel) b = BindKind::Storage;
+  desc.shader += ".storage";
+  return desc;
+}
+
+bool uses_texel_reads(const PipelineDesc& desc) {
+  for (BindKind b : desc.bindings)
+    if (b == BindKind::UniformTexel) return true;
+  return false;
+}
+
 }  // namespace pagc

@@ -29,6 +29,13 @@ struct PipelineDesc {
   std::string key() const;
 };
 
+// The same kernel with every UniformTexel binding read as a vec4 storage buffer instead: the
+// shader's ".storage" build (shaders/read4.glsl), for devices where a binding exceeds
+// maxTexelBufferElements. Indices and results are the same; only the descriptor type changes.
+PipelineDesc with_storage_reads(PipelineDesc desc);
+// Whether `desc` reads through any texel buffer.
+bool uses_texel_reads(const PipelineDesc& desc);
+
 struct Pipeline {
   PipelineDesc desc;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;

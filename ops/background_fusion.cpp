@@ -27,7 +27,11 @@ BackgroundFusion::BackgroundFusion(Context& ctx, const Params& params) : params_
       .constant(1, static_cast<uint32_t>(p.H))
       .constant_f(2, p.depth_max)
       .constant_f(3, p.w_max);
-  pipeline_ = &ctx.pipeline(desc);
+  // The per-pixel maps are the largest inputs (row table and scalars are O(H + W)).
+  storage_reads_ = !ctx.caps().texel_binding_fits(4ull * p.H * p.W) ||
+                   !ctx.caps().texel_binding_fits(4ull * room_scalars::floats(p.W)) ||
+                   !ctx.caps().texel_binding_fits(4ull * room_scalars::row_table_floats(p.H));
+  pipeline_ = &ctx.pipeline(storage_reads_ ? with_storage_reads(desc) : desc);
 }
 
 void BackgroundFusion::check(const Inputs& in, const Outputs& out) const {

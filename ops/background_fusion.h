@@ -32,15 +32,18 @@ class BackgroundFusion {
   };
 
   BackgroundFusion(Context& ctx, const Params& params);
-  // Inputs are bound as RGBA32F texel buffers (16-byte aligned offsets, as the arenas give).
+  // Inputs are read as vec4s (16-byte aligned offsets, as the arenas give): texel buffers where
+  // H·W fits maxTexelBufferElements·4, else storage buffers.
   void record(Recording& rec, const Inputs& in, const Outputs& out, const std::string& stage = "") const;
   // The checks record() makes, without recording.
   void check(const Inputs& in, const Outputs& out) const;
 
   const Params& params() const { return params_; }
+  bool storage_reads() const { return storage_reads_; }
 
  private:
   Params params_;
+  bool storage_reads_ = false;
   const Pipeline* pipeline_;
 };
 

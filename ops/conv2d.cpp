@@ -185,12 +185,18 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
                         uint32_t(p.Cout), pix_vec(p, plan_, wo_) ? 1u : 0u,
                         uint32_t((p.Cout + plan_.ns - 1) / plan_.ns)};
   for (uint32_t i = 0; i < sizeof(v) / sizeof(v[0]); ++i) desc.constant(i, v[i]);
-  pipeline_ = &ctx.pipeline(desc);
+  int64_t packed = 1;
+  for (int64_t d : packed_weight_shape()) packed *= d;
+  const uint64_t x_bytes = 4ull * p.H * p.W * p.ldi;
+  plan_.storage_reads = !ctx.caps().texel_binding_fits(4ull * packed) ||
+                        (plan_.texel && !ctx.caps().texel_binding_fits(x_bytes));
+  pipeline_ = &ctx.pipeline(plan_.storage_reads ? with_storage_reads(desc) : desc);
 }
 
 std::string Conv2d::plan_str() const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return "depthwise";
-  return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (pix_vec(params_, plan_, wo_) ? " pixvec" : "") +
+  return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (plan_.storage_reads ? " storage-reads" : "") +
+         (pix_vec(params_, plan_, wo_) ? " pixvec" : "") +
          " ns" + std::to_string(plan_.ns) + " r" + std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) +
          " (kyc" + std::to_string(plan_.kyc) + " cc" + std::to_string(plan_.cc) + ")";
 }

@@ -32,6 +32,7 @@ struct Conv2dPlan {
   enum class Kind : uint32_t { Dense = 0, Depthwise = 1 };
   Kind kind = Kind::Dense;
   bool texel = false;   // Dense: input read as vec4 texels
+  bool storage_reads = false;  // Dense: a texel binding exceeds maxTexelBufferElements: the .storage build
   uint32_t wg = 64;     // invocations per workgroup
   uint32_t ns = 1;      // output channels per workgroup (Dense)
   uint32_t r = 1;       // output pixels per invocation (Dense)

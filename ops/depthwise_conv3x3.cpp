@@ -20,7 +20,8 @@ DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params) : params_
   desc.constant(0, static_cast<uint32_t>(p.H)).constant(1, static_cast<uint32_t>(p.W));
   desc.constant(2, static_cast<uint32_t>(p.C)).constant(3, static_cast<uint32_t>(p.act));
   desc.constant(4, p.bias ? 1 : 0).constant(5, rows_per_lane_);
-  pipeline_ = &ctx.pipeline(desc);
+  storage_reads_ = !ctx.caps().texel_binding_fits(4ull * p.H * p.W * p.C);
+  pipeline_ = &ctx.pipeline(storage_reads_ ? with_storage_reads(desc) : desc);
 }
 
 void DepthwiseConv3x3::record(Recording& rec, const Tensor& x, const Tensor& w, const Tensor* bias,

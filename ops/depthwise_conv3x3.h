@@ -28,6 +28,8 @@ class DepthwiseConv3x3 {
 
   uint64_t flops() const { return 18ull * params_.H * params_.W * params_.C; }
   const Params& params() const { return params_; }
+  // x exceeds maxTexelBufferElements: x, w and bias are read through storage buffers instead.
+  bool storage_reads() const { return storage_reads_; }
 
   // CPU reference, double accumulation.
   static void reference(const Params& params, const std::vector<float>& x, const std::vector<float>& w,
@@ -36,6 +38,7 @@ class DepthwiseConv3x3 {
  private:
   Params params_;
   uint32_t rows_per_lane_ = 1;
+  bool storage_reads_ = false;
   const Pipeline* pipeline_;
 };
 

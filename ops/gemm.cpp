@@ -41,11 +41,11 @@ PipelineDesc broadcast_desc(const Gemm::Params& p, const GemmPlan& plan, uint32_
   return desc;
 }
 
-// The range from `r`'s start as an RGBA32F texel view: rebased down to the device's texel
-// offset alignment (the shader adds the difference back), `bytes` long (0 = just check).
-// Invalid when the start is not 16-byte aligned.
+// The range from `r`'s start as a vec4 view (texel or storage buffer): rebased down to the
+// device's offset alignment for both (the shader adds the difference back), `bytes` long (0 =
+// just check). Invalid when the start is not 16-byte aligned.
 BufferRange texel_view(const BufferRange& r, uint64_t bytes, const DeviceCaps& caps) {
-  const VkDeviceSize align = std::max<VkDeviceSize>(16, caps.min_texel_buffer_offset_alignment);
+  const VkDeviceSize align = caps.read_binding_alignment();
   const VkDeviceSize base = r.offset - r.offset % align, delta = r.offset - base;
   if (delta % 16 != 0) return {};
   BufferRange v;
@@ -71,10 +71,15 @@ Gemm::Gemm(Context& ctx, const Params& params, GemmVariant variant) : ctx_(&ctx)
   GemmLayout layout{p.M, p.N, p.K, p.lda, p.a_offset, p.ldc, p.c_offset, p.ldr, p.r_offset, p.residual};
   plan_ = plan_gemm(ctx.caps(), layout, variant);
   switch (plan_.variant) {
-    case GemmVariant::Broadcast:
-      pipeline_ = &ctx.pipeline(broadcast_desc(p, plan_, plan_.ns));
-      if (plan_.tail_ns) tail_pipeline_ = &ctx.pipeline(broadcast_desc(p, plan_, plan_.tail_ns));
+    case GemmVariant::Broadcast: {
+      auto desc = [&](uint32_t ns) {
+        PipelineDesc d = broadcast_desc(p, plan_, ns);
+        return plan_.storage_reads ? with_storage_reads(d) : d;
+      };
+      pipeline_ = &ctx.pipeline(desc(plan_.ns));
+      if (plan_.tail_ns) tail_pipeline_ = &ctx.pipeline(desc(plan_.tail_ns));
       break;
+    }
     case GemmVariant::Tiled: pipeline_ = &ctx.pipeline(generic_desc(p, "gemm_tiled")); break;
     default: pipeline_ = &ctx.pipeline(generic_desc_); break;
   }

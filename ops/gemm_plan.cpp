@@ -30,15 +30,14 @@ std::string broadcast_blocker(const DeviceCaps& caps, const GemmLayout& l) {
   if (!is4(l.lda) || !is4(l.a_offset)) return "lda or a_offset % 4 != 0";
   const int64_t budget = std::min<int64_t>(kMaxTileFloats, caps.max_compute_shared_memory / 4);
   if (4 * l.K > budget) return "K > " + std::to_string(budget / 4) + " (4 columns of K do not fit shared memory)";
-  const uint64_t a_texels = static_cast<uint64_t>((l.M - 1) * l.lda + l.a_offset + l.K) / 4;
-  const uint64_t w_texels = static_cast<uint64_t>(l.N * l.K) / 4;
-  if (std::max(a_texels, w_texels) > caps.max_texel_buffer_elements) return "A or W exceeds maxTexelBufferElements";
-  if (caps.max_workgroup_invocations < 64) return "maxComputeWorkGroupInvocations < 64";
+  if (std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]) < 64)
+    return "maxComputeWorkGroupInvocations or maxComputeWorkGroupSize.x < 64";
   return "";
 }
 
 std::string tiled_blocker(const DeviceCaps& caps) {
   if (caps.max_workgroup_invocations < kTiledInvocations) return "maxComputeWorkGroupInvocations < 256";
+  if (caps.max_workgroup_size[0] < kTiledInvocations) return "maxComputeWorkGroupSize.x < 256";
   if (caps.max_compute_shared_memory < kTiledSharedBytes) return "too little shared memory";
   return "";
 }
@@ -77,7 +76,7 @@ void size_broadcast(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan)
     throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: ns " + std::to_string(plan.ns) + " outside [1, " +
                                                 std::to_string(budget_ns) + "] for K " + std::to_string(l.K));
   if (plan.nc == 0 || plan.nc % 4 != 0) throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: nc must be a multiple of 4");
-  if (plan.wg < 64 || plan.wg > caps.max_workgroup_invocations)
+  if (plan.wg < 64 || plan.wg > std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]))
     throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: wg must be in [64, maxComputeWorkGroupInvocations]");
 
   if (l.N <= plan.ns) {
@@ -149,6 +148,10 @@ GemmPlan plan_gemm(const DeviceCaps& caps, const GemmLayout& l, GemmVariant requ
     }
     plan.variant = GemmVariant::Broadcast;
     size_broadcast(caps, l, plan);
+    // A texel view may start up to one alignment unit before the data (Gemm rebases it).
+    const uint64_t a_bytes = 4ull * static_cast<uint64_t>((l.M - 1) * l.lda + l.a_offset + l.K);
+    const uint64_t w_bytes = 4ull * static_cast<uint64_t>(l.N * l.K);
+    plan.storage_reads = !caps.texel_binding_fits(std::max(a_bytes, w_bytes) + caps.read_binding_alignment());
     plan.why = heuristics ? "cpu driver" : "requested";
     return plan;
   }

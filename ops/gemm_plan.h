@@ -8,7 +8,8 @@
 //              fully unrolled by specialization constants. Needs K, lda, a_offset % 4 == 0 and
 //              the whole K of NS ≥ 4 columns in shared memory (K ≤ shared bytes / 16); chosen
 //              automatically for M ≥ 16 and ≥ 2^26 FLOP (below, its pipeline build costs more
-//              than it saves).
+//              than it saves). A and W are read through texel buffers where each fits
+//              maxTexelBufferElements, else through the shader's storage-buffer build.
 //   tiled      shaders/gemm_tiled.comp: GPUs. 64×64 output tiles through shared memory, 4×4
 //              outputs per invocation; any shape and stride.
 //
@@ -49,6 +50,7 @@ struct GemmPlan {
   uint32_t tail_ns = 0;   // columns of the tail dispatch (N % NS), 0 = none
   bool c_vec = false;     // vec4 C stores
   bool r_vec = false;     // vec4 residual loads
+  bool storage_reads = false;  // A or W exceeds maxTexelBufferElements: gemm_broadcast.storage
 };
 
 // requested = Auto consults $PAGC_GEMM; an explicit request ignores it.

@@ -14,9 +14,14 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
           "C = " + std::to_string(p.C) + " is outside the supported range [1, " + std::to_string(kMaxC) + "]");
   require(p.eps > 0 && std::isfinite(p.eps), "layer_norm", "eps must be positive and finite");
   require(p.N <= 0xFFFFFFFFll / p.C, "layer_norm", "N·C exceeds 2^32 elements");
+  // RowPerLane keeps γ and β in shared memory; Cooperative needs 128 invocations and 512 bytes.
+  const bool row_per_lane_fits = 8ull * p.C <= ctx.caps().max_compute_shared_memory;
   variant_ = p.variant;
-  if (variant_ == Variant::Auto)
-    variant_ = ctx.caps().is_cpu_driver() ? Variant::RowPerLane : Variant::Cooperative;
+  if (variant_ == Variant::Auto)  // both fit: the CPU driver's preference decides
+    variant_ = ctx.caps().is_cpu_driver() && row_per_lane_fits ? Variant::RowPerLane : Variant::Cooperative;
+  require(variant_ != Variant::RowPerLane || row_per_lane_fits, "layer_norm",
+          "the row-per-lane kernel keeps 8·C = " + std::to_string(8 * p.C) + " bytes in shared memory; the device offers " +
+              std::to_string(ctx.caps().max_compute_shared_memory));
 
   PipelineDesc desc;
   desc.push_size = 4;
@@ -26,6 +31,7 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
     desc.shader = texel_ ? "layer_norm" : "layer_norm_scalar";
     desc.bindings = {texel_ ? BindKind::UniformTexel : BindKind::Storage, BindKind::Storage, BindKind::Storage,
                      BindKind::Storage};
+    storage_reads_ = texel_ && !ctx.caps().texel_binding_fits(4ull * p.N * p.C);
   } else {
     // About 8 channels per invocation: enough work per thread, enough threads per row.
     uint32_t tpr = 1;
@@ -35,7 +41,7 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
     desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage, BindKind::Storage};
     desc.constant(2, tpr);
   }
-  pipeline_ = &ctx.pipeline(desc);
+  pipeline_ = &ctx.pipeline(storage_reads_ ? with_storage_reads(desc) : desc);
 }
 
 void LayerNorm::record(Recording& rec, const Tensor& x, const Tensor& gamma, const Tensor& beta, const Tensor& y,

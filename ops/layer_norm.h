@@ -33,6 +33,8 @@ class LayerNorm {
   uint64_t flops() const { return 8ull * params_.N * params_.C; }
   const Params& params() const { return params_; }
   Variant variant() const { return variant_; }  // the one Auto resolved to
+  // RowPerLane with C % 4 == 0 whose x exceeds maxTexelBufferElements: x through a storage buffer.
+  bool storage_reads() const { return storage_reads_; }
 
   // CPU reference, double statistics.
   static void reference(const Params& params, const std::vector<float>& x, const std::vector<float>& gamma,
@@ -41,7 +43,8 @@ class LayerNorm {
  private:
   Params params_;
   Variant variant_;
-  bool texel_ = false;      // RowPerLane reads x as vec4 texels (C % 4 == 0)
+  bool texel_ = false;      // RowPerLane reads x as vec4s (C % 4 == 0)
+  bool storage_reads_ = false;
   uint32_t rows_per_wg_ = 1;  // Cooperative
   const Pipeline* pipeline_;
 };

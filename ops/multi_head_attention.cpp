@@ -23,8 +23,11 @@ MultiHeadAttention::MultiHeadAttention(Context& ctx, const Params& params) : par
               " heads=" + std::to_string(p.heads));
   require(p.d % p.heads == 0, kOp,
           "d = " + std::to_string(p.d) + " is not divisible by heads = " + std::to_string(p.heads));
-  require(!ctx.caps().is_cpu_driver() || p.L <= 16384, kOp,
-          "L = " + std::to_string(p.L) + " exceeds 16384, the longest softmax row a CPU Vulkan driver runs");
+  // attention_softmax.comp loops over a row three times; rows stay far below the driver's cap.
+  const uint32_t cap = ctx.caps().quirks.loop_iteration_cap;
+  require(!cap || p.L <= 16384, kOp,
+          "L = " + std::to_string(p.L) + " exceeds 16384, the longest softmax row this driver runs (it ends loops after " +
+              std::to_string(cap) + " iterations)");
   const int64_t L = p.L, d = p.d, H = p.heads, hd = d / H;
   const int64_t a = static_cast<int64_t>(ctx.binding_alignment() / 4);
   w_.w_head = round_up(hd * d, a);

@@ -70,7 +70,7 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
       break;
     }
 
-  texel_alignment_ = std::max<uint64_t>(ctx.caps().min_texel_buffer_offset_alignment, 1);
+  texel_alignment_ = ctx.caps().read_binding_alignment();
   max_texels_ = ctx.caps().max_texel_buffer_elements;
 
   // The texel path reads whole 16-byte texels: taken when full {H, W, ld} tensors are whole
@@ -86,7 +86,14 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
   desc.constant(5, u(p.v_ld)).constant(6, u(p.v_offset)).constant(7, u(p.off_ld)).constant(8, u(p.off_offset));
   desc.constant(9, u(p.logit_ld)).constant(10, u(p.logit_offset)).constant(11, u(p.out_ld)).constant(12, u(p.out_offset));
   desc.constant_f(13, static_cast<float>(axis_scale(p.H) - 1.0)).constant_f(14, static_cast<float>(axis_scale(p.W) - 1.0));
-  pipeline_ = &ctx.pipeline(desc);
+  // Every vec4 input (the value map, and on the texel path offsets, logits and reference points)
+  // through storage buffers when one exceeds maxTexelBufferElements.
+  const int64_t vec4_floats = std::max({span(tokens, p.v_ld, p.v_offset, p.C),
+                                        texel_path_ ? span(tokens, p.off_ld, p.off_offset, 18 * p.heads) + 3 : 0,
+                                        texel_path_ ? span(tokens, p.logit_ld, p.logit_offset, 9 * p.heads) + 3 : 0,
+                                        texel_path_ ? tokens * 18 : 0});
+  storage_reads_ = !ctx.caps().texel_binding_fits(4ull * static_cast<uint64_t>(vec4_floats));
+  pipeline_ = &ctx.pipeline(storage_reads_ ? with_storage_reads(desc) : desc);
 }
 
 void PanoSamplingAttention::record(Recording& rec, const Tensor& v, const Tensor& offsets, const Tensor& logits,
@@ -125,8 +132,8 @@ void PanoSamplingAttention::record(Recording& rec, const Tensor& v, const Tensor
   for (const auto& [r, name] : texel) {
     require(r->offset % texel_alignment_ == 0, kOp,
             std::string(name) + " at byte offset " + std::to_string(r->offset) + " is not aligned to the device's " +
-                std::to_string(texel_alignment_) + "-byte texel-buffer offset alignment");
-    require(r->size / 16 <= max_texels_, kOp,
+                std::to_string(texel_alignment_) + "-byte texel/storage-buffer offset alignment");
+    require(storage_reads_ || r->size / 16 <= max_texels_, kOp,
             std::string(name) + " of " + std::to_string(r->size / 16) +
                 " texels exceeds the device's maxTexelBufferElements " + std::to_string(max_texels_));
   }

@@ -69,6 +69,9 @@ class PanoSamplingAttention {
   // Then record() wants the offsets/logits tensors to hold their span rounded up to 4 floats
   // (a full {H, W, ld} tensor always does).
   bool texel_path() const { return texel_path_; }
+  // A vec4 input exceeds maxTexelBufferElements: every vec4 input is a storage buffer instead
+  // (the shader's .storage build).
+  bool storage_reads() const { return storage_reads_; }
   // H·W·9·C: the unit of the G(sample·channel)/s figure.
   uint64_t sample_channels() const { return 9ull * params_.H * params_.W * params_.C; }
 
@@ -82,6 +85,7 @@ class PanoSamplingAttention {
   int64_t chunk_ = 4;
   uint64_t texel_alignment_ = 1, max_texels_ = 0;
   bool texel_path_ = false;
+  bool storage_reads_ = false;
   const Pipeline* pipeline_;
 };
 

@@ -11,9 +11,12 @@ ReduceMean::ReduceMean(Context& ctx, const Params& params) : params_(params) {
           "outer, L, C must be positive, got {" + std::to_string(p.outer) + "," + std::to_string(p.L) + "," +
               std::to_string(p.C) + "}");
   require(p.outer * p.L * p.C < (int64_t(1) << 32), kOp, "input exceeds 2^32 floats");
-  // The shader runs L/16 + 15 loop iterations; lavapipe ends an invocation's loops at 65535.
-  require(!ctx.caps().is_cpu_driver() || p.L / 16 + 15 < 65535, kOp,
-          "L = " + std::to_string(p.L) + " exceeds 1048000, the longest reduction a CPU Vulkan driver runs in one pass");
+  // The shader runs L/16 + 15 loop iterations (DeviceQuirks::loop_iteration_cap).
+  const uint32_t cap = ctx.caps().quirks.loop_iteration_cap;
+  require(!cap || p.L / 16 + 15 < cap, kOp,
+          "L = " + std::to_string(p.L) + " exceeds " + std::to_string((int64_t(cap) - 15) * 16) +
+              ", the longest reduction this driver runs in one pass (it ends loops after " + std::to_string(cap) +
+              " iterations)");
   PipelineDesc desc;
   desc.shader = "reduce_mean";
   desc.bindings = {BindKind::Storage, BindKind::Storage};

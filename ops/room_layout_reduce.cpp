@@ -7,7 +7,11 @@ namespace pagc::ops {
 namespace {
 constexpr const char* kOp = "room_layout_reduce";
 constexpr int64_t kMaxW = 4096;  // one workgroup sorts every column in shared memory
-constexpr uint32_t kWorkgroup = 256;
+// Invocations of the one workgroup: 256 where the device allows, else the spec minimum 128 (the
+// tree reductions want a power of two).
+uint32_t workgroup_size(const DeviceCaps& caps) {
+  return caps.max_workgroup_invocations >= 256 && caps.max_workgroup_size[0] >= 256 ? 256 : 128;
+}
 
 uint32_t next_pow2(uint32_t v) {
   uint32_t p = 1;
@@ -42,14 +46,13 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
 
   require(p.pole_gap > 0 && p.pole_gap < 0.7853981f, kOp, "pole_gap must lie in (0, π/4)");
   const uint32_t npad = next_pow2(static_cast<uint32_t>(p.W));
-  const uint64_t shared = 4ull * npad + 8ull * kWorkgroup;
+  const uint32_t wg = workgroup_size(ctx.caps());
+  const uint64_t shared = 4ull * npad + 8ull * wg;
   if (shared > ctx.caps().max_compute_shared_memory)
     throw Error(ErrorKind::Unsupported, std::string(kOp) + ": needs " + std::to_string(shared) +
                                             " bytes of shared memory for W = " + std::to_string(p.W) +
                                             ", the device offers " +
                                             std::to_string(ctx.caps().max_compute_shared_memory));
-  if (ctx.caps().max_workgroup_invocations < kWorkgroup)
-    throw Error(ErrorKind::Unsupported, std::string(kOp) + ": needs 256-invocation workgroups");
 
   PipelineDesc desc;
   desc.shader = "room_layout_reduce";
@@ -73,7 +76,8 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
       .constant_f(15, p.ceil_lat_min)
       .constant_f(16, p.ceil_lat_max)
       .constant(17, npad)
-      .constant_f(18, p.pole_gap);
+      .constant_f(18, p.pole_gap)
+      .constant(19, wg);
   pipeline_ = &ctx.pipeline(desc);
 }
 

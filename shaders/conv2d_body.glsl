@@ -39,7 +39,7 @@ layout(constant_id = 24) const uint PIX_VEC = 0;  // COUT = LDC = NS = 1, R and 
 layout(constant_id = 25) const uint BLOCKS = 1;   // output-channel blocks of NS
 const uint ACC = R * NS;                     // accumulators, all live through the reduction
 
-layout(binding = 1) uniform samplerBuffer Wt;  // packed weights (Conv2d::pack_weights)
+READ4_BUFFER(1, Wt);  // packed weights (Conv2d::pack_weights)
 layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
 layout(std430, binding = 3) buffer Y_ { float Y[]; };
 layout(std430, binding = 3) buffer Y4_ { vec4 Y4[]; };
@@ -106,7 +106,7 @@ void main() {
   [[unroll]] for (uint t = 0u; t < (TILE4 + WG - 1u) / WG; ++t) {
     const uint i = lid + t * WG;
     if (i < TILE4) {
-      const vec4 v = texelFetch(Wt, wbase + int(i));
+      const vec4 v = READ4(Wt, wbase + int(i));
       Ws[4u * i] = v.x;
       Ws[4u * i + 1u] = v.y;
       Ws[4u * i + 2u] = v.z;

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "read4.glsl"
 // Dense Conv2d, input read as scalar SSBO floats (any Cin / ldi / offset, e.g. the 3-channel
 // image of PanoFormer's input projection). Channels past the chunk read nothing (weights there
 // are zero).

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "read4.glsl"
 #extension GL_EXT_control_flow_attributes : require
 // Depthwise 3×3 conv, W circular / H zero padding, + bias, + activation, on {H, W, C} (C % 4 == 0).
 // One invocation computes 4 channels (one vec4) of RB (8) vertically adjacent pixels, so each input
@@ -21,9 +22,9 @@ layout(constant_id = 5) const uint RB = 1;  // output rows per invocation
 const uint C4 = C / 4u;
 const uint STRIPS = (H + RB - 1u) / RB;
 
-layout(binding = 0) uniform samplerBuffer X;
-layout(binding = 1) uniform samplerBuffer Wt;  // [C][3][3] as given
-layout(binding = 2) uniform samplerBuffer Bias;
+READ4_BUFFER(0, X);
+READ4_BUFFER(1, Wt);  // [C][3][3] as given
+READ4_BUFFER(2, Bias);
 layout(std430, binding = 3) writeonly buffer Y_ { vec4 Y[]; };
 
 float component(vec4 v, uint i) { return i == 0u ? v.x : i == 1u ? v.y : i == 2u ? v.z : v.w; }
@@ -38,12 +39,12 @@ void main() {
 
   // w[tap] = (weight of channel 4c4 + k at tap) for k = 0..3.
   vec4 raw[9];
-  [[unroll]] for (uint i = 0u; i < 9u; ++i) raw[i] = texelFetch(Wt, int(c4 * 9u + i));
+  [[unroll]] for (uint i = 0u; i < 9u; ++i) raw[i] = READ4(Wt, int(c4 * 9u + i));
   vec4 w[9];
   [[unroll]] for (uint tap = 0u; tap < 9u; ++tap)
     w[tap] = vec4(component(raw[tap / 4u], tap % 4u), component(raw[(9u + tap) / 4u], (9u + tap) % 4u),
                   component(raw[(18u + tap) / 4u], (18u + tap) % 4u), component(raw[(27u + tap) / 4u], (27u + tap) % 4u));
-  const vec4 b = HAS_BIAS != 0u ? texelFetch(Bias, int(c4)) : vec4(0.0);
+  const vec4 b = HAS_BIAS != 0u ? READ4(Bias, int(c4)) : vec4(0.0);
 
   vec4 acc[RB];
   [[unroll]] for (uint r = 0u; r < RB; ++r) acc[r] = b;
@@ -54,7 +55,7 @@ void main() {
     const bvec4 valid = bvec4(iy >= 0 && iy < int(H));
     const uint row = uint(clamp(iy, 0, int(H) - 1));
     [[unroll]] for (uint kx = 0u; kx < 3u; ++kx) {
-      const vec4 a = mix(vec4(0.0), texelFetch(X, int((row * W + cols[kx]) * C4 + c4)), valid);
+      const vec4 a = mix(vec4(0.0), READ4(X, int((row * W + cols[kx]) * C4 + c4)), valid);
       [[unroll]] for (uint r = 0u; r < RB; ++r) {
         const uint ky = rr - r;  // output row y0 + r uses input row y0 + r − 1 + ky
         if (ky < 3u) acc[r] += a * w[ky * 3u + kx];

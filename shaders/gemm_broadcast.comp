@@ -7,8 +7,10 @@
 // tile is copied to shared memory once (one barrier, no loop around it) and then read only at
 // offsets that are compile-time constants once the [[unroll]] loops are unrolled (all trip
 // counts are specialization constants), which lavapipe turns into broadcast memory operands.
-// A and W are read through RGBA32F texel buffers (K, lda, a_off multiples of 4).
+// A and W are read as vec4s (K, lda, a_off multiples of 4): texel buffers, or storage buffers in
+// the .storage build (read4.glsl).
 #include "activation.glsl"
+#include "read4.glsl"
 layout(local_size_x_id = 0) in;
 layout(constant_id = 0) const uint WG = 128;
 layout(constant_id = 1) const uint NS = 32;     // columns per workgroup
@@ -29,8 +31,8 @@ const uint T4 = NS * K4;               // vec4s in the W tile
 const uint COPIES = (T4 + WG - 1) / WG;
 const uint NG = (NS + NC - 1) / NC;    // column groups
 
-layout(binding = 0) uniform samplerBuffer TA;
-layout(binding = 1) uniform samplerBuffer TW;
+READ4_BUFFER(0, TA);
+READ4_BUFFER(1, TW);
 layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
 layout(std430, binding = 3) readonly buffer R_ { float R[]; };
 layout(std430, binding = 3) readonly buffer R4_ { vec4 R4[]; };
@@ -58,7 +60,7 @@ void main() {
   [[unroll]] for (uint t = 0; t < COPIES; ++t) {
     const uint i = lid + t * WG;
     if (i < T4) {
-      Bs4[i] = texelFetch(TW, int(w0 + i));
+      Bs4[i] = READ4(TW, int(w0 + i));
     }
   }
   barrier();
@@ -70,7 +72,7 @@ void main() {
     [[unroll]] for (uint j = 0; j < NC; ++j) acc[j] = 0.0;
     [[unroll]] for (uint k4 = 0; k4 < K4; ++k4) {
       // Fetched just before first use and kept for the later groups ("lazy A").
-      if (g == 0u) a[k4] = texelFetch(TA, int(a0 + k4));
+      if (g == 0u) a[k4] = READ4(TA, int(a0 + k4));
       if (ORDER == 0u) {
         [[unroll]] for (uint j = 0; j < NC; ++j) {
           const uint col = g * NC + j;

@@ -1,4 +1,6 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
+#include "read4.glsl"
 #extension GL_EXT_control_flow_attributes : require
 // LayerNorm, one invocation per token, C % 4 == 0 (the lavapipe path). x is read through an
 // RGBA32F texel buffer; rows up to 128 channels are read once and kept in registers (loops fully
@@ -12,7 +14,7 @@ layout(constant_id = 1) const float EPS = 1e-5;
 const uint C4 = C / 4u;
 const uint UNROLL_C4 = 32u;  // rows up to 128 channels stay in registers
 
-layout(binding = 0) uniform samplerBuffer X;
+READ4_BUFFER(0, X);
 layout(std430, binding = 1) readonly buffer G_ { vec4 gamma[]; };
 layout(std430, binding = 2) readonly buffer B_ { vec4 beta[]; };
 layout(std430, binding = 3) writeonly buffer Y_ { vec4 Y[]; };
@@ -33,12 +35,12 @@ void main() {
   const bool live = row0 < p.N;
   const uint row = min(row0, p.N - 1u);
   const int base = int(row * C4);
-  const float x0 = texelFetch(X, base).x;
+  const float x0 = READ4(X, base).x;
   if (C4 <= UNROLL_C4) {
     vec4 v[C4];
     vec4 s = vec4(0.0);
     [[unroll]] for (uint i = 0u; i < C4; ++i) {
-      v[i] = texelFetch(X, base + int(i)) - x0;
+      v[i] = READ4(X, base + int(i)) - x0;
       s += v[i];
     }
     const float m = (s.x + s.y + s.z + s.w) / float(C);
@@ -56,16 +58,16 @@ void main() {
     // Long rows: three rolled passes re-reading x (keeping them in registers measured no faster
     // at C = 256 / 512, and the unrolled code grows with C).
     vec4 s = vec4(0.0);
-    [[dont_unroll]] for (uint i = 0u; i < C4; ++i) s += texelFetch(X, base + int(i)) - x0;
+    [[dont_unroll]] for (uint i = 0u; i < C4; ++i) s += READ4(X, base + int(i)) - x0;
     const float m = (s.x + s.y + s.z + s.w) / float(C);
     vec4 q = vec4(0.0);
     [[dont_unroll]] for (uint i = 0u; i < C4; ++i) {
-      const vec4 d = (texelFetch(X, base + int(i)) - x0) - m;
+      const vec4 d = (READ4(X, base + int(i)) - x0) - m;
       q += d * d;
     }
     const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
     if (live)
       [[dont_unroll]] for (uint i = 0u; i < C4; ++i)
-        Y[row * C4 + i] = ((texelFetch(X, base + int(i)) - x0) - m) * rstd * gs[i] + bs[i];
+        Y[row * C4 + i] = ((READ4(X, base + int(i)) - x0) - m) * rstd * gs[i] + bs[i];
   }
 }

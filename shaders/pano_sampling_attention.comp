@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "read4.glsl"
 // Fused PanoFormer sampling attention, generic layout path: offsets, logits and reference points
 // read as SSBO scalars, so any strides and offsets work. The _texel variant is the fast one.
 #include "pano_sampling_attention.glsl"

@@ -22,8 +22,9 @@ const vec2 D = vec2(DY, DX);
 const uint NV = CK / 4;  // vec4 accumulators
 const uint NCHUNK = CH / CK;
 
-// The value map through an RGBA32F texel buffer: lavapipe's fast gather path.
-layout(binding = 0) uniform samplerBuffer V;
+// The value map as vec4s: through a texel buffer (lavapipe's fast gather path) or, in the .storage
+// build, a storage buffer (read4.glsl).
+READ4_BUFFER(0, V);
 layout(std430, binding = 4) writeonly buffer Out_ { vec4 out4[]; };
 
 struct Work {
@@ -103,8 +104,8 @@ void sample_and_store(Work w, float off[18], float lg[9], vec2 ref[9]) {
     const int t10 = (yi1 * int(W) + xi0) * tpix + tbase;
     const int t11 = (yi1 * int(W) + xi1) * tpix + tbase;
     for (uint j = 0; j < NV; ++j) {
-      acc[j] += w00 * texelFetch(V, t00 + int(j)) + w01 * texelFetch(V, t01 + int(j)) +
-                w10 * texelFetch(V, t10 + int(j)) + w11 * texelFetch(V, t11 + int(j));
+      acc[j] += w00 * READ4(V, t00 + int(j)) + w01 * READ4(V, t01 + int(j)) +
+                w10 * READ4(V, t10 + int(j)) + w11 * READ4(V, t11 + int(j));
     }
   }
   const uint o4 = (w.q * OUT_LD + OUT_OFF + w.m * CH + w.chunk * CK) / 4u;

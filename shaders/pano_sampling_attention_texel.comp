@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "read4.glsl"
 // Fused PanoFormer sampling attention, fast path: offsets, logits and reference points also come
 // through RGBA32F texel buffers (on lavapipe a per-lane SSBO scalar load costs more than a vec4
 // texel fetch). Their records start at any float, so each lane fetches the covering texels and
@@ -7,9 +8,9 @@
 // multiple of 4 (the op checks), so texel views cover them exactly; indices are clamped to them.
 #include "pano_sampling_attention.glsl"
 
-layout(binding = 1) uniform samplerBuffer OFFS;
-layout(binding = 2) uniform samplerBuffer LOGIT;
-layout(binding = 3) uniform samplerBuffer REFS;
+READ4_BUFFER(1, OFFS);
+READ4_BUFFER(2, LOGIT);
+READ4_BUFFER(3, REFS);
 
 // Float i of a window of texels T starting at float `s` of T[0] (s in 0..3).
 #define PICK(T, s, i) \
@@ -20,16 +21,16 @@ void main() {
   Work w;
   if (!work_item(w)) return;
   const uint ob = w.q * OFF_LD + OFF_COL + w.m * 18u, lb = w.q * LOG_LD + LOG_COL + w.m * 9u;
-  const int off_last = textureSize(OFFS) - 1, log_last = textureSize(LOGIT) - 1, ref_last = textureSize(REFS) - 1;
+  const int off_last = READ4_SIZE(OFFS) - 1, log_last = READ4_SIZE(LOGIT) - 1, ref_last = READ4_SIZE(REFS) - 1;
 
   vec4 to[6];  // 18 floats from shift 0..3 span at most 6 texels
-  for (int j = 0; j < 6; ++j) to[j] = texelFetch(OFFS, min(int(ob >> 2) + j, off_last));
+  for (int j = 0; j < 6; ++j) to[j] = READ4(OFFS, min(int(ob >> 2) + j, off_last));
   const uint so = ob & 3u;
   float off[18];
   for (uint i = 0; i < 18; ++i) off[i] = PICK(to, so, i);
 
   vec4 tl[3];  // 9 floats: at most 3 texels
-  for (int j = 0; j < 3; ++j) tl[j] = texelFetch(LOGIT, min(int(lb >> 2) + j, log_last));
+  for (int j = 0; j < 3; ++j) tl[j] = READ4(LOGIT, min(int(lb >> 2) + j, log_last));
   const uint sl = lb & 3u;
   float lg[9];
   for (uint i = 0; i < 9; ++i) lg[i] = PICK(tl, sl, i);
@@ -37,7 +38,7 @@ void main() {
   // A pixel's 18 reference floats start at texel 4.5·q: shift 0 for even q, 2 (one pair) for odd.
   const uint rb = w.q * 18u;
   vec4 tr[5];
-  for (int j = 0; j < 5; ++j) tr[j] = texelFetch(REFS, min(int(rb >> 2) + j, ref_last));
+  for (int j = 0; j < 5; ++j) tr[j] = READ4(REFS, min(int(rb >> 2) + j, ref_last));
   const bool odd = (rb & 3u) != 0u;
   vec2 ref[9];
   for (uint k = 0; k < 9; ++k) {

@@ -10,8 +10,8 @@
 // Every discrete decision reproduces the double-precision reference exactly on the same float
 // inputs: the clip range comes as directed-rounded floats, and the boundary rows y_B / y_A are
 // found by comparing φ with per-row latitude bounds rounded up / down from double (ROWS.zw).
-layout(local_size_x = 256) in;
-const uint WG = 256u;
+layout(local_size_x_id = 19) in;
+layout(constant_id = 19) const uint WG = 256u;  // a power of two: 256, or 128 within smaller limits
 
 layout(constant_id = 0) const uint W = 1024;
 layout(constant_id = 1) const uint H = 512;

@@ -15,6 +15,12 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # the file without them and says so; -DPAGC_HEAVY_TESTS=ON adds a `<name>_heavy` entry that runs
 # only them.
 option(PAGC_HEAVY_TESTS "Also run the JIT-heavy test cases" OFF)
+# SwiftShader's ICD as Debian's chromium installs it (tools/scripts/install_deps.sh --test). Not
+# found, the @swiftshader tests still run and fail, saying the device is missing.
+set(PAGC_SWIFTSHADER_ICD "/usr/lib/chromium/vk_swiftshader_icd.json" CACHE FILEPATH "SwiftShader's Vulkan ICD manifest")
+if(NOT EXISTS ${PAGC_SWIFTSHADER_ICD})
+  message(WARNING "SwiftShader ICD ${PAGC_SWIFTSHADER_ICD} not found (apt-get install chromium): the @swiftshader tests will fail")
+endif()
 set(PAGC_TEST_ENV "LP_NUM_THREADS=2;PAGC_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared;PAGC_SOURCE_DIR=${CMAKE_SOURCE_DIR};PAGC_BINARY_DIR=${CMAKE_BINARY_DIR}")
 foreach(SRC ${TEST_SOURCES})
   get_filename_component(NAME ${SRC} NAME_WE)
@@ -41,6 +47,19 @@ foreach(SRC ${TEST_SOURCES})
   file(STRINGS ${SRC} SANITIZE REGEX "^// pagc-sanitize: ")
   if(SANITIZE AND TEST ${NAME})
     set_tests_properties(${NAME} PROPERTIES LABELS sanitize)
+  endif()
+  # A file with a line `// pagc-portability: <why>` also runs on the other device configurations
+  # (docs/PORTABILITY.md): `<name>@swiftshader` on Google's SwiftShader (chromium's ICD, selected
+  # by VK_ICD_FILENAMES) and `<name>@vulkan-min` on lavapipe clamped to the Vulkan minimum
+  # limits. PAGC_EXPECT_DEVICE makes the test main fail unless the device it gets is that one.
+  file(STRINGS ${SRC} PORTABLE REGEX "^// pagc-portability: ")
+  if(PORTABLE AND TEST ${NAME})
+    add_test(NAME ${NAME}@swiftshader COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${NAME}@swiftshader PROPERTIES LABELS "portability;swiftshader" TIMEOUT 1800
+      ENVIRONMENT "${PAGC_TEST_ENV};VK_ICD_FILENAMES=${PAGC_SWIFTSHADER_ICD};PAGC_EXPECT_DEVICE=SwiftShader")
+    add_test(NAME ${NAME}@vulkan-min COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${NAME}@vulkan-min PROPERTIES LABELS "portability;vulkan-min" TIMEOUT 1800
+      ENVIRONMENT "${PAGC_TEST_ENV};PAGC_DEVICE_LIMITS=vulkan-min;PAGC_EXPECT_DEVICE=llvmpipe")
   endif()
 endforeach()
 

@@ -267,6 +267,8 @@ DeviceCaps synthetic_caps(VkPhysicalDeviceType type) {
   c.type = type;
   c.max_compute_shared_memory = 32768;
   c.max_workgroup_invocations = 1024;
+  c.max_workgroup_size[0] = c.max_workgroup_size[1] = 1024;
+  c.max_workgroup_size[2] = 64;
   c.max_texel_buffer_elements = 1u << 27;
   c.subgroup_size = type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 32;
   return c;
@@ -356,6 +358,24 @@ TEST(GemmPlan, GpuTakesTiled) {
   DeviceCaps small = gpu;
   small.max_workgroup_invocations = 128;
   EXPECT_EQ(ops::plan_gemm(small, layout(4096, 64, 32), GemmVariant::Tiled).variant, GemmVariant::Generic);
+}
+
+// The broadcast kernel reads A and W through texel buffers only where they fit
+// maxTexelBufferElements; past it, its storage-buffer build (same tiles, same sums).
+TEST(GemmPlan, StorageReadsPastTheTexelLimit) {
+  ScopedEnv clear("PAGC_GEMM", "");
+  DeviceCaps cpu = synthetic_caps(VK_PHYSICAL_DEVICE_TYPE_CPU);
+  auto plan = ops::plan_gemm(cpu, layout(131072, 32, 32), GemmVariant::Auto);
+  EXPECT_EQ(plan.variant, GemmVariant::Broadcast);
+  EXPECT_FALSE(plan.storage_reads);
+  cpu.max_texel_buffer_elements = 65536;  // A is 131072·32 floats = 1 Mi texels
+  plan = ops::plan_gemm(cpu, layout(131072, 32, 32), GemmVariant::Auto);
+  EXPECT_EQ(plan.variant, GemmVariant::Broadcast) << plan.why;
+  EXPECT_TRUE(plan.storage_reads);
+  // One alignment unit of slack for the rebased view: 65536 texels minus 16 floats still fits.
+  cpu.min_texel_buffer_offset_alignment = cpu.min_storage_buffer_offset_alignment = 16;
+  EXPECT_FALSE(ops::plan_gemm(cpu, layout(8191, 32, 32), GemmVariant::Broadcast).storage_reads);
+  EXPECT_TRUE(ops::plan_gemm(cpu, layout(8192, 32, 32), GemmVariant::Broadcast).storage_reads);
 }
 
 // PAGC_GEMM forces a variant for requests that leave the choice to the plan.

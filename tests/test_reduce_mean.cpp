@@ -68,7 +68,7 @@ TEST(ReduceMean, BadShapesAreClearErrors) {
     }
   };
   expect_error([&] { ReduceMean(ctx, {1, 0, 4}); }, "reduce_mean: outer, L, C must be positive, got {1,0,4}");
-  if (ctx.caps().is_cpu_driver())
+  if (ctx.caps().quirks.loop_iteration_cap)
     expect_error([&] { ReduceMean(ctx, {1, 2000000, 1}); }, "L = 2000000 exceeds 1048000");
   ReduceMean op(ctx, {1, 6, 4});
   Tensor x = test::nan_tensor({6, 4}), bad = test::nan_tensor({5, 4}), y = test::nan_tensor({4}),

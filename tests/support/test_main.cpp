@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/context.h"
+#include "engine/error.h"
 #include "engine/validation.h"
 
 namespace pagc::test {
@@ -92,6 +94,29 @@ void pin_vulkan_libraries() {
 #endif
 }
 
+// PAGC_EXPECT_DEVICE (set by the @swiftshader / @vulkan-min CTest entries): every device this
+// process can see must have that in its name, so a missing ICD fails instead of silently
+// testing another driver.
+bool device_is_as_expected() {
+  const char* want = std::getenv("PAGC_EXPECT_DEVICE");
+  if (!want || !*want) return true;
+  try {
+    const auto devices = pagc::Context::list_devices();
+    for (const auto& d : devices)
+      std::printf("[device] %s, limits profile %s\n", d.caps.name.c_str(),
+                  d.caps.limits_profile.empty() ? "none" : d.caps.limits_profile.c_str());
+    bool ok = !devices.empty();
+    for (const auto& d : devices) ok = ok && d.caps.name.find(want) != std::string::npos;
+    if (!ok)
+      std::fprintf(stderr, "PAGC_EXPECT_DEVICE=%s, but the devices are not (VK_ICD_FILENAMES=%s)\n", want,
+                   std::getenv("VK_ICD_FILENAMES") ? std::getenv("VK_ICD_FILENAMES") : "unset");
+    return ok;
+  } catch (const pagc::Error& e) {
+    std::fprintf(stderr, "PAGC_EXPECT_DEVICE=%s, but listing devices failed: %s\n", want, e.what());
+    return false;
+  }
+}
+
 int main(int argc, char** argv) {
   pin_vulkan_libraries();
   static ExitCheck exit_check;
@@ -105,5 +130,6 @@ int main(int argc, char** argv) {
   if (!std::getenv("PAGC_QUIET")) setenv("PAGC_QUIET", "1", 1);
   if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "2", 1);
   testing::UnitTest::GetInstance()->listeners().Append(listener);
+  if (!device_is_as_expected()) return 1;
   return RUN_ALL_TESTS();
 }

@@ -16,15 +16,24 @@ struct InfoOptions {
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
+// The limits as the engine uses them: after the PAGC_DEVICE_LIMITS profile, if one is active.
 void print_device(const DeviceCaps& c) {
-  std::printf("      compute: max workgroup %u invocations, shared memory %u KiB, subgroup size %u%s, "
-              "push constants %u B\n",
-              c.max_workgroup_invocations, c.max_compute_shared_memory >> 10, c.subgroup_size,
-              c.subgroup_arithmetic ? " (arithmetic)" : "", c.max_push_constants_size);
-  std::printf("      buffers: storage range %llu MiB, texel buffer %llu elements, max allocation %llu MiB\n",
+  std::printf("      limits profile: %s\n",
+              c.limits_profile.empty() ? "none (the driver's own limits)" : (c.limits_profile + " (PAGC_DEVICE_LIMITS)").c_str());
+  std::printf("      compute: max workgroup %u invocations (size %u x %u x %u), count %u x %u x %u, shared memory %u KiB, "
+              "subgroup size %u%s, push constants %u B\n",
+              c.max_workgroup_invocations, c.max_workgroup_size[0], c.max_workgroup_size[1], c.max_workgroup_size[2],
+              c.max_workgroup_count[0], c.max_workgroup_count[1], c.max_workgroup_count[2],
+              c.max_compute_shared_memory >> 10, c.subgroup_size, c.subgroup_arithmetic ? " (arithmetic)" : "",
+              c.max_push_constants_size);
+  std::printf("      buffers: storage range %llu MiB, texel buffer %llu elements, max allocation %llu MiB, "
+              "offset alignment storage %llu B / texel %llu B\n",
               static_cast<unsigned long long>(c.max_storage_buffer_range >> 20),
               static_cast<unsigned long long>(c.max_texel_buffer_elements),
-              static_cast<unsigned long long>(c.max_memory_allocation_size >> 20));
+              static_cast<unsigned long long>(c.max_memory_allocation_size >> 20),
+              static_cast<unsigned long long>(c.min_storage_buffer_offset_alignment),
+              static_cast<unsigned long long>(c.min_texel_buffer_offset_alignment));
+  std::printf("      quirks: %s\n", c.quirks.describe().c_str());
   std::printf("      types: fp16 %s, int8 %s, 16-bit storage %s, 8-bit storage %s; push descriptors %s\n",
               yes_no(c.fp16_arithmetic).c_str(), yes_no(c.int8_arithmetic).c_str(), yes_no(c.storage_16bit).c_str(),
               yes_no(c.storage_8bit).c_str(), yes_no(c.push_descriptors).c_str());

@@ -1,0 +1,20 @@
+// Read-only vec4 inputs, declared once and built two ways (cmake/EmbedShaders.cmake compiles every
+// .comp that includes this file twice):
+//   <name>          RGBA32F uniform texel buffers (texelFetch): lavapipe's fastest read path, but
+//                   one binding holds at most maxTexelBufferElements texels (65,536 on the Vulkan
+//                   minimum, and on SwiftShader).
+//   <name>.storage  vec4 storage buffers (PAGC_READ4_STORAGE): bounded by maxStorageBufferRange
+//                   only. Same indices, same values.
+// The op picks the build from the device's limits (engine/pipeline.h with_storage_reads).
+//   READ4_BUFFER(binding, name);   declares the input
+//   READ4(name, i)                 the vec4 at texel index i (int)
+//   READ4_SIZE(name)               texels bound (int)
+#ifdef PAGC_READ4_STORAGE
+#define READ4_BUFFER(b, name) layout(std430, binding = b) readonly buffer name##_read4 { vec4 name[]; }
+#define READ4(name, i) name[i]
+#define READ4_SIZE(name) int(name.length())
+#else
+#define READ4_BUFFER(b, name) layout(binding = b) uniform samplerBuffer name
+#define READ4(name, i) texelFetch(name, i)
+#define READ4_SIZE(name) textureSize(name)
+#endif
