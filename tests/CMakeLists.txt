@@ -75,6 +75,12 @@ if(TARGET test_install_consumer)
     PAGC_CXX_COMPILER="${CMAKE_CXX_COMPILER}" PAGC_BUILD_CONFIG="$<CONFIG>")
 endif()
 
+# test_cross_driver_example runs the built pagc on lavapipe, SwiftShader and vulkan-min.
+if(TARGET test_cross_driver_example)
+  add_dependencies(test_cross_driver_example pagc_cli)
+  target_compile_definitions(test_cross_driver_example PRIVATE PAGC_SWIFTSHADER_ICD="${PAGC_SWIFTSHADER_ICD}")
+endif()
+
 # test_cli runs the built pagc binary ($PAGC_BINARY_DIR/bin/pagc) as a child process.
 if(TARGET test_cli)
   add_dependencies(test_cli pagc_cli)

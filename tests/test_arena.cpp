@@ -1,6 +1,7 @@
 // Arenas: sub-allocation from large blocks, reuse after release, alignment, and a clear error
 // when a capped arena runs out.
 // pagc-sanitize: engine host code
+// pagc-portability: allocation alignment, on every device configuration
 #include <gtest/gtest.h>
 
 #include "engine/arena.h"

@@ -18,6 +18,7 @@
 //  - Where D_b is invalid the GPU must give w = 0, D_b = D_p and D_f = D_p bit for bit.
 // Measured on lavapipe (LLVM 15): T2 max abs 1.6e-6 m, max rel 4.3e-7 (BOX); random cases D_b rel
 // ≤ 3.1e-7, scalars rel ≤ 2.3e-7, h(x) rel ≤ 7.8e-8, w abs ≤ 1.2e-7, per-column tan ≤ 1.8e-7.
+// pagc-portability: the PA-BDR kernels against their reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -451,6 +452,19 @@ TEST(BackgroundDepthGpu, OddSizesAndMaximumWidth) {
         c = r;
       }
       const std::string what = std::to_string(H) + "x" + std::to_string(W) + " " + name;
+      // W = 4096 sorts 4096 keys in shared memory beside the reduction arrays: more than the
+      // 16 KiB a device may offer (vulkan-min), where it must be a clear error instead.
+      const uint64_t need = 4ull * 4096 + 8ull * 128;
+      if (W == 4096 && test::context().caps().max_compute_shared_memory < need) {
+        try {
+          check_case(c, opt, what);
+          ADD_FAILURE() << what << ": ran in " << test::context().caps().max_compute_shared_memory << " bytes of shared memory";
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("bytes of shared memory for W = 4096"), std::string::npos) << e.what();
+          std::printf("[sizes] %-24s refused: %s\n", what.c_str(), e.what());
+        }
+        continue;
+      }
       const Errors e = check_case(c, opt, what);
       std::printf("[sizes] %-24s valid px %7zu  D_b rel %.2e  scalars rel %.2e\n", what.c_str(), e.valid_pixels,
                   e.db_rel, e.h_rel);

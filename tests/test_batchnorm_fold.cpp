@@ -1,5 +1,6 @@
 // BatchNorm folding into the preceding conv: the folded conv must equal conv followed by an
 // eval-mode BatchNorm (running statistics), on the CPU and through the GPU Conv2d.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

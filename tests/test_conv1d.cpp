@@ -1,6 +1,7 @@
 // Conv1d (k = 1 and circular k = 3) against the CPU reference: random data over awkward shapes,
 // channel-slice outputs, inputs with the halo already in place, bit-exact integer cases and a
 // hand-computed circular case; outputs NaN-filled.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <algorithm>

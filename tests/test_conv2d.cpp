@@ -2,6 +2,7 @@
 // levels of a 64×128 image, awkward shapes and forced plans (chunked reductions, pixel blocks,
 // channel groups), channel slices in and out; exact small-integer and one-hot cases (padding
 // modes, strides, upsampling, the seam) that must match bit for bit; and clear errors.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -268,6 +269,21 @@ TEST(Conv2d, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   p.force_ns = 4;
   Result r = run(p, random_conv_data(p, 3));
   EXPECT_LE(test::rel_l2(r.out, r.ref), 1e-5) << r.plan;
+}
+
+// The dense kernels read the packed weights (and, in the texel build, the input) as vec4s:
+// texel buffers where they fit maxTexelBufferElements, else the .storage build. A 128×256×32
+// input is 262,144 texels: past SwiftShader's and vulkan-min's 65,536.
+TEST(Conv2d, StorageReadsPastTheTexelLimit) {
+  auto& ctx = test::context();
+  Conv2d::Params p = conv(128, 256, 32, 16, 3, 1, 1, Z, O, Activation::Relu);
+  const Conv2d op(ctx, p);
+  EXPECT_TRUE(op.plan().texel) << op.plan_str();
+  EXPECT_EQ(op.plan().storage_reads, ctx.caps().max_texel_buffer_elements < 262144) << op.plan_str();
+  Result r = run(p, random_conv_data(p, 41));
+  EXPECT_LE(test::rel_l2(r.out, r.ref), 1e-5) << r.plan;
+  // Small: every device takes the texel build.
+  EXPECT_FALSE(Conv2d(ctx, conv(8, 16, 8, 8, 3, 1, 1, Z, O, Activation::None)).plan().storage_reads);
 }
 
 namespace {

@@ -1,5 +1,6 @@
 // ConvTranspose2d k2 s2 against the CPU reference (PyTorch weight layout), outputs NaN-filled,
 // including channel-slice output into a wider destination and bit-exact integer cases.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -4,6 +4,7 @@
 //   DataParallel way → convert → the engine's outputs equal those from the original file bit for bit;
 // - the official-module golden (shared/golden/tiny64/pagcnet.pth) → convert → the engine against
 //   the official modules' own outputs (shared/golden/tiny64/run/*.npy), relative L2 ≤ 1e-5.
+// pagc-portability: the converted checkpoints run by the engine, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cstdio>

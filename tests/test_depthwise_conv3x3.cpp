@@ -1,6 +1,7 @@
 // LeFF's depthwise 3×3 conv (W circular, H zero, + bias, + activation) against the double
 // reference: random data at PanoFormer's levels of a 64×128 image and awkward sizes, and exact
 // small-integer / one-hot cases (padding and the seam) that must match bit for bit.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -110,6 +111,18 @@ TEST(DepthwiseConv3x3, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   DepthwiseConv3x3::Params p{1, 1048600, 16, Activation::Relu, true};
   auto [out, ref] = run(p, test::random_vector(p.H * p.W * p.C, 3), test::random_vector(9 * p.C, 4),
                         test::random_vector(p.C, 5));
+  EXPECT_LE(test::rel_l2(out, ref), 1e-5);
+}
+
+// x, w and bias through texel buffers while x fits maxTexelBufferElements, else (SwiftShader,
+// vulkan-min) through storage buffers; both against the reference.
+TEST(DepthwiseConv3x3, StorageReadsPastTheTexelLimit) {
+  auto& ctx = test::context();
+  DepthwiseConv3x3::Params p{128, 256, 32, Activation::Gelu, true};  // 262,144 texels
+  EXPECT_EQ(DepthwiseConv3x3(ctx, p).storage_reads(), ctx.caps().max_texel_buffer_elements < 262144);
+  EXPECT_FALSE(DepthwiseConv3x3(ctx, {8, 16, 32, Activation::None, true}).storage_reads());
+  auto [out, ref] = run(p, test::random_vector(p.H * p.W * p.C, 31), test::random_vector(9 * p.C, 32),
+                        test::random_vector(p.C, 33));
   EXPECT_LE(test::rel_l2(out, ref), 1e-5);
 }
 

@@ -1,3 +1,4 @@
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include "ops/elementwise.h"

@@ -1,8 +1,10 @@
 // GEMM against the Eigen reference on awkward shapes, outputs NaN-filled before each run, for
 // every kernel variant (generic, broadcast, tiled) forced through the variant constructor, plus
 // the variant choice itself (plan_gemm on synthetic DeviceCaps) and the PAGC_GEMM switch.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -217,7 +219,21 @@ TEST_P(GemmVariants, MatchesEigen) {
   p.act = k.act;
   p.bias = k.bias;
   p.residual = k.residual;
-  run_case(p, static_cast<uint32_t>(k.M * 13 + k.N * 5 + k.K), 1e-5, variant, variant, k.in_place);
+  // A variant the device's limits rule out (the tiled kernel's 256 invocations, the broadcast
+  // tile's shared memory, e.g. under PAGC_DEVICE_LIMITS=vulkan-min) falls back to generic,
+  // naming the limit; the case then still runs, on generic.
+  const ops::GemmLayout l{p.M, p.N, p.K, p.lda ? p.lda : p.K, p.a_offset, p.ldc ? p.ldc : p.N, p.c_offset,
+                          p.ldr ? p.ldr : (p.ldc ? p.ldc : p.N), p.r_offset, p.residual};
+  const ops::GemmPlan plan = ops::plan_gemm(test::context().caps(), l, variant);
+  GemmVariant expect = variant;
+  if (plan.variant != variant) {
+    const bool limit = plan.why.find("maxCompute") != std::string::npos ||
+                       plan.why.find("shared memory") != std::string::npos;
+    EXPECT_TRUE(limit) << "fell back for a reason that is no device limit: " << plan.why;
+    std::printf("[gemm] %s on %s: %s, so generic runs\n", k.name, ops::to_string(variant), plan.why.c_str());
+    expect = GemmVariant::Generic;
+  }
+  run_case(p, static_cast<uint32_t>(k.M * 13 + k.N * 5 + k.K), 1e-5, variant, expect, k.in_place);
 }
 
 INSTANTIATE_TEST_SUITE_P(All, GemmVariants,
@@ -258,6 +274,23 @@ TEST(Gemm, BroadcastWithOffsetViews) {
     test::release(c);
   }
   for (auto t : {abuf, wbuf, b}) test::release(t);
+}
+
+// The broadcast kernel's two builds: A of 8192×32 floats is 65,536 texels, past a 65,536-texel
+// limit once the view's alignment slack is added (SwiftShader, PAGC_DEVICE_LIMITS=vulkan-min),
+// so there it reads A and W as storage buffers; within lavapipe's own limit, as texels.
+TEST(Gemm, BroadcastReadsAsTheTexelLimitAllows) {
+  auto& ctx = test::context();
+  Gemm::Params p;
+  p.M = 8192;
+  p.N = 32;
+  p.K = 32;
+  p.bias = true;
+  const Gemm op(ctx, p, GemmVariant::Broadcast);
+  ASSERT_EQ(op.variant(), GemmVariant::Broadcast) << op.plan().why;
+  EXPECT_EQ(op.plan().storage_reads, ctx.caps().max_texel_buffer_elements <= 65536 + 16);
+  std::printf("[gemm] broadcast %s reads\n", op.plan().storage_reads ? "storage-buffer" : "texel-buffer");
+  run_case(p, 77, 1e-5, GemmVariant::Broadcast, GemmVariant::Broadcast);
 }
 
 // ---- Which variant runs (plan_gemm on synthetic capabilities) ----

@@ -1,6 +1,7 @@
 // LayerNorm against the double-precision reference, both kernels, awkward shapes (PanoFormer's
 // five levels of a 64×128 image, C from 1 to 1024, token counts that fill no workgroup), outputs
 // NaN-filled before each run.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -72,6 +73,20 @@ TEST(LayerNorm, LargeCommonOffsetKeepsPrecision) {
 TEST(LayerNorm, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   // 4.2 M tokens of 2 channels: 65,538 workgroups of 64 rows, so the grid needs y > 1.
   EXPECT_LE(run(65535ll * 64 + 130, 2, LayerNorm::Variant::RowPerLane, 7), 1e-5);
+}
+
+// Row-per-lane reads x as vec4s: through a texel buffer while N·C/4 fits maxTexelBufferElements,
+// else (SwiftShader, vulkan-min: 65,536 texels) through the storage-buffer build.
+TEST(LayerNorm, StorageReadsPastTheTexelLimit) {
+  auto& ctx = test::context();
+  LayerNorm::Params p;
+  p.N = 65536;
+  p.C = 32;  // 524,288 texels
+  p.variant = LayerNorm::Variant::RowPerLane;
+  EXPECT_EQ(LayerNorm(ctx, p).storage_reads(), ctx.caps().max_texel_buffer_elements < 524288);
+  p.N = 64;  // 512 texels: fits every device
+  EXPECT_FALSE(LayerNorm(ctx, p).storage_reads());
+  EXPECT_LE(run(65536, 32, LayerNorm::Variant::RowPerLane, 21), 1e-5);
 }
 
 TEST(LayerNorm, AutoPicksRowPerLaneOnCpuDrivers) {

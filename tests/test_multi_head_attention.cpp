@@ -1,6 +1,7 @@
 // Multi-head self-attention (the whole composite: projections, per-head scores, softmax,
 // weighted sums, out_proj) against the double reference over awkward shapes, with and without
 // the in-place residual; outputs and scratch NaN-filled.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

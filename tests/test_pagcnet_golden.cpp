@@ -2,6 +2,7 @@
 // tools/reference/make_goldens.py), stage by stage: relative L2 ≤ 1e-4 per stage.
 // tiny: every stage in full, weights from the file. small: seeded weights regenerated here
 // (digest checked), the two finest levels as 8×8-pooled fingerprints.
+// pagc-portability: the tiny and small official-module goldens, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cstdio>

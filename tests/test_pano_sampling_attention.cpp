@@ -4,6 +4,7 @@
 // of one (row, col) parity, so every output channel is exactly one bilinear tap weight (or 0 when
 // that tap is outside the map) — at zero offsets on the official reference points (equator, poles,
 // the col = W seam), ±50 px offsets, and offsets that leave the map.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -574,6 +575,21 @@ TEST(Psa, TexelPathWhereverWholeTexels) {
   Params p = level(8, 16, 8, 1);
   p.generic_path = true;
   EXPECT_FALSE(PanoSamplingAttention(ctx, p).texel_path());
+}
+
+// The value map (and on the texel path the offsets, logits and reference points) through texel
+// buffers where each fits maxTexelBufferElements, else every vec4 input through storage buffers.
+// FullSizeLevels runs these levels against the reference on whichever build the device takes.
+TEST(Psa, StorageReadsPastTheTexelLimit) {
+  auto& ctx = test::context();
+  // enc0 of a 512×1024 input: a 256×512×32 value map is 1,048,576 texels.
+  const PanoSamplingAttention big(ctx, Params::concatenated(256, 512, 32, 1));
+  EXPECT_EQ(big.storage_reads(), ctx.caps().max_texel_buffer_elements < 1048576 + 16);
+  Params generic = Params::concatenated(256, 512, 32, 1);
+  generic.generic_path = true;
+  EXPECT_EQ(PanoSamplingAttention(ctx, generic).storage_reads(), big.storage_reads());
+  EXPECT_FALSE(PanoSamplingAttention(ctx, level(8, 16, 8, 1)).storage_reads());
+  check_random(generic, 53, true);
 }
 
 TEST(Psa, BadParamsAreClearErrors) {

@@ -1,6 +1,7 @@
 // pano_upsample_w against the CPU reference: random data over awkward shapes (relative L2),
 // integer data bit for bit for s = 1, 2, 4, 8 (every weight is a multiple of 1/16), sequences
 // (H = 1), halo columns, and hand-computed values.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

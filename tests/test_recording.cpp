@@ -1,6 +1,7 @@
 // The recorder: barriers only where hazards exist; a dependent chain in one command buffer;
 // re-submission without re-recording.
 // pagc-sanitize: engine host code
+// pagc-portability: barriers and bindings, on every device configuration
 #include <gtest/gtest.h>
 
 #include "ops/elementwise.h"

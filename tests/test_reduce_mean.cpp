@@ -1,5 +1,6 @@
 // ReduceMean against the double reference over awkward shapes (NaN-filled outputs), a long row
 // of offset data (where plain fp32 summation drifts), exact small cases and shape errors.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include "ops/reduce_mean.h"
@@ -69,7 +70,7 @@ TEST(ReduceMean, BadShapesAreClearErrors) {
   };
   expect_error([&] { ReduceMean(ctx, {1, 0, 4}); }, "reduce_mean: outer, L, C must be positive, got {1,0,4}");
   if (ctx.caps().quirks.loop_iteration_cap)
-    expect_error([&] { ReduceMean(ctx, {1, 2000000, 1}); }, "L = 2000000 exceeds 1048000");
+    expect_error([&] { ReduceMean(ctx, {1, 2000000, 1}); }, "L = 2000000 exceeds 1048320");
   ReduceMean op(ctx, {1, 6, 4});
   Tensor x = test::nan_tensor({6, 4}), bad = test::nan_tensor({5, 4}), y = test::nan_tensor({4}),
          bad_y = test::nan_tensor({6});

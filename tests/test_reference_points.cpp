@@ -1,6 +1,7 @@
 // PanoFormer reference points: bit for bit against the official tables in the golden files, and
 // against an independent long-double evaluation of the formula at the five levels of a 512×1024
 // input; plus the spec's worked examples (PANOFORMER.md §2.5) and the col == W cases.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <algorithm>

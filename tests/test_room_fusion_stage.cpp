@@ -2,6 +2,7 @@
 // model run end to end in raw and manhattan mode, its D_b / w / D_f / h_c / h_u against the CPU
 // double reference (pipeline/geometry/background_depth_ref.h) computed from the same run's
 // D_p, logits, layout and pose.
+// pagc-portability: the GPU geometry stage, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

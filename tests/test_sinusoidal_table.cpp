@@ -1,5 +1,6 @@
 // HoHoNet's sinusoidal positional table: index convention, both layouts, agreement with the
 // fp32 formula PyTorch evaluates, and adding it to a sequence on the device.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,6 @@
 // A whole pre-norm TransEn layer (LayerNorm → MHA → residual → LayerNorm → FFN → residual, in
 // place) against the double reference; scratch NaN-filled.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cmath>

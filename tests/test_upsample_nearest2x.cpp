@@ -1,5 +1,6 @@
 // Nearest ×2 upsampling: a pure copy, so every case is checked bit for bit (random data included),
 // outputs NaN-filled, channel slices keep the values around them.
+// pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
 #include <cstring>
