@@ -131,3 +131,28 @@ TEST(Api, OneModelCalledFromSeveralThreadsIsSerialised) {
   for (auto& t : ts) t.join();
   for (const auto& r : got) EXPECT_TRUE(same_result(r, want));
 }
+
+// EngineOptions::limits_profile clamps what the engine believes of the device, whatever
+// $PAGC_DEVICE_LIMITS says; an unknown profile is an InvalidArgument error naming the known ones.
+TEST(Api, LimitsProfileClampsTheDevice) {
+  EngineOptions o;
+  o.limits_profile = "vulkan-min";
+  Engine min(o);
+  EXPECT_EQ(min.device().limits_profile, "vulkan-min");
+  EXPECT_LE(min.device().max_texel_buffer_elements, 65536u);
+  EXPECT_LE(min.device().max_compute_shared_memory, 16384u);
+  EXPECT_LE(min.device().max_workgroup_invocations, 128u);
+  EXPECT_GE(min.device().min_storage_buffer_offset_alignment, 256u);
+  EXPECT_FALSE(min.device().storage_16bit);
+  o.limits_profile = "none";
+  Engine none(o);
+  EXPECT_EQ(none.device().limits_profile, "");
+  o.limits_profile = "adreno";
+  try {
+    Engine bad(o);
+    ADD_FAILURE() << "an unknown profile was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("unknown device limits profile 'adreno'"), std::string::npos) << e.what();
+  }
+}

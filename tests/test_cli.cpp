@@ -554,6 +554,23 @@ TEST_F(Cli, InfoListsDevicesAndDescribesTheModel) {
   EXPECT_NEAR(std::stod(m[1]), fs::file_size(tiny_model()) / 1048576.0, 0.005);
 }
 
+// `pagc info` prints the limits the engine uses: the driver's, or a PAGC_DEVICE_LIMITS profile's
+// (docs/PORTABILITY.md), and names the profile; an unknown profile is a device error (exit 4).
+TEST_F(Cli, InfoShowsTheEffectiveLimitsProfile) {
+  CliRun r = pagc_cli("info");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("limits profile: none (the driver's own limits)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("quirks: "), std::string::npos) << r.out;
+  r = test::run_pagc("info", "PAGC_DEVICE_LIMITS=vulkan-min");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* s : {"limits profile: vulkan-min (PAGC_DEVICE_LIMITS)", "max workgroup 128 invocations (size 128 x 128 x 64)",
+                        "shared memory 16 KiB", "texel buffer 65536 elements", "offset alignment storage 256 B / texel 256 B",
+                        "fp16 no, int8 no, 16-bit storage no, 8-bit storage no; push descriptors no"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << " not in:\n" << r.out;
+  expect_failure(test::run_pagc("info", "PAGC_DEVICE_LIMITS=mali"), 4,
+                 "unknown device limits profile 'mali' (PAGC_DEVICE_LIMITS): expected none or vulkan-min", "bad profile");
+}
+
 // GT depth written here from the CLI's own D_p (so the metrics are neither 0 nor saturated):
 // D_p·(1 + 0.15·u), u uniform in [−1, 1], a band of invalid pixels (0) and some beyond 10 m
 // (outside the mask). Three lines: 16-bit PNG at the default scale 1000 with a HorizonNet

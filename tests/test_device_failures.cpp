@@ -159,7 +159,7 @@ TEST(DeviceFailures, RequirementsAreCheckedOnTheCaps) {
   c.api_version = VK_MAKE_API_VERSION(0, 1, 0, 61);
   EXPECT_EQ(requirement_message(c), "device 'Old GPU' lacks Vulkan 1.1 (it has 1.0.61)");
   c.compute_queue = false;
-  c.max_workgroup_invocations = 128;
+  c.max_workgroup_invocations = 64;
   c.max_compute_shared_memory = 8192;
   c.max_push_constants_size = 64;
   c.max_storage_buffer_range = 1 << 20;
@@ -167,13 +167,13 @@ TEST(DeviceFailures, RequirementsAreCheckedOnTheCaps) {
   ASSERT_EQ(unmet.size(), 6u);
   EXPECT_EQ(requirement_message(c),
             "device 'Old GPU' lacks Vulkan 1.1 (it has 1.0.61), a compute queue (it has none), "
-            "maxComputeWorkGroupInvocations >= 256 (it has 128), maxComputeSharedMemorySize >= 16384 (it has 8192), "
+            "maxComputeWorkGroupInvocations >= 128 (it has 64), maxComputeSharedMemorySize >= 16384 (it has 8192), "
             "maxPushConstantsSize >= 128 (it has 64), maxStorageBufferRange >= 134217728 (it has 1048576)");
   // Each requirement alone.
   DeviceCaps d = real;
-  d.max_workgroup_invocations = 255;
+  d.max_workgroup_invocations = 127;  // the spec minimum is 128: every kernel fits it
   ASSERT_EQ(d.unmet_requirements().size(), 1u);
-  EXPECT_EQ(d.unmet_requirements()[0], "maxComputeWorkGroupInvocations >= 256 (it has 255)");
+  EXPECT_EQ(d.unmet_requirements()[0], "maxComputeWorkGroupInvocations >= 128 (it has 127)");
 }
 
 TEST(DeviceFailures, BadDeviceSelectorsAreClearErrors) {

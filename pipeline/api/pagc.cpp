@@ -26,6 +26,7 @@ Engine::Engine(const EngineOptions& options) {
   co.device = options.device;
   co.validation = options.validation;
   co.quiet = options.quiet;
+  co.limits_profile = options.limits_profile;
   ctx_ = std::make_unique<Context>(co);
 }
 Engine::~Engine() = default;

@@ -32,6 +32,9 @@ struct EngineOptions {
   std::string device;   // index or name substring; empty: $PAGC_DEVICE, else the best device
   int validation = -1;  // -1: $PAGC_VALIDATION; 0 off; 1 on (Khronos validation layer)
   bool quiet = true;    // no device banner on stderr
+  // Clamp the device's limits to a profile ("vulkan-min", docs/PORTABILITY.md); empty:
+  // $PAGC_DEVICE_LIMITS, "none": the driver's own limits.
+  std::string limits_profile;
 };
 
 class Engine {
