@@ -30,25 +30,54 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 include(cmake/EmbedShaders.cmake)
 pagc_embed_shaders(PAGC_SHADER_SOURCES ${CMAKE_SOURCE_DIR}/shaders)
 
+# One static library per layer, each linking only the layers below it (docs/ARCHITECTURE.md):
+#   pagc_base (errors, logging) <- pagc_engine (Vulkan runtime, embedded shaders)
+#   <- pagc_ops (one class per layer) <- pagc (the network, PA-BDR, the panorama library, the API)
+# and the tools on top. cmake/CheckLayers.cmake fails the build on an include that goes up.
+file(GLOB_RECURSE PAGC_BASE_SOURCES CONFIGURE_DEPENDS base/*.cpp)
 file(GLOB_RECURSE PAGC_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 file(GLOB_RECURSE PAGC_OPS_SOURCES CONFIGURE_DEPENDS ops/*.cpp)
 file(GLOB_RECURSE PAGC_PIPELINE_SOURCES CONFIGURE_DEPENDS pipeline/*.cpp)
+file(GLOB_RECURSE PAGC_LAYERED_FILES CONFIGURE_DEPENDS base/*.h base/*.cpp engine/*.h engine/*.cpp ops/*.h
+     ops/*.cpp pipeline/*.h pipeline/*.cpp tools/*.h tools/*.cpp)
 
-add_library(pagc STATIC ${PAGC_ENGINE_SOURCES} ${PAGC_OPS_SOURCES} ${PAGC_PIPELINE_SOURCES}
-            ${PAGC_SHADER_SOURCES})
-add_library(pagc::pagc ALIAS pagc)
-target_include_directories(pagc PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)  # installed: include/pagc (cmake/PagcInstall.cmake)
+set(PAGC_LAYER_STAMP ${CMAKE_BINARY_DIR}/generated/layers.ok)
+add_custom_command(
+  OUTPUT ${PAGC_LAYER_STAMP}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DSTAMP=${PAGC_LAYER_STAMP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake
+  DEPENDS ${PAGC_LAYERED_FILES} ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake
+  COMMENT "Checking that no include goes up a layer"
+  VERBATIM)
+add_custom_target(pagc_layer_check DEPENDS ${PAGC_LAYER_STAMP})
+
+# Warnings for every layer. Vulkan structs are written VkX x{VK_STRUCTURE_TYPE_X} (the rest
+# value-initialised to zero), which -Wextra's missing-field-initializers flags at every one.
+set(PAGC_WARNINGS -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
+function(pagc_layer NAME)
+  add_library(${NAME} STATIC ${ARGN})
+  target_include_directories(${NAME} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)  # installed: include/pagc (cmake/PagcInstall.cmake)
+  target_compile_options(${NAME} PRIVATE ${PAGC_WARNINGS})
+  set_target_properties(${NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_dependencies(${NAME} pagc_layer_check)
+endfunction()
+
+pagc_layer(pagc_base ${PAGC_BASE_SOURCES})
+
+pagc_layer(pagc_engine ${PAGC_ENGINE_SOURCES} ${PAGC_SHADER_SOURCES})
 # volk's header dir is found again by pagcConfig.cmake on the consumer's side.
-target_include_directories(pagc SYSTEM PUBLIC $<BUILD_INTERFACE:${VOLK_INCLUDE_DIR}>)
-target_link_libraries(pagc PUBLIC Vulkan::Headers Eigen3::Eigen nlohmann_json::nlohmann_json
-                      ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
-target_compile_definitions(pagc PUBLIC VK_NO_PROTOTYPES)
-# Vulkan structs are written VkX x{VK_STRUCTURE_TYPE_X} (the rest value-initialised to zero), which
-# -Wextra's missing-field-initializers flags at every one.
-target_compile_options(pagc PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
-set_target_properties(pagc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(pagc_engine SYSTEM PUBLIC $<BUILD_INTERFACE:${VOLK_INCLUDE_DIR}>)
+target_link_libraries(pagc_engine PUBLIC pagc_base Vulkan::Headers ${CMAKE_DL_LIBS})
+target_compile_definitions(pagc_engine PUBLIC VK_NO_PROTOTYPES)
+
+pagc_layer(pagc_ops ${PAGC_OPS_SOURCES})
+target_link_libraries(pagc_ops PUBLIC pagc_engine Eigen3::Eigen)
+
+pagc_layer(pagc ${PAGC_PIPELINE_SOURCES})
+add_library(pagc::pagc ALIAS pagc)
+target_link_libraries(pagc PUBLIC pagc_ops Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 
 add_subdirectory(tools)
 include(cmake/PagcInstall.cmake)

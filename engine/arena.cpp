@@ -4,7 +4,7 @@
 #include <cstdlib>
 
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/vk_check.h"
 
 namespace pagc {

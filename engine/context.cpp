@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/limits_profile.h"
-#include "engine/log.h"
+#include "base/log.h"
 #include "engine/pipeline_cache_file.h"
 #include "engine/shader_registry.h"
 #include "engine/validation.h"

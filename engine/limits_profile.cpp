@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc {
 namespace {

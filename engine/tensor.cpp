@@ -1,7 +1,7 @@
 #include "engine/tensor.h"
 
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc {
 

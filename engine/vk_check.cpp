@@ -1,6 +1,6 @@
 #include "engine/vk_check.h"
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc {
 

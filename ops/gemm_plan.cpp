@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc::ops {
 namespace {

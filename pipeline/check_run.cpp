@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/recording.h"
 
 namespace pagc {

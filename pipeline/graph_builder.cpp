@@ -1,6 +1,6 @@
 #include "pipeline/graph_builder.h"
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "ops/channel_copy.h"
 #include "ops/gemm.h"
 #include "ops/layer_norm.h"

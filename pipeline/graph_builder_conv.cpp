@@ -1,5 +1,5 @@
 // GraphBuilder: the convolution nodes (Conv2d, BN-folded Conv2d, transposed conv).
-#include "engine/error.h"
+#include "base/error.h"
 #include "ops/batchnorm_fold.h"
 #include "ops/conv2d.h"
 #include "ops/conv_transpose2x2.h"

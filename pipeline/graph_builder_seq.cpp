@@ -1,5 +1,5 @@
 // GraphBuilder: the 1-D / decoder nodes (width upsampling, TransEn, mean, BN-folded linears).
-#include "engine/error.h"
+#include "base/error.h"
 #include "ops/batchnorm_fold.h"
 #include "ops/pano_upsample_w.h"
 #include "ops/reduce_mean.h"

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "ops/batchnorm_fold.h"
 #include "ops/conv2d.h"
 #include "ops/conv_transpose2x2.h"

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "engine/error.h"
-#include "engine/log.h"
+#include "base/error.h"
+#include "base/log.h"
 #include "pipeline/safetensors.h"
 #include "pipeline/seeded_weights.h"
 

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/room_polygon.h"
 
 namespace pagc {

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <set>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc {
 namespace {

@@ -1,6 +1,6 @@
 #include "pipeline/weight_store.h"
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/safetensors.h"
 
 namespace pagc {

@@ -101,3 +101,12 @@ endif()
 if(TARGET test_synth_cli AND TARGET pagc_synth)
   add_dependencies(test_synth_cli pagc_synth)
 endif()
+
+# The layer check (cmake/CheckLayers.cmake, run by every build) on a fixture with one upward
+# include: it must name that include and only that one.
+add_test(NAME layer_check_names_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/upward_include
+          -DSTAMP=${CMAKE_CURRENT_BINARY_DIR}/upward_include.ok -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+set_tests_properties(layer_check_names_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "engine/uses_ops.h: #include \"ops/gemm.h\" \\(layer engine may not include a layer above it\\)"
+  FAIL_REGULAR_EXPRESSION "fine.h")

@@ -15,7 +15,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/analytic_scenes.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/output/depth_mesh.h"

@@ -21,7 +21,7 @@
 
 #include "engine/arena.h"
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/image_input.h"
 #include "pipeline/pagcnet_model.h"
 #include "test_support.h"

@@ -21,7 +21,7 @@
 #include <random>
 
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/image_input.h"
 #include "pipeline/resample/bilinear_upsample.h"

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/irregular_annotation.h"
 
 using namespace pagc;

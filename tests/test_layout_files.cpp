@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/dataset_layouts.h"
 #include "pipeline/geometry/layout_corners.h"
 

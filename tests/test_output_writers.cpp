@@ -22,7 +22,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/analytic_scenes.h"
 #include "pipeline/geometry/layout_corners.h"
 #include "pipeline/geometry/layout_decode.h"

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <set>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/align/gravity_rotation.h"
 #include "pipeline/align/pano_rotation.h"
 #include "pipeline/geometry/conventions.h"

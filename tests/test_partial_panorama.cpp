@@ -14,7 +14,7 @@
 #include <cmath>
 #include <limits>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/api/result_resample.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/resample/partial_panorama.h"

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/log.h"
+#include "base/log.h"
 #include "engine/pipeline_cache_file.h"
 #include "ops/elementwise.h"
 #include "test_support.h"

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/analytic_scenes.h"
 #include "pipeline/geometry/layout_corners.h"
 #include "pipeline/geometry/layout_decode.h"

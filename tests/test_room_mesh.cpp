@@ -13,7 +13,7 @@
 #include <map>
 #include <sstream>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/analytic_scenes.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/geometry/room_mesh.h"

@@ -15,7 +15,7 @@
 #include <map>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/polygon_intersection.h"
 #include "pipeline/synth/manhattan_plan.h"
 #include "pipeline/synth/room_generator.h"

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/align/xmp_gpano.h"
 
 namespace pagc::align {

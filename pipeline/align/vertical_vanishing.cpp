@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/conventions.h"
 
 namespace pagc::align {

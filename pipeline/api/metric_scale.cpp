@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc {
 

@@ -9,7 +9,7 @@
 // Threads: an Engine may be shared by any number of Models and threads. A Model runs one
 // inference at a time: concurrent run() calls on one Model are serialised by its own lock (safe,
 // not parallel); use one Model per thread to run in parallel. Results are plain values.
-// Errors are pagc::Error (engine/error.h) with one line naming the problem.
+// Errors are pagc::Error (base/error.h) with one line naming the problem.
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/layout_decode.h"
 #include "pipeline/image_input.h"
 #include "pipeline/model_calibration.h"

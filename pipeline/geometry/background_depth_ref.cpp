@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/height_ratio.h"
 #include "pipeline/geometry/room_polygon.h"
 

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc::geometry {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/polygon_intersection.h"
 
 namespace pagc::geometry {

@@ -1,6 +1,6 @@
 #include "pipeline/geometry/prism_depth.h"
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc::geometry {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/polygon_intersection.h"
 #include "pipeline/geometry/prism_depth.h"
 

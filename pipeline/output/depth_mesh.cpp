@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/output/grid_check.h"
 

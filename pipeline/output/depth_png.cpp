@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/output/grid_check.h"
 #include "pipeline/output/png_file.h"
 

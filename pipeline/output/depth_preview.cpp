@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/height_ratio.h"
 #include "pipeline/output/grid_check.h"
 #include "pipeline/output/png_file.h"

@@ -1,6 +1,6 @@
 #include "pipeline/output/grid_check.h"
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc::output {
 

@@ -1,6 +1,6 @@
 #include "pipeline/output/layout_columns.h"
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc::output {
 

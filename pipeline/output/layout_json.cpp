@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <limits>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/output/atomic_file.h"
 

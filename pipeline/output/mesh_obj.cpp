@@ -3,7 +3,7 @@
 #include <charconv>
 #include <filesystem>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/output/atomic_file.h"
 
 namespace pagc::output {

@@ -6,7 +6,7 @@
 #include <iterator>
 #include <limits>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/output/atomic_file.h"
 #include "pipeline/output/grid_check.h"
 

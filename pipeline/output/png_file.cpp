@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/output/atomic_file.h"
 #include "pipeline/output/grid_check.h"
 

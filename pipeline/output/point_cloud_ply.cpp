@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/output/atomic_file.h"
 #include "pipeline/output/axis_convention.h"

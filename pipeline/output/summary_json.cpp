@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/output/atomic_file.h"
 
 namespace pagc::output {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/conventions.h"
 #include "pipeline/synth/procedural_noise.h"
 #include "pipeline/synth/surface_shading.h"

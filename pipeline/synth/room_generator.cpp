@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/synth/manhattan_plan.h"
 #include "pipeline/synth/synth_rng.h"
 

@@ -6,7 +6,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/height_ratio.h"
 #include "pipeline/output/atomic_file.h"
 #include "pipeline/output/corner_text.h"

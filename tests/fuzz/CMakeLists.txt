@@ -18,7 +18,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # Host sources the targets need, relative to the repository root. A new target whose code lives
 # elsewhere adds its sources (and find_package/link lines) here; keep Vulkan out.
 set(PAGC_FUZZ_HOST_SOURCES
-  engine/error.cpp
+  base/error.cpp
   pipeline/safetensors.cpp
   pipeline/safetensors_writer.cpp
   pipeline/model_config.cpp
@@ -33,9 +33,10 @@ set(PAGC_FUZZ_HOST_SOURCES
 )
 set(HOST_SOURCES "")
 foreach(SRC ${PAGC_FUZZ_HOST_SOURCES})
-  if(EXISTS ${PAGC_ROOT}/${SRC})
-    list(APPEND HOST_SOURCES ${PAGC_ROOT}/${SRC})
+  if(NOT EXISTS ${PAGC_ROOT}/${SRC})
+    message(FATAL_ERROR "fuzz host source ${SRC} does not exist (moved? update PAGC_FUZZ_HOST_SOURCES)")
   endif()
+  list(APPEND HOST_SOURCES ${PAGC_ROOT}/${SRC})
 endforeach()
 
 set(SAN_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)

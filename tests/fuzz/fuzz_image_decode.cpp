@@ -9,7 +9,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <vector>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/image_input.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

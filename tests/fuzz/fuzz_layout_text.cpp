@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/dataset_layouts.h"
 #include "pipeline/geometry/layout_corners.h"
 

@@ -12,7 +12,7 @@
 #include <cstdlib>
 
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/validation.h"
 
 namespace pagc::test {

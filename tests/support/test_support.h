@@ -7,7 +7,7 @@
 
 #include "engine/arena.h"
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/tensor.h"
 
 namespace pagc::test {

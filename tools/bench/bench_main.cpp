@@ -17,7 +17,7 @@
 
 #include "engine/arena.h"
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/recording.h"
 #include "tools/bench/bench_registry.h"
 #include "tools/bench/bench_stats.h"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/context.h"
-#include "engine/error.h"
+#include "base/error.h"
 #include "engine/profile_report.h"
 #include "engine/profile_table.h"
 #include "pipeline/pagcnet_model.h"

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/resample/bilinear_upsample.h"
 #include "pipeline/resample/edge_aware_upsample.h"
 #include "pipeline/resample/sample_grid.h"

@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/geometry/dataset_layouts.h"
 #include "pipeline/output/npy_writer.h"
 #include "tools/pagc/exit_codes.h"

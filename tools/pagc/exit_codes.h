@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 
 namespace pagc::cli {
 

@@ -6,7 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/image_input.h"
 #include "pipeline/output/npy_writer.h"
 #include "pipeline/output/png_file.h"

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/error.h"
+#include "base/error.h"
 #include "pipeline/synth/sample_files.h"
 #include "pipeline/synth/synth_sample.h"
 
