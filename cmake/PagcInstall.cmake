@@ -14,6 +14,9 @@ foreach(HDR ${PAGC_PUBLIC_HEADERS})
   install(FILES ${CMAKE_SOURCE_DIR}/${HDR} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/${DIR})
 endforeach()
 
+# The generated shader ids (engine/pipeline.h names shaders through them).
+install(FILES ${CMAKE_BINARY_DIR}/generated/shaders/shader_ids.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/shaders)
+
 install(TARGETS pagc_base pagc_engine pagc_ops pagc EXPORT pagcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc)

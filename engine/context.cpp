@@ -481,8 +481,8 @@ const Pipeline& Context::pipeline(const PipelineDesc& desc) {
   std::lock_guard<std::mutex> lock(pipelines_mutex_);
   if (auto it = pipelines_.find(key); it != pipelines_.end()) return *it->second;
 
-  const shaders::ShaderBlob* blob = shaders::find(desc.shader.c_str());
-  if (!blob) throw Error(ErrorKind::Internal, "no embedded shader named '" + desc.shader + "'");
+  if (desc.shader >= ShaderId::count) throw Error(ErrorKind::Internal, "a pipeline description without a shader");
+  const shaders::ShaderBlob* blob = &shaders::blob(desc.shader);
   auto p = std::make_unique<Pipeline>();
   p->desc = desc;
 
@@ -535,7 +535,7 @@ const Pipeline& Context::pipeline(const PipelineDesc& desc) {
   VkResult r = vkCreateComputePipelines(device_, cache_, 1, &ci, nullptr, &p->pipeline);
   p->create_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   vkDestroyShaderModule(device_, module, nullptr);
-  vk_check(r, ("vkCreateComputePipelines(" + desc.shader + ")").c_str());
+  vk_check(r, (std::string("vkCreateComputePipelines(") + desc.shader_name() + ")").c_str());
   if (env_flag("PAGC_LOG_PIPELINES", false))
     std::fprintf(stderr, "pagc: pipeline %s: %.0f ms\n", key.c_str(), p->create_ms);
   const Pipeline& ref = *p;

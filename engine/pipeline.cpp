@@ -3,6 +3,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "base/error.h"
+
 namespace pagc {
 
 PipelineDesc& PipelineDesc::constant_f(uint32_t id, float value) {
@@ -13,7 +15,7 @@ PipelineDesc& PipelineDesc::constant_f(uint32_t id, float value) {
 
 std::string PipelineDesc::key() const {
   std::ostringstream s;
-  s << shader << "|b";
+  s << shader_name() << "|b";
   for (BindKind k : bindings) s << static_cast<int>(k);
   s << "|p" << push_size << "|s";
   for (const auto& [id, v] : spec) s << id << "=" << v << ",";
@@ -24,7 +26,11 @@ PipelineDesc with_storage_reads(PipelineDesc desc) {
   if (!uses_texel_reads(desc)) return desc;
   for (BindKind& b : desc.bindings)
     if (b == BindKind::UniformTexel) b = BindKind::Storage;
-  desc.shader += ".storage";
+  const ShaderId storage = shaders::storage_build(desc.shader);
+  if (storage == ShaderId::count)
+    throw Error(ErrorKind::Internal, std::string("shader ") + desc.shader_name() +
+                                         " reads texel buffers but has no .storage build (include read4.glsl)");
+  desc.shader = storage;
   return desc;
 }
 

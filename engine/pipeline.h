@@ -8,7 +8,11 @@
 #include <utility>
 #include <vector>
 
+#include "engine/shader_registry.h"
+
 namespace pagc {
+
+using shaders::ShaderId;
 
 enum class BindKind {
   Storage,       // storage buffer (SSBO)
@@ -16,7 +20,7 @@ enum class BindKind {
 };
 
 struct PipelineDesc {
-  std::string shader;                                // shaders/<shader>.comp
+  ShaderId shader = ShaderId::count;                 // shaders/<name>.comp (ShaderId::<name>)
   std::vector<BindKind> bindings;                    // binding i of set 0
   std::vector<std::pair<uint32_t, uint32_t>> spec;   // (constant_id, 32-bit value)
   uint32_t push_size = 0;                            // bytes of the push-constant block
@@ -27,11 +31,13 @@ struct PipelineDesc {
   }
   PipelineDesc& constant_f(uint32_t id, float value);
   std::string key() const;
+  const char* shader_name() const { return shaders::name(shader); }
 };
 
 // The same kernel with every UniformTexel binding read as a vec4 storage buffer instead: the
 // shader's ".storage" build (shaders/read4.glsl), for devices where a binding exceeds
 // maxTexelBufferElements. Indices and results are the same; only the descriptor type changes.
+// An Internal error when the shader has texel inputs but no storage build.
 PipelineDesc with_storage_reads(PipelineDesc desc);
 // Whether `desc` reads through any texel buffer.
 bool uses_texel_reads(const PipelineDesc& desc);

@@ -139,7 +139,7 @@ void Recording::dispatch(const Dispatch& d) {
   const Pipeline& p = *d.pipeline;
   if (d.bindings.size() != p.desc.bindings.size())
     throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': " + std::to_string(d.bindings.size()) +
-                                         " bindings given, pipeline " + p.desc.shader + " has " +
+                                         " bindings given, pipeline " + p.desc.shader_name() + " has " +
                                          std::to_string(p.desc.bindings.size()));
   if (d.push.size() != p.desc.push_size)
     throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': push constants size mismatch");

@@ -1,18 +1,26 @@
 #pragma once
-// SPIR-V of every shaders/*.comp, embedded at build time (cmake/EmbedShaders.cmake).
+// SPIR-V of every shaders/*.comp, embedded at build time (cmake/EmbedShaders.cmake), named by the
+// generated ShaderId enum (shaders/shader_ids.h in the build tree): a shader that does not exist
+// is a compile error, not a failure on first use.
 #include <cstddef>
 #include <cstdint>
+
+#include "shaders/shader_ids.h"
 
 namespace pagc::shaders {
 
 struct ShaderBlob {
-  const char* name;  // file name without .comp
+  const char* name;  // file name without .comp (".storage" appended for a storage build)
   const uint32_t* words;
   size_t word_count;
 };
 
-// nullptr when no shader has that name.
-const ShaderBlob* find(const char* name);
+// The module of `id` (id < ShaderId::count).
+const ShaderBlob& blob(ShaderId id);
+// Its file name, for messages and cache keys; "(no shader)" for ShaderId::count.
+const char* name(ShaderId id);
+// The .storage build of a shader that includes read4.glsl, else ShaderId::count.
+ShaderId storage_build(ShaderId id);
 // Null-terminated table of all embedded shaders.
 const ShaderBlob* all();
 

@@ -18,7 +18,7 @@ BackgroundFusion::BackgroundFusion(Context& ctx, const Params& params) : params_
   require(std::isfinite(p.depth_max) && p.depth_max > 0, kOp, "depth_max must be positive and finite");
   require(std::isfinite(p.w_max) && p.w_max >= 0 && p.w_max <= 1, kOp, "w_max must lie in [0, 1]");
   PipelineDesc desc;
-  desc.shader = "background_fusion";
+  desc.shader = ShaderId::background_fusion;
   desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel,
                    BindKind::UniformTexel, BindKind::Storage,      BindKind::Storage,      BindKind::Storage,
                    BindKind::Storage};

@@ -20,7 +20,7 @@ ChannelCopy::ChannelCopy(Context& ctx, const Params& params) : params_(normalise
             "slice [" + std::to_string(s->offset) + ", +" + std::to_string(p.channels) + ") exceeds row stride " +
                 std::to_string(s->ld));
   PipelineDesc d;
-  d.shader = "channel_copy";
+  d.shader = ShaderId::channel_copy;
   d.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage};
   d.push_size = 16;
   d.constant(0, p.channels).constant(1, p.a.ld).constant(2, p.b.ld).constant(3, p.dst.ld).constant(4, p.add);

@@ -164,7 +164,7 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
   desc.bindings = {BindKind::Storage, BindKind::UniformTexel, BindKind::Storage, BindKind::Storage};
   desc.push_size = 20;
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) {
-    desc.shader = "conv2d_depthwise";
+    desc.shader = ShaderId::conv2d_depthwise;
     desc.bindings[1] = BindKind::Storage;
     desc.push_size = 8;
     const uint32_t v[] = {uint32_t(p.H),  uint32_t(p.W),  uint32_t(p.Cin), uint32_t(p.ldi), uint32_t(ho_),
@@ -175,7 +175,7 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
     pipeline_ = &ctx.pipeline(desc);
     return;
   }
-  desc.shader = plan_.texel ? "conv2d" : "conv2d_ssbo";
+  desc.shader = plan_.texel ? ShaderId::conv2d : ShaderId::conv2d_ssbo;
   if (plan_.texel) desc.bindings[0] = BindKind::UniformTexel;
   const uint32_t v[] = {plan_.wg,       uint32_t(p.H),  uint32_t(p.W),  uint32_t(p.ldi),   uint32_t(ho_),
                         uint32_t(wo_),  uint32_t(p.kw), uint32_t(p.sh), uint32_t(p.sw),    uint32_t(p.ph),

@@ -33,7 +33,7 @@ ConvTranspose2x2::ConvTranspose2x2(Context& ctx, const Params& params)
     : params_(normalised(params)), gemm_(ctx, gemm_params(params_)) {
   const Params& p = params_;
   PipelineDesc desc;
-  desc.shader = "conv_transpose2x2_scatter";
+  desc.shader = ShaderId::conv_transpose2x2_scatter;
   desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage};
   desc.push_size = 8;
   desc.constant(0, p.Cout).constant(1, p.W).constant(2, p.ldc).constant(3, p.bias);

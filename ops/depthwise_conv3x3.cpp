@@ -15,7 +15,7 @@ DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params) : params_
   // 8 rows per invocation: (8 + 2)·3 input + 10 weight/bias fetches per 72 vec4 multiply-adds.
   rows_per_lane_ = static_cast<uint32_t>(p.H < 8 ? p.H : 8);
   PipelineDesc desc;
-  desc.shader = "depthwise_conv3x3";
+  desc.shader = ShaderId::depthwise_conv3x3;
   desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage};
   desc.constant(0, static_cast<uint32_t>(p.H)).constant(1, static_cast<uint32_t>(p.W));
   desc.constant(2, static_cast<uint32_t>(p.C)).constant(3, static_cast<uint32_t>(p.act));

@@ -16,7 +16,7 @@ float reference_activation(float v, Activation act) {
 
 Elementwise::Elementwise(Context& ctx, const Params& params) : params_(params) {
   PipelineDesc desc;
-  desc.shader = "elementwise";
+  desc.shader = ShaderId::elementwise;
   desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage};
   desc.push_size = 12;
   desc.constant(0, static_cast<uint32_t>(params.kind)).constant(1, static_cast<uint32_t>(params.act));

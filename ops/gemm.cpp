@@ -17,7 +17,7 @@ Gemm::Params normalised(Gemm::Params p) {
 uint32_t u32(int64_t v) { return static_cast<uint32_t>(v); }
 
 // gemm.comp and gemm_tiled.comp share bindings and constants.
-PipelineDesc generic_desc(const Gemm::Params& p, const char* shader) {
+PipelineDesc generic_desc(const Gemm::Params& p, ShaderId shader) {
   PipelineDesc desc;
   desc.shader = shader;
   desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage, BindKind::Storage,
@@ -30,7 +30,7 @@ PipelineDesc generic_desc(const Gemm::Params& p, const char* shader) {
 
 PipelineDesc broadcast_desc(const Gemm::Params& p, const GemmPlan& plan, uint32_t ns) {
   PipelineDesc desc;
-  desc.shader = "gemm_broadcast";
+  desc.shader = ShaderId::gemm_broadcast;
   desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage, BindKind::Storage,
                    BindKind::Storage};
   desc.push_size = 24;
@@ -66,7 +66,7 @@ Gemm::Gemm(Context& ctx, const Params& params, GemmVariant variant) : ctx_(&ctx)
                                                  std::to_string(p.K) + ") exceeds lda " + std::to_string(p.lda));
   require(p.c_offset + p.N <= p.ldc, "gemm", "C slice exceeds ldc");
   require(!p.residual || p.r_offset + p.N <= p.ldr, "gemm", "residual slice exceeds ldr");
-  generic_desc_ = generic_desc(p, "gemm");
+  generic_desc_ = generic_desc(p, ShaderId::gemm);
 
   GemmLayout layout{p.M, p.N, p.K, p.lda, p.a_offset, p.ldc, p.c_offset, p.ldr, p.r_offset, p.residual};
   plan_ = plan_gemm(ctx.caps(), layout, variant);
@@ -80,7 +80,7 @@ Gemm::Gemm(Context& ctx, const Params& params, GemmVariant variant) : ctx_(&ctx)
       if (plan_.tail_ns) tail_pipeline_ = &ctx.pipeline(desc(plan_.tail_ns));
       break;
     }
-    case GemmVariant::Tiled: pipeline_ = &ctx.pipeline(generic_desc(p, "gemm_tiled")); break;
+    case GemmVariant::Tiled: pipeline_ = &ctx.pipeline(generic_desc(p, ShaderId::gemm_tiled)); break;
     default: pipeline_ = &ctx.pipeline(generic_desc_); break;
   }
 }

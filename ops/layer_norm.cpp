@@ -28,7 +28,7 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
   desc.constant(0, static_cast<uint32_t>(p.C)).constant_f(1, p.eps);
   if (variant_ == Variant::RowPerLane) {
     texel_ = p.C % 4 == 0;
-    desc.shader = texel_ ? "layer_norm" : "layer_norm_scalar";
+    desc.shader = texel_ ? ShaderId::layer_norm : ShaderId::layer_norm_scalar;
     desc.bindings = {texel_ ? BindKind::UniformTexel : BindKind::Storage, BindKind::Storage, BindKind::Storage,
                      BindKind::Storage};
     storage_reads_ = texel_ && !ctx.caps().texel_binding_fits(4ull * p.N * p.C);
@@ -37,7 +37,7 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
     uint32_t tpr = 1;
     while (tpr < 128 && tpr * 8 < p.C) tpr *= 2;
     rows_per_wg_ = 128 / tpr;
-    desc.shader = "layer_norm_coop";
+    desc.shader = ShaderId::layer_norm_coop;
     desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage, BindKind::Storage};
     desc.constant(2, tpr);
   }

@@ -80,7 +80,7 @@ MultiHeadAttention::MultiHeadAttention(Context& ctx, const Params& params) : par
   gemms_.emplace_back(ctx, g);
 
   PipelineDesc desc;
-  desc.shader = "attention_softmax";
+  desc.shader = ShaderId::attention_softmax;
   desc.bindings = {BindKind::Storage};
   desc.push_size = 4;
   desc.constant(0, L).constant(1, L).constant(2, s_.s_head);

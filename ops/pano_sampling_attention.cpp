@@ -79,7 +79,7 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
                 (tokens * 18) % 4 == 0;
   const BindKind qk = texel_path_ ? BindKind::UniformTexel : BindKind::Storage;
   PipelineDesc desc;
-  desc.shader = texel_path_ ? "pano_sampling_attention_texel" : "pano_sampling_attention";
+  desc.shader = texel_path_ ? ShaderId::pano_sampling_attention_texel : ShaderId::pano_sampling_attention;
   desc.bindings = {BindKind::UniformTexel, qk, qk, qk, BindKind::Storage};
   auto u = [](int64_t v) { return static_cast<uint32_t>(v); };
   desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, u(p.heads)).constant(3, u(ch)).constant(4, u(chunk_));

@@ -38,7 +38,7 @@ PanoUpsampleW::PanoUpsampleW(Context& ctx, const Params& params) : params_(norma
   require(out_floats() < (int64_t(1) << 32), kOp, "output exceeds 2^32 floats");
   vec4_ = p.C % 4 == 0 && p.ldc % 4 == 0 && p.c_offset % 4 == 0;
   PipelineDesc desc;
-  desc.shader = "pano_upsample_w";
+  desc.shader = ShaderId::pano_upsample_w;
   desc.bindings = {BindKind::Storage, BindKind::Storage};
   desc.push_size = 8;
   desc.constant(0, p.C).constant(1, p.W).constant(2, p.s).constant(3, p.halo).constant(4, vec4_);

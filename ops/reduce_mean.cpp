@@ -18,7 +18,7 @@ ReduceMean::ReduceMean(Context& ctx, const Params& params) : params_(params) {
               ", the longest reduction this driver runs in one pass (it ends loops after " + std::to_string(cap) +
               " iterations)");
   PipelineDesc desc;
-  desc.shader = "reduce_mean";
+  desc.shader = ShaderId::reduce_mean;
   desc.bindings = {BindKind::Storage, BindKind::Storage};
   desc.push_size = 4;
   desc.constant(0, static_cast<uint32_t>(p.L)).constant(1, static_cast<uint32_t>(p.C));

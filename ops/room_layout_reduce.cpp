@@ -55,7 +55,7 @@ RoomLayoutReduce::RoomLayoutReduce(Context& ctx, const Params& params) : params_
                                             std::to_string(ctx.caps().max_compute_shared_memory));
 
   PipelineDesc desc;
-  desc.shader = "room_layout_reduce";
+  desc.shader = ShaderId::room_layout_reduce;
   desc.bindings.assign(8, BindKind::Storage);
   desc.push_size = 4;
   desc.constant(0, static_cast<uint32_t>(p.W))

@@ -21,7 +21,7 @@ UpsampleNearest2x::UpsampleNearest2x(Context& ctx, const Params& params) : param
   require(4 * p.H * p.W * p.ldc < (int64_t(1) << 32), kOp, "output exceeds 2^32 floats");
   vec4_ = p.C % 4 == 0 && p.ldc % 4 == 0 && p.c_offset % 4 == 0;
   PipelineDesc desc;
-  desc.shader = "upsample_nearest2x";
+  desc.shader = ShaderId::upsample_nearest2x;
   desc.bindings = {BindKind::Storage, BindKind::Storage};
   desc.push_size = 8;
   desc.constant(0, p.C).constant(1, p.W).constant(2, p.ldc).constant(3, vec4_);

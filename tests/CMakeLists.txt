@@ -110,3 +110,10 @@ add_test(NAME layer_check_names_an_upward_include
 set_tests_properties(layer_check_names_an_upward_include PROPERTIES
   PASS_REGULAR_EXPRESSION "engine/uses_ops.h: #include \"ops/gemm.h\" \\(layer engine may not include a layer above it\\)"
   FAIL_REGULAR_EXPRESSION "fine.h")
+
+# A misspelt shader name is a compile error: the compiler, run on tests/compile_fail, must name it.
+add_test(NAME compile_fail_wrong_shader_name
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -DVK_NO_PROTOTYPES -I${CMAKE_SOURCE_DIR}
+          -I${CMAKE_BINARY_DIR}/generated -I${VOLK_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/wrong_shader_name.cpp)
+set_tests_properties(compile_fail_wrong_shader_name PROPERTIES
+  PASS_REGULAR_EXPRESSION "background_fuison.*is not a member of .*ShaderId")

@@ -157,3 +157,29 @@ TEST(Recording, ValidationCatchesAMissingBarrier) {
   unsetenv("PAGC_DISABLE_BARRIERS");
   EXPECT_GE(test::absorb_validation_messages(), 1u) << "sync validation did not report the hazard";
 }
+
+// with_storage_reads: the .storage build of a shader that includes read4.glsl, its texel bindings
+// turned into storage ones; a shader with texel inputs but no such build is an Internal error.
+TEST(Recording, WithStorageReadsPicksTheStorageBuild) {
+  PipelineDesc d;
+  d.shader = ShaderId::gemm_broadcast;
+  d.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage};
+  const PipelineDesc s = with_storage_reads(d);
+  EXPECT_EQ(s.shader, ShaderId::gemm_broadcast_storage);
+  EXPECT_STREQ(s.shader_name(), "gemm_broadcast.storage");
+  EXPECT_EQ(s.bindings, (std::vector<BindKind>{BindKind::Storage, BindKind::Storage, BindKind::Storage}));
+  EXPECT_FALSE(uses_texel_reads(s));
+  PipelineDesc plain;
+  plain.shader = ShaderId::gemm;
+  plain.bindings = {BindKind::Storage};
+  EXPECT_EQ(with_storage_reads(plain).shader, ShaderId::gemm);  // nothing to change
+  plain.bindings = {BindKind::UniformTexel};
+  try {
+    with_storage_reads(plain);
+    ADD_FAILURE() << "no error for a shader without a .storage build";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Internal);
+    EXPECT_NE(std::string(e.what()).find("gemm reads texel buffers but has no .storage build"), std::string::npos)
+        << e.what();
+  }
+}
