@@ -11,6 +11,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::error_of;
 using ops::BatchNormStats;
 using ops::Conv2d;
 
@@ -115,14 +116,6 @@ TEST(BatchNormFold, KnownValues) {
 }
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 }  // namespace
 
 TEST(BatchNormFold, BadInputsAreClearErrors) {

@@ -14,6 +14,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::expect_error;
 using ops::Activation;
 using ops::Conv1d;
 
@@ -152,14 +153,6 @@ TEST(Conv1d, FedByPanoUpsampleWithHalo) {
 
 TEST(Conv1d, BadShapesAreClearErrors) {
   auto& ctx = test::context();
-  auto expect_error = [](auto&& f, const std::string& text) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   expect_error([&] { Conv1d(ctx, {8, 4, 4, 5}); }, "conv1d: kernel size must be 1 or 3, got 5");
   expect_error([&] { Conv1d(ctx, {0, 4, 4, 3}); }, "L, Cin, Cout must be positive, got L=0 Cin=4 Cout=4");
   expect_error([&] { Conv1d(ctx, {8, 4, 4, 3, false, Activation::None, 6, 4}); }, "output slice [4, +4) exceeds ldc 6");

@@ -13,6 +13,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::error_of;
 using ops::Activation;
 using ops::Conv2d;
 using ops::Padding;
@@ -287,14 +288,6 @@ TEST(Conv2d, StorageReadsPastTheTexelLimit) {
 }
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 }  // namespace
 
 TEST(Conv2d, BadShapesAreClearErrors) {

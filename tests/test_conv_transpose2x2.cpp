@@ -10,6 +10,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::expect_error;
 using ops::Activation;
 using ops::ConvTranspose2x2;
 
@@ -118,14 +119,6 @@ TEST(ConvTranspose2x2, ScatterPathFollowsAlignment) {
 
 TEST(ConvTranspose2x2, BadShapesAreClearErrors) {
   auto& ctx = test::context();
-  auto expect_error = [](auto&& f, const std::string& text) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   expect_error([&] { ConvTranspose2x2(ctx, {4, 4, 8, 16, 20, 8, true, Activation::None}); },
                "conv_transpose2x2: output slice [8, +16) exceeds ldc 20");
   expect_error([&] { ConvTranspose2x2(ctx, {0, 4, 8, 16, 0, 0, true, Activation::None}); },

@@ -11,6 +11,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::error_of;
 using ops::Activation;
 using ops::DepthwiseConv3x3;
 
@@ -127,14 +128,6 @@ TEST(DepthwiseConv3x3, StorageReadsPastTheTexelLimit) {
 }
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 }  // namespace
 
 TEST(DepthwiseConv3x3, BadShapesAreClearErrors) {

@@ -10,6 +10,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::error_of;
 using ops::LayerNorm;
 
 namespace {
@@ -100,14 +101,6 @@ TEST(LayerNorm, AutoPicksRowPerLaneOnCpuDrivers) {
 }
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 }  // namespace
 
 TEST(LayerNorm, BadShapesAreClearErrors) {

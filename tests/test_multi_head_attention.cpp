@@ -10,6 +10,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::expect_error;
 using ops::MultiHeadAttention;
 
 namespace {
@@ -70,14 +71,6 @@ TEST(MultiHeadAttention, PeakedSoftmaxStaysStable) {
 
 TEST(MultiHeadAttention, BadShapesAreClearErrors) {
   auto& ctx = test::context();
-  auto expect_error = [](auto&& f, const std::string& text) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   expect_error([&] { MultiHeadAttention(ctx, {16, 30, 8}); }, "multi_head_attention: d = 30 is not divisible by heads = 8");
   expect_error([&] { MultiHeadAttention(ctx, {0, 32, 8}); }, "L, d, heads must be positive, got L=0 d=32 heads=8");
   MultiHeadAttention op(ctx, {4, 16, 2});

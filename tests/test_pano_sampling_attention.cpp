@@ -30,6 +30,7 @@
 #endif
 
 using namespace pagc;
+using test::error_of;
 using ops::PanoSamplingAttention;
 using Params = PanoSamplingAttention::Params;
 
@@ -555,14 +556,6 @@ INSTANTIATE_TEST_SUITE_P(Runs, PsaGolden, testing::Values("tiny64", "small128"))
 // ---- errors -----------------------------------------------------------------------------------
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 }  // namespace
 
 TEST(Psa, TexelPathWhereverWholeTexels) {

@@ -11,6 +11,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::expect_error;
 using ops::PanoUpsampleW;
 
 namespace {
@@ -132,14 +133,6 @@ TEST(PanoUpsampleW, BothPathsRun) {
 
 TEST(PanoUpsampleW, BadShapesAreClearErrors) {
   auto& ctx = test::context();
-  auto expect_error = [](auto&& f, const std::string& text) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   expect_error([&] { PanoUpsampleW(ctx, {1, 4, 2, 0, 0}); }, "pano_upsample_w: scale s must be in [1, 1024], got 0");
   expect_error([&] { PanoUpsampleW(ctx, {1, 4, 2, 2, 9}); }, "halo 9 must be in [0, s·W = 8]");
   expect_error([&] { PanoUpsampleW(ctx, {1, 0, 2, 2, 0}); }, "H, W, C must be positive, got {1,0,2}");

@@ -7,6 +7,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::expect_error;
 using ops::ReduceMean;
 
 namespace {
@@ -60,14 +61,6 @@ TEST(ReduceMean, SmallExactCases) {
 
 TEST(ReduceMean, BadShapesAreClearErrors) {
   auto& ctx = test::context();
-  auto expect_error = [](auto&& f, const std::string& text) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   expect_error([&] { ReduceMean(ctx, {1, 0, 4}); }, "reduce_mean: outer, L, C must be positive, got {1,0,4}");
   if (ctx.caps().quirks.loop_iteration_cap)
     expect_error([&] { ReduceMean(ctx, {1, 2000000, 1}); }, "L = 2000000 exceeds 1048320");

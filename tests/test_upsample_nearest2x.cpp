@@ -9,6 +9,7 @@
 #include "test_support.h"
 
 using namespace pagc;
+using test::expect_error;
 using ops::UpsampleNearest2x;
 
 namespace {
@@ -69,14 +70,6 @@ TEST(UpsampleNearest2x, RepeatsEachPixelOverTwoByTwo) {
 
 TEST(UpsampleNearest2x, BadShapesAreClearErrors) {
   auto& ctx = test::context();
-  auto expect_error = [](auto&& f, const std::string& text) {
-    try {
-      f();
-      ADD_FAILURE() << "no error, expected: " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
-  };
   expect_error([&] { UpsampleNearest2x(ctx, {2, 2, 8, 8, 4}); },
                "upsample_nearest2x: output slice [4, +8) exceeds ldc 8");
   expect_error([&] { UpsampleNearest2x(ctx, {2, 0, 8, 0, 0}); }, "H, W, C must be positive, got {2,0,8}");

@@ -2,6 +2,7 @@
 // Helpers for every test: one shared Vulkan context per test process (validation layer on when
 // installed), random data, NaN-filled outputs and the relative L2 error.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b);
 // $PAGC_SHARED_DIR (the shared/ folder beside the project), or "" when it does not exist.
 std::string shared_dir();
 std::string source_dir();
+
+// The message of the pagc::Error that f throws, or "no error" when it returns.
+std::string error_of(const std::function<void()>& f);
+// f must throw a pagc::Error whose message contains `text`; a test failure otherwise.
+void expect_error(const std::function<void()>& f, const std::string& text);
 
 // Validation messages raised so far in this test are expected (a test that provokes them on
 // purpose); the harness then does not fail the test for them. Returns how many there were.
