@@ -30,16 +30,22 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 include(cmake/EmbedShaders.cmake)
 pagc_embed_shaders(PAGC_SHADER_SOURCES ${CMAKE_SOURCE_DIR}/shaders)
 
-# One static library per layer, each linking only the layers below it (docs/ARCHITECTURE.md):
-#   pagc_base (errors, logging) <- pagc_engine (Vulkan runtime, embedded shaders)
-#   <- pagc_ops (one class per layer) <- pagc (the network, PA-BDR, the panorama library, the API)
-# and the tools on top. cmake/CheckLayers.cmake fails the build on an include that goes up.
-file(GLOB_RECURSE PAGC_BASE_SOURCES CONFIGURE_DEPENDS base/*.cpp)
-file(GLOB_RECURSE PAGC_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
-file(GLOB_RECURSE PAGC_OPS_SOURCES CONFIGURE_DEPENDS ops/*.cpp)
-file(GLOB_RECURSE PAGC_PIPELINE_SOURCES CONFIGURE_DEPENDS pipeline/*.cpp)
-file(GLOB_RECURSE PAGC_LAYERED_FILES CONFIGURE_DEPENDS base/*.h base/*.cpp engine/*.h engine/*.cpp ops/*.h
-     ops/*.cpp pipeline/*.h pipeline/*.cpp tools/*.h tools/*.cpp)
+# One static library per layer, each linking only the layers it may use (docs/ARCHITECTURE.md):
+#   pagc_base      errors, logging
+#   pagc_engine    Vulkan runtime, embedded shaders            (base)
+#   pagc_ops       one class per layer                          (engine)
+#   pagc_panorama  the CPU panorama library: geometry, layout, align, resample, writers (base)
+#   pagc_network   the network: graph, builder, weights, model, the GPU fusion stage (ops, panorama)
+#   pagc           the public API                               (network, panorama)
+#   pagc_synthetic, pagc_metrics  synthetic rooms and scores, for the tools (panorama)
+# and the tools on top. cmake/CheckLayers.cmake fails the build on an include a layer may not use.
+set(PAGC_LAYER_DIRS base engine ops panorama network api synth metrics tools)
+foreach(DIR ${PAGC_LAYER_DIRS})
+  string(TOUPPER ${DIR} UP)
+  file(GLOB_RECURSE PAGC_${UP}_SOURCES CONFIGURE_DEPENDS ${DIR}/*.cpp)
+  file(GLOB_RECURSE FILES CONFIGURE_DEPENDS ${DIR}/*.h ${DIR}/*.cpp)
+  list(APPEND PAGC_LAYERED_FILES ${FILES})
+endforeach()
 
 set(PAGC_LAYER_STAMP ${CMAKE_BINARY_DIR}/generated/layers.ok)
 add_custom_command(
@@ -75,9 +81,21 @@ target_compile_definitions(pagc_engine PUBLIC VK_NO_PROTOTYPES)
 pagc_layer(pagc_ops ${PAGC_OPS_SOURCES})
 target_link_libraries(pagc_ops PUBLIC pagc_engine Eigen3::Eigen)
 
-pagc_layer(pagc ${PAGC_PIPELINE_SOURCES})
+pagc_layer(pagc_panorama ${PAGC_PANORAMA_SOURCES})
+target_link_libraries(pagc_panorama PUBLIC pagc_base Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+
+pagc_layer(pagc_network ${PAGC_NETWORK_SOURCES})
+target_link_libraries(pagc_network PUBLIC pagc_ops pagc_panorama nlohmann_json::nlohmann_json)
+
+pagc_layer(pagc ${PAGC_API_SOURCES})
 add_library(pagc::pagc ALIAS pagc)
-target_link_libraries(pagc PUBLIC pagc_ops Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_link_libraries(pagc PUBLIC pagc_network pagc_panorama)
+
+pagc_layer(pagc_synthetic ${PAGC_SYNTH_SOURCES})
+target_link_libraries(pagc_synthetic PUBLIC pagc_panorama)
+
+pagc_layer(pagc_metrics ${PAGC_METRICS_SOURCES})
+target_link_libraries(pagc_metrics PUBLIC pagc_panorama)
 
 add_subdirectory(tools)
 include(cmake/PagcInstall.cmake)

@@ -1,5 +1,5 @@
 # cmake --install: the layers' static libraries (pagc links the ones below it), every header of
-# base/ engine/ ops/ pipeline/ (under include/pagc/, so "pipeline/api/pagc.h" resolves with include/pagc on the path), the pagc and
+# base/ engine/ ops/ panorama/ network/ api/ (under include/pagc/, so "api/pagc.h" resolves with include/pagc on the path), the pagc and
 # pagc-bench binaries, and a CMake package: find_package(pagc) then link pagc::pagc.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -8,7 +8,7 @@ set(PAGC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pagc)
 
 # Headers keep their paths relative to the source root.
 file(GLOB_RECURSE PAGC_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
-     base/*.h engine/*.h ops/*.h pipeline/*.h)
+     base/*.h engine/*.h ops/*.h panorama/*.h network/*.h api/*.h)
 foreach(HDR ${PAGC_PUBLIC_HEADERS})
   get_filename_component(DIR ${HDR} DIRECTORY)
   install(FILES ${CMAKE_SOURCE_DIR}/${HDR} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/${DIR})
@@ -17,7 +17,7 @@ endforeach()
 # The generated shader ids (engine/pipeline.h names shaders through them).
 install(FILES ${CMAKE_BINARY_DIR}/generated/shaders/shader_ids.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/shaders)
 
-install(TARGETS pagc_base pagc_engine pagc_ops pagc EXPORT pagcTargets
+install(TARGETS pagc_base pagc_engine pagc_ops pagc_panorama pagc_network pagc EXPORT pagcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc)
 install(TARGETS pagc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

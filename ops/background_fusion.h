@@ -3,7 +3,7 @@
 // validity (§3.6), the fusion weight w = w_max·σ(z_bg)·[z_ir ≤ 0]·valid (§5.1) and the fused depth
 // D_f = w·D_b + (1 − w)·D_p, from D_p, the logits, the row table and the room scalars buffer that
 // RoomLayoutReduce wrote (h_c, ρ(x), per-column h_u). Steps (8)–(10) of
-// pipeline/geometry/background_depth_ref.h. Where D_b is invalid: w = 0, D_b = D_p, D_f = D_p.
+// panorama/geometry/background_depth_ref.h. Where D_b is invalid: w = 0, D_b = D_p, D_f = D_p.
 #include <optional>
 
 #include "engine/context.h"

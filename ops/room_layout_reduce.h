@@ -4,7 +4,7 @@
 // column validity, h(x), h_geo, h_c, κ, h_u and the per-column wall range ρ(x), written to a room
 // scalars buffer (ops/room_scalars.h) that BackgroundFusion reads. No host round trip: it records
 // into the inference's command buffer like any op. The double-precision reference is
-// pipeline/geometry/background_depth_ref.h (steps (1)–(7)); tests/test_background_depth_gpu.cpp
+// panorama/geometry/background_depth_ref.h (steps (1)–(7)); tests/test_background_depth_gpu.cpp
 // compares the two.
 #include <optional>
 

@@ -47,7 +47,7 @@ constexpr int64_t column_offset(Column c, int64_t width) { return kHeaderFloats 
 enum HostWall : uint32_t { kHostKappa = 0, kHostMode = 1, kHostHeaderFloats = 4 };
 constexpr int64_t host_wall_floats(int64_t width) { return kHostHeaderFloats + width; }
 
-// Row table, H×4 floats, made once on the host from double (pipeline/geometry/conventions.h):
+// Row table, H×4 floats, made once on the host from double (panorama/geometry/conventions.h):
 //   (sin φ(y), cos φ(y), φ↑(y), φ↓(y)), sin/cos rounded to nearest, φ↑ the smallest float ≥ φ(y),
 //   φ↓ the largest float ≤ φ(y) (boundary rows are found by exact comparisons against these).
 constexpr int64_t row_table_floats(int64_t height) { return 4 * height; }

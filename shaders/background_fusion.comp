@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "read4.glsl"
 // Background depth, validity, fusion weight and fused depth per pixel (GEOMETRY.md §3.4, §3.6,
-// §5.1; steps (8)–(10) of pipeline/geometry/background_depth_ref.h), four pixels of one row per
+// §5.1; steps (8)–(10) of panorama/geometry/background_depth_ref.h), four pixels of one row per
 // invocation (W % 4 == 0). Inputs are read through RGBA32F texel buffers and outputs written as
 // vec4 stores: the cheap per-lane paths on lavapipe, and coalesced on GPUs. (Several rows per
 // invocation, to fetch ρ(x)/h_u(x) once for them, measured no faster on lavapipe: 2, 4 rows

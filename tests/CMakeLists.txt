@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 # raised a validation message, plus helpers (random data, NaN fill, relative L2).
 file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(pagc_test_support STATIC ${SUPPORT_SOURCES})
-target_link_libraries(pagc_test_support PUBLIC pagc GTest::gtest)
+target_link_libraries(pagc_test_support PUBLIC pagc pagc_synthetic pagc_metrics GTest::gtest)
 target_include_directories(pagc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # One executable per tests/test_*.cpp (one test file per op or component), one CTest entry each.
@@ -85,6 +85,10 @@ endif()
 if(TARGET test_cli)
   add_dependencies(test_cli pagc_cli)
 endif()
+# test_output_files compares the built pagc's files with the library's.
+if(TARGET test_output_files)
+  add_dependencies(test_output_files pagc_cli)
+endif()
 
 # test_bench_upsample_cli runs the built pagc-bench binary.
 if(TARGET test_bench_upsample_cli AND TARGET pagc_bench)
@@ -102,13 +106,13 @@ if(TARGET test_synth_cli AND TARGET pagc_synth)
   add_dependencies(test_synth_cli pagc_synth)
 endif()
 
-# The layer check (cmake/CheckLayers.cmake, run by every build) on a fixture with one upward
-# include: it must name that include and only that one.
+# The layer check (cmake/CheckLayers.cmake, run by every build) on a fixture with one upward and
+# one sideways include: it must name those two and neither allowed file (fine.h).
 add_test(NAME layer_check_names_an_upward_include
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/data/upward_include
           -DSTAMP=${CMAKE_CURRENT_BINARY_DIR}/upward_include.ok -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
 set_tests_properties(layer_check_names_an_upward_include PROPERTIES
-  PASS_REGULAR_EXPRESSION "engine/uses_ops.h: #include \"ops/gemm.h\" \\(layer engine may not include a layer above it\\)"
+  PASS_REGULAR_EXPRESSION "engine/uses_ops.h: #include \"ops/gemm.h\" \\(layer engine may not use layer ops\\).*panorama/uses_network.h: #include \"network/graph.h\" \\(layer panorama may not use layer network\\)"
   FAIL_REGULAR_EXPRESSION "fine.h")
 
 # A misspelt shader name is a compile error: the compiler, run on tests/compile_fail, must name it.

@@ -1,4 +1,4 @@
-// One axis convention for every 3D output (pipeline/output/axis_convention.h): the analytic box
+// One axis convention for every 3D output (panorama/output/axis_convention.h): the analytic box
 // room of GEOMETRY.md §4.1 (x ∈ [−1.2, 2.8], z ∈ [−1.9, 3.1], floor 1.5 m below the camera,
 // ceiling 1.3 m above) is rendered to depth, written as the point cloud, the depth mesh (PLY and
 // OBJ) and the room mesh (OBJ), and read back from the files with plain parsers. Every file
@@ -15,14 +15,14 @@
 #include <fstream>
 #include <sstream>
 
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/output/axis_convention.h"
-#include "pipeline/output/depth_mesh.h"
-#include "pipeline/output/mesh_obj.h"
-#include "pipeline/output/mesh_ply.h"
-#include "pipeline/output/point_cloud_ply.h"
-#include "pipeline/output/room_mesh_obj.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/output/axis_convention.h"
+#include "panorama/output/depth_mesh.h"
+#include "panorama/output/mesh_obj.h"
+#include "panorama/output/mesh_ply.h"
+#include "panorama/output/point_cloud_ply.h"
+#include "panorama/output/room_mesh_obj.h"
 #include "read_file.h"
 
 namespace fs = std::filesystem;

@@ -13,15 +13,15 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/align/gravity_rotation.h"
-#include "pipeline/align/pano_rotation.h"
-#include "pipeline/align/panorama_alignment.h"
-#include "pipeline/align/photo_layout.h"
-#include "pipeline/api/pagc.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/geometry/room_polygon.h"
-#include "pipeline/synth/room_generator.h"
-#include "pipeline/synth/tilted_panorama.h"
+#include "panorama/align/gravity_rotation.h"
+#include "panorama/align/pano_rotation.h"
+#include "panorama/align/panorama_alignment.h"
+#include "panorama/align/photo_layout.h"
+#include "api/pagc.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/geometry/room_polygon.h"
+#include "synth/room_generator.h"
+#include "synth/tilted_panorama.h"
 #include "test_support.h"
 
 using namespace pagc;

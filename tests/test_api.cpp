@@ -1,4 +1,4 @@
-// The public C++ API (pipeline/api/pagc.h) on the tiny golden model: what a run returns, that it
+// The public C++ API (api/pagc.h) on the tiny golden model: what a run returns, that it
 // agrees with the lower-level PagcnetModel, and the documented thread rules: one Engine shared by
 // Models on several threads (parallel), and one Model called from several threads (serialised).
 // pagc-sanitize: whole pipeline, threads
@@ -8,8 +8,9 @@
 #include <cstring>
 #include <thread>
 
-#include "pipeline/api/pagc.h"
-#include "pipeline/pagcnet_model.h"
+#include "api/model_input.h"
+#include "api/pagc.h"
+#include "network/pagcnet_model.h"
 #include "test_support.h"
 
 using namespace pagc;

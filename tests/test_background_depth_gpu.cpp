@@ -31,12 +31,12 @@
 
 #include "engine/recording.h"
 #include "ops/elementwise.h"
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/background_depth_gpu.h"
-#include "pipeline/geometry/background_depth_ref.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/layout_decode.h"
-#include "pipeline/geometry/room_polygon.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "network/background_depth_gpu.h"
+#include "panorama/geometry/background_depth_ref.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/layout_decode.h"
+#include "panorama/geometry/room_polygon.h"
 #include "test_support.h"
 
 using namespace pagc;

@@ -2,7 +2,7 @@
 // rooms (/usr/bin/python3 with numpy and PIL; tools/scripts/install_deps.sh --test installs them):
 // - its sweep is scored independently here: the same rooms rendered in-process, the engine run with
 //   ModelLoadOptions::fusion_weight_max at three grid values, the mean per-image D_f RMSE
-//   (pipeline/metrics) equals the script's row (1e-5 m: float32 files vs in-memory floats);
+//   (metrics/) equals the script's row (1e-5 m: float32 files vs in-memory floats);
 // - its choice is the sweep's minimum;
 // - --write changes only the header: every tensor byte for byte, pagc.config kept, and the engine
 //   then fuses with the chosen w_max (source "model");
@@ -17,10 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/api/pagc.h"
-#include "pipeline/metrics/depth_metrics.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/synth/synth_sample.h"
+#include "api/pagc.h"
+#include "metrics/depth_metrics.h"
+#include "network/weights/safetensors.h"
+#include "synth/synth_sample.h"
 #include "child_process.h"
 #include "pagc_cli.h"
 #include "temp_dir.h"

@@ -1,4 +1,4 @@
-// Check mode (pipeline/check_run.h): every node of the model's graph run alone beside its CPU
+// Check mode (network/check_run.h): every node of the model's graph run alone beside its CPU
 // reference. On the tiny golden model every node (the network's and PA-BDR's) passes and none is
 // unchecked; a weight corrupted on the device after prepare() is reported as the first failing
 // node, by name; the comparison's region and bit-exact "untouched outside" rules on a hand-built
@@ -10,9 +10,10 @@
 #include <cstdlib>
 
 #include "ops/channel_copy.h"
-#include "pipeline/check_run.h"
-#include "pipeline/image_input.h"
-#include "pipeline/pagcnet_model.h"
+#include "network/check_run.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
+#include "network/pagcnet_model.h"
 #include "test_support.h"
 
 using namespace pagc;

@@ -4,7 +4,7 @@
 // reader, a PLY header parse, nlohmann::json) and checked for size, bit depth and fields; bad
 // command lines and bad files give the documented exit codes with one-line errors; `eval` on a
 // three-line list built here (GT depth written here from the CLI's own predictions, perturbed)
-// gives the numbers pipeline/metrics computes in this process. With the validation layer
+// gives the numbers metrics/ computes in this process. With the validation layer
 // installed every child runs with PAGC_VALIDATION=1 and must report 0 errors and 0 warnings.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -26,11 +26,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/api/pagc.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/metrics/depth_metrics.h"
-#include "pipeline/metrics/layout_metrics.h"
-#include "pipeline/output/npy_writer.h"
+#include "api/pagc.h"
+#include "panorama/geometry/layout_corners.h"
+#include "metrics/depth_metrics.h"
+#include "metrics/layout_metrics.h"
+#include "panorama/output/npy_writer.h"
 #include "child_process.h"
 #include "pagc_cli.h"
 #include "read_file.h"
@@ -575,7 +575,7 @@ TEST_F(Cli, InfoShowsTheEffectiveLimitsProfile) {
 // D_p·(1 + 0.15·u), u uniform in [−1, 1], a band of invalid pixels (0) and some beyond 10 m
 // (outside the mask). Three lines: 16-bit PNG at the default scale 1000 with a HorizonNet
 // corner layout and a GT camera height; 16-bit PNG at twice the grid size, scale 4000; float32
-// .npy in metres with a HorizonNet JSON layout. Expected values: pipeline/metrics called here on
+// .npy in metres with a HorizonNet JSON layout. Expected values: metrics/ called here on
 // the CLI's .npy predictions and the GT as the CLI reads it (value/scale in double, to float32).
 // Tolerance: 1e-6 relative + 1e-9 (the CSV has 10 significant digits; the inference is the same
 // deterministic computation in both processes); layout IoU 1e-5 absolute (the corners come from
@@ -756,7 +756,7 @@ TEST_F(Cli, EvalMatchesMetricsComputedInProcess) {
 // predicted depth (uint16 mm) and layout (HorizonNet corner text at 1024×512) as the "GT". Checks
 // the resizing paths: the image to the network's grid (bicubic), the depth map to it (nearest),
 // the corners from the image's pixels to the grid. Expected values from the API in this process
-// (the same inference) and pipeline/metrics; tolerances as above.
+// (the same inference) and metrics/; tolerances as above.
 // A list whose GT has no depth pixels (layout or height only, e.g. ZInD): no depth table, since
 // the compat formula would score the empty mask as perfect (δ1 = 1); the height is still scored.
 TEST_F(Cli, EvalWithoutGtDepthPixelsSkipsTheDepthTable) {

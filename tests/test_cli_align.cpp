@@ -17,10 +17,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "child_process.h"
-#include "pipeline/align/gravity_rotation.h"
-#include "pipeline/output/png_file.h"
-#include "pipeline/synth/room_generator.h"
-#include "pipeline/synth/tilted_panorama.h"
+#include "panorama/align/gravity_rotation.h"
+#include "panorama/output/png_file.h"
+#include "synth/room_generator.h"
+#include "synth/tilted_panorama.h"
 #include "read_file.h"
 #include "test_support.h"
 

@@ -25,8 +25,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/output/npy_writer.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/output/npy_writer.h"
 #include "child_process.h"
 #include "pagc_cli.h"
 #include "read_file.h"

@@ -13,10 +13,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pipeline/image_input.h"
-#include "pipeline/output/npy_writer.h"
-#include "pipeline/pagcnet_model.h"
-#include "pipeline/safetensors.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
+#include "panorama/output/npy_writer.h"
+#include "network/pagcnet_model.h"
+#include "network/weights/safetensors.h"
 #include "test_support.h"
 
 using namespace pagc;

@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/output/npy_writer.h"
+#include "panorama/output/npy_writer.h"
 #include "child_process.h"
 #include "pagc_cli.h"
 #include "read_file.h"

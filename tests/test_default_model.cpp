@@ -10,10 +10,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "pipeline/api/pagc.h"
-#include "pipeline/metrics/depth_metrics.h"
-#include "pipeline/metrics/layout_metrics.h"
-#include "pipeline/synth/synth_sample.h"
+#include "api/pagc.h"
+#include "metrics/depth_metrics.h"
+#include "metrics/layout_metrics.h"
+#include "synth/synth_sample.h"
 #include "test_support.h"
 
 using namespace pagc;

@@ -1,4 +1,4 @@
-// The depth mesh (pipeline/output/depth_mesh.h) and its PLY / OBJ writers (mesh_ply.h,
+// The depth mesh (panorama/output/depth_mesh.h) and its PLY / OBJ writers (mesh_ply.h,
 // mesh_obj.h) on rendered depth of the analytic box room (GEOMETRY.md §4.1) and on a depth map
 // with a known jump: topology (closed seam, pole caps, watertight), winding, positions, the
 // depth-jump rule, the pole masks and the files read back. Host only.
@@ -16,11 +16,11 @@
 #include <Eigen/Geometry>
 
 #include "base/error.h"
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/output/depth_mesh.h"
-#include "pipeline/output/mesh_obj.h"
-#include "pipeline/output/mesh_ply.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/output/depth_mesh.h"
+#include "panorama/output/mesh_obj.h"
+#include "panorama/output/mesh_ply.h"
 #include "read_file.h"
 
 namespace fs = std::filesystem;

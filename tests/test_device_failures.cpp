@@ -22,8 +22,9 @@
 #include "engine/arena.h"
 #include "engine/context.h"
 #include "base/error.h"
-#include "pipeline/image_input.h"
-#include "pipeline/pagcnet_model.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
+#include "network/pagcnet_model.h"
 #include "test_support.h"
 
 extern char** environ;

@@ -1,11 +1,11 @@
-// pipeline/resample: edge-aware (joint bilateral + depth-similarity) upsampling of depth and the
+// panorama/resample: edge-aware (joint bilateral + depth-similarity) upsampling of depth and the
 // bilinear upsampling of smooth maps, on
 //   - a synthetic wall edge (a depth step 2 m → 4 m with the photo's colour edge at the same
 //     angle): no output value between the two depths anywhere, each pixel on its own side, while
 //     plain bilinear does produce in-between values next to the edges (so the check can fail);
 //   - a smooth field under a textured photo: error against the analytic field within 0.5 %;
 //   - the seam: a field continuous across θ = ±π stays continuous (columns W−1 and 0);
-//   - real rendered depth (pipeline/synth, exact per-pixel depth): a room rendered at 256×128
+//   - real rendered depth (synth/, exact per-pixel depth): a room rendered at 256×128
 //     (the default model's size) upsampled to 512×256 against the same room rendered at
 //     512×256, mean absolute error and RMSE at depth jumps and elsewhere against plain bilinear;
 //   - invalid source depths and bad sizes;
@@ -22,12 +22,12 @@
 
 
 #include "base/error.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/image_input.h"
-#include "pipeline/resample/bilinear_upsample.h"
-#include "pipeline/resample/edge_aware_upsample.h"
-#include "pipeline/resample/sample_grid.h"
-#include "pipeline/synth/synth_sample.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/image_input.h"
+#include "panorama/resample/bilinear_upsample.h"
+#include "panorama/resample/edge_aware_upsample.h"
+#include "panorama/resample/sample_grid.h"
+#include "synth/synth_sample.h"
 
 using namespace pagc;
 using namespace pagc::resample;

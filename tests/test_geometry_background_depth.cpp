@@ -7,10 +7,10 @@
 #include <cmath>
 #include <limits>
 
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/background_depth_ref.h"
-#include "pipeline/geometry/height_ratio.h"
-#include "pipeline/geometry/room_polygon.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/background_depth_ref.h"
+#include "panorama/geometry/height_ratio.h"
+#include "panorama/geometry/room_polygon.h"
 
 using namespace pagc::geometry;
 

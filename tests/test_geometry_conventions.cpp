@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "pipeline/geometry/conventions.h"
+#include "panorama/geometry/conventions.h"
 
 using namespace pagc::geometry;
 

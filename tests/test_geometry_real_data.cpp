@@ -16,11 +16,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/geometry/background_depth_ref.h"
-#include "pipeline/geometry/dataset_layouts.h"
-#include "pipeline/geometry/height_ratio.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/room_polygon.h"
+#include "panorama/geometry/background_depth_ref.h"
+#include "panorama/geometry/dataset_layouts.h"
+#include "panorama/geometry/height_ratio.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/room_polygon.h"
 
 namespace fs = std::filesystem;
 using namespace pagc::geometry;

@@ -1,4 +1,4 @@
-// Panorama loading on bad and unusual images (pipeline/image_input.h): every refusal is a
+// Panorama loading on bad and unusual images (panorama/image_input.h): every refusal is a
 // BadFile Error whose message names the file and the problem; grey, 16-bit and alpha images
 // decode to the expected 8-bit RGB; a huge image is refused from its header, before decoding,
 // with resident memory staying bounded. All images are generated here with OpenCV.
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "base/error.h"
-#include "pipeline/image_input.h"
+#include "panorama/image_input.h"
 
 using namespace pagc;
 

@@ -64,8 +64,8 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   const Command install = run(shell_quote(cmake) + " --install " + shell_quote(bin) + " --prefix " +
                               shell_quote(prefix) + (config.empty() ? "" : " --config " + shell_quote(config)));
   ASSERT_EQ(install.exit_code, 0) << "cmake --install failed";
-  for (const char* f : {"include/pagc/pipeline/api/pagc.h", "include/pagc/engine/context.h",
-                        "include/pagc/ops/gemm.h", "include/pagc/pipeline/geometry/layout_decode.h",
+  for (const char* f : {"include/pagc/api/pagc.h", "include/pagc/engine/context.h",
+                        "include/pagc/ops/gemm.h", "include/pagc/panorama/geometry/layout_decode.h",
                         "bin/pagc", "bin/pagc-bench", "bin/pagc-synth"})
     EXPECT_TRUE(fs::exists(prefix / f)) << "not installed: " << f;
   fs::path lib, config_file;

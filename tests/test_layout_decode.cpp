@@ -8,10 +8,10 @@
 #include <fstream>
 #include <random>
 
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/background_depth_ref.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/layout_decode.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/background_depth_ref.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/layout_decode.h"
 
 using namespace pagc::geometry;
 

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "base/error.h"
-#include "pipeline/geometry/dataset_layouts.h"
-#include "pipeline/geometry/layout_corners.h"
+#include "panorama/geometry/dataset_layouts.h"
+#include "panorama/geometry/layout_corners.h"
 
 using namespace pagc;
 using namespace pagc::geometry;

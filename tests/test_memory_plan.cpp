@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "pipeline/memory_plan.h"
+#include "network/memory_plan.h"
 
 using namespace pagc;
 

@@ -1,4 +1,4 @@
-// Metric scale from a known camera height (pipeline/api/metric_scale.h): the factor, refusal of
+// Metric scale from a known camera height (api/metric_scale.h): the factor, refusal of
 // an undefined estimate, and which Result fields scale. Host only.
 // pagc-sanitize: host arithmetic
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "pipeline/api/metric_scale.h"
+#include "api/metric_scale.h"
 
 using namespace pagc;
 

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <vector>
 
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/polygon_intersection.h"
-#include "pipeline/metrics/camera_height_error.h"
-#include "pipeline/metrics/depth_metrics.h"
-#include "pipeline/metrics/layout_metrics.h"
-#include "pipeline/metrics/segmentation_iou.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/polygon_intersection.h"
+#include "metrics/camera_height_error.h"
+#include "metrics/depth_metrics.h"
+#include "metrics/layout_metrics.h"
+#include "metrics/segmentation_iou.h"
 
 using namespace pagc;
 using geometry::Polygon2;

@@ -1,4 +1,4 @@
-// A model file's pagc.calibration (pipeline/model_calibration.h): the parser's accepted and
+// A model file's pagc.calibration (network/model_calibration.h): the parser's accepted and
 // refused documents, and, on the tiny golden model rewritten with a calibration, that the engine
 // fuses with the file's w_max unless ModelLoadOptions::fusion_weight_max overrides it.
 // pagc-sanitize: JSON parse, model load with metadata
@@ -7,10 +7,10 @@
 #include <cmath>
 #include <string>
 
-#include "pipeline/api/pagc.h"
-#include "pipeline/model_calibration.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/safetensors_writer.h"
+#include "api/pagc.h"
+#include "network/model_calibration.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/safetensors_writer.h"
 #include "temp_dir.h"
 #include "test_support.h"
 

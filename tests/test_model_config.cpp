@@ -15,9 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/model_config.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/safetensors_writer.h"
+#include "network/model_config.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/safetensors_writer.h"
 
 using namespace pagc;
 

@@ -1,4 +1,4 @@
-// The result writers of `pagc infer` (pipeline/output/): every file is written into a fresh
+// The result writers of `pagc infer` (panorama/output/): every file is written into a fresh
 // temporary directory and read back with an independent decoder (OpenCV, a hand parser, numpy
 // when installed). Values are checked exactly where the format is exact (PNG levels, .npy bits,
 // PLY colours) and with a stated tolerance where float32 rounding enters (PLY positions, rows).
@@ -23,19 +23,19 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "base/error.h"
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/layout_decode.h"
-#include "pipeline/geometry/room_measurements.h"
-#include "pipeline/output/atomic_file.h"
-#include "pipeline/output/depth_png.h"
-#include "pipeline/output/depth_preview.h"
-#include "pipeline/output/layout_json.h"
-#include "pipeline/output/layout_overlay.h"
-#include "pipeline/output/mask_png.h"
-#include "pipeline/output/npy_writer.h"
-#include "pipeline/output/point_cloud_ply.h"
-#include "pipeline/output/summary_json.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/layout_decode.h"
+#include "panorama/geometry/room_measurements.h"
+#include "panorama/output/atomic_file.h"
+#include "panorama/output/depth_png.h"
+#include "panorama/output/depth_preview.h"
+#include "panorama/output/layout_json.h"
+#include "panorama/output/layout_overlay.h"
+#include "panorama/output/mask_png.h"
+#include "panorama/output/npy_writer.h"
+#include "panorama/output/point_cloud_ply.h"
+#include "panorama/output/summary_json.h"
 #include "temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -67,7 +67,7 @@ float float_of(uint32_t b) {
   return f;
 }
 
-// GEOMETRY.md §1.1/§1.2 written out here independently of pipeline/geometry.
+// GEOMETRY.md §1.1/§1.2 written out here independently of panorama/geometry.
 void expected_ray(int x, int y, int W, int H, double d[3]) {
   const double th = 2.0 * kPi * (x + 0.5) / W - kPi;
   const double ph = kPi * (y + 0.5) / H - kPi / 2.0;

@@ -6,9 +6,10 @@
 #include <cmath>
 #include <cstring>
 
-#include "pipeline/image_input.h"
-#include "pipeline/pagcnet_model.h"
-#include "pipeline/safetensors.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
+#include "network/pagcnet_model.h"
+#include "network/weights/safetensors.h"
 #include "test_support.h"
 
 using namespace pagc;

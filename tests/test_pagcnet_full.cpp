@@ -7,10 +7,11 @@
 #include <cstdio>
 
 #include "golden_support.h"
-#include "pipeline/pagcnet_model.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/seeded_weights.h"
-#include "pipeline/test_pattern.h"
+#include "api/model_input.h"
+#include "network/pagcnet_model.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/seeded_weights.h"
+#include "panorama/test_pattern.h"
 #include "test_support.h"
 
 using namespace pagc;

@@ -8,10 +8,11 @@
 #include <cstdio>
 
 #include "golden_support.h"
-#include "pipeline/image_input.h"
-#include "pipeline/pagcnet_model.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/seeded_weights.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
+#include "network/pagcnet_model.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/seeded_weights.h"
 #include "test_support.h"
 
 using namespace pagc;

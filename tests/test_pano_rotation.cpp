@@ -17,12 +17,12 @@
 #include <set>
 
 #include "base/error.h"
-#include "pipeline/align/gravity_rotation.h"
-#include "pipeline/align/pano_rotation.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/synth/panorama_renderer.h"
-#include "pipeline/synth/room_generator.h"
-#include "pipeline/synth/tilted_panorama.h"
+#include "panorama/align/gravity_rotation.h"
+#include "panorama/align/pano_rotation.h"
+#include "panorama/geometry/conventions.h"
+#include "synth/panorama_renderer.h"
+#include "synth/room_generator.h"
+#include "synth/tilted_panorama.h"
 
 using namespace pagc;
 using namespace pagc::align;

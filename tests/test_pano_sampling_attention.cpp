@@ -18,7 +18,7 @@
 
 #include "ops/pano_sampling_attention.h"
 #include "ops/reference_points.h"
-#include "pipeline/safetensors.h"
+#include "network/weights/safetensors.h"
 #include "test_support.h"
 
 // The expected values below are fp32 expressions that must round exactly as the shader's

@@ -1,5 +1,5 @@
-// Partial panoramas (pipeline/resample/partial_panorama.h) and the mapping of a model-size Result
-// to the photo's pixels (pipeline/api/result_resample.h), host only (no GPU):
+// Partial panoramas (panorama/resample/partial_panorama.h) and the mapping of a model-size Result
+// to the photo's pixels (api/result_resample.h), host only (no GPU):
 //   - band planning: rows, symmetry about the horizon, the errors (DEG out of range, taller than
 //     2:1, odd width, DEG disagreeing with the aspect);
 //   - placement round trip: the image's rows come back exactly from the canvas; the padding
@@ -15,9 +15,9 @@
 #include <limits>
 
 #include "base/error.h"
-#include "pipeline/api/result_resample.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/resample/partial_panorama.h"
+#include "api/result_resample.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/resample/partial_panorama.h"
 
 using namespace pagc;
 using namespace pagc::resample;

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "ops/reference_points.h"
-#include "pipeline/safetensors.h"
+#include "network/weights/safetensors.h"
 #include "test_support.h"
 
 using namespace pagc;

@@ -1,6 +1,6 @@
-// PA-BDR + FMG + fusion wired into the inference (pipeline/room_fusion_stage.h): the tiny golden
+// PA-BDR + FMG + fusion wired into the inference (network/room_fusion_stage.h): the tiny golden
 // model run end to end in raw and manhattan mode, its D_b / w / D_f / h_c / h_u against the CPU
-// double reference (pipeline/geometry/background_depth_ref.h) computed from the same run's
+// double reference (panorama/geometry/background_depth_ref.h) computed from the same run's
 // D_p, logits, layout and pose.
 // pagc-portability: the GPU geometry stage, on every device configuration
 #include <gtest/gtest.h>
@@ -8,9 +8,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "pipeline/geometry/background_depth_ref.h"
-#include "pipeline/image_input.h"
-#include "pipeline/pagcnet_model.h"
+#include "panorama/geometry/background_depth_ref.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
+#include "network/pagcnet_model.h"
 #include "test_support.h"
 
 using namespace pagc;

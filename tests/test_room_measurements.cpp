@@ -1,4 +1,4 @@
-// Room numbers (pipeline/geometry/room_measurements.h) on the analytic rooms of GEOMETRY.md §4.1,
+// Room numbers (panorama/geometry/room_measurements.h) on the analytic rooms of GEOMETRY.md §4.1,
 // exactly from their polygons and, for the box, after the whole layout chain (boundaries →
 // corner logits → Manhattan decoding → metric plan). Host only.
 // pagc-sanitize: host geometry
@@ -8,10 +8,10 @@
 #include <cmath>
 
 #include "base/error.h"
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/layout_decode.h"
-#include "pipeline/geometry/room_measurements.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/layout_decode.h"
+#include "panorama/geometry/room_measurements.h"
 
 using namespace pagc;
 using namespace pagc::geometry;

@@ -1,4 +1,4 @@
-// The room mesh of a layout (pipeline/geometry/room_mesh.h, output/room_mesh_obj.h) on the
+// The room mesh of a layout (panorama/geometry/room_mesh.h, output/room_mesh_obj.h) on the
 // analytic rooms of GEOMETRY.md §4.1: closed, wound inward (signed volume = −room volume), every
 // vertex on the room's planes, texture coordinates that are the vertices' own (θ, φ) and a
 // linear interpolation inside each face that stays close to the true equirectangular mapping.
@@ -14,10 +14,10 @@
 #include <sstream>
 
 #include "base/error.h"
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/geometry/room_mesh.h"
-#include "pipeline/output/room_mesh_obj.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/geometry/room_mesh.h"
+#include "panorama/output/room_mesh_obj.h"
 
 namespace fs = std::filesystem;
 using namespace pagc;

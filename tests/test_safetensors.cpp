@@ -17,8 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/safetensors.h"
-#include "pipeline/safetensors_writer.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/safetensors_writer.h"
 #include "temp_dir.h"
 
 using namespace pagc;

@@ -5,9 +5,9 @@
 
 #include <cstring>
 
-#include "pipeline/model_config.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/seeded_weights.h"
+#include "network/model_config.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/seeded_weights.h"
 #include "test_support.h"
 
 using namespace pagc;

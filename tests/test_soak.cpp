@@ -17,7 +17,7 @@
 #include <string>
 
 #include "engine/validation.h"
-#include "pipeline/api/pagc.h"
+#include "api/pagc.h"
 #include "test_support.h"
 
 using namespace pagc;

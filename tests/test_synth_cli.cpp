@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pipeline/synth/sample_files.h"
-#include "pipeline/synth/synth_sample.h"
+#include "synth/sample_files.h"
+#include "synth/synth_sample.h"
 #include "child_process.h"
 #include "read_file.h"
 #include "temp_dir.h"

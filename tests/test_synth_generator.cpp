@@ -1,4 +1,4 @@
-// pipeline/synth room generator (docs/SYNTH.md): the RNG is SplitMix64 bit for bit, the same seed
+// synth/ room generator (docs/SYNTH.md): the RNG is SplitMix64 bit for bit, the same seed
 // gives the same room, a few seeds are pinned (a change to the draws must bump
 // kSynthGeneratorVersion and these fingerprints), and over 3000 seeds every room satisfies the
 // distributions' contract: Manhattan simple plan with 4..12 corners matching its type, ceiling
@@ -16,10 +16,10 @@
 #include <string>
 
 #include "base/error.h"
-#include "pipeline/geometry/polygon_intersection.h"
-#include "pipeline/synth/manhattan_plan.h"
-#include "pipeline/synth/room_generator.h"
-#include "pipeline/synth/synth_rng.h"
+#include "panorama/geometry/polygon_intersection.h"
+#include "synth/manhattan_plan.h"
+#include "synth/room_generator.h"
+#include "synth/synth_rng.h"
 
 using namespace pagc;
 using namespace pagc::synth;

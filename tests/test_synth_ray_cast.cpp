@@ -1,4 +1,4 @@
-// pipeline/synth ray casting on hand-built scenes with closed-form answers: the GEOMETRY.md §4.1
+// synth/ ray casting on hand-built scenes with closed-form answers: the GEOMETRY.md §4.1
 // BOX room (closed form of §4.1 for every ray), a doorway in its +z wall (rays through it end on
 // the volume's back wall or floor), a furniture box and a ceiling beam (entry faces), and the
 // §5.2 rule on single pixels. Tolerance 1e-12 m (double, a few roundings).
@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/synth/scene_ray_cast.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "panorama/geometry/conventions.h"
+#include "synth/scene_ray_cast.h"
 
 using namespace pagc;
 using namespace pagc::synth;

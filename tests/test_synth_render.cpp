@@ -1,4 +1,4 @@
-// pipeline/synth rendering and ground truth (docs/SYNTH.md), checked for self-consistency on
+// synth/ rendering and ground truth (docs/SYNTH.md), checked for self-consistency on
 // rendered samples (seeds 0..15 at 128×256, 4 at 256×512; files read back where the check is
 // about the files):
 //   floor pixels:     D·sin φ = h_c (float depth ≤ 1e-4 m; PNG mm ≤ 0.5 mm rounding + 1e-6)
@@ -29,13 +29,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/geometry/conventions.h"
-#include "pipeline/geometry/irregular_annotation.h"
-#include "pipeline/geometry/layout_corners.h"
-#include "pipeline/geometry/room_polygon.h"
-#include "pipeline/output/npy_writer.h"
-#include "pipeline/synth/sample_files.h"
-#include "pipeline/synth/synth_sample.h"
+#include "panorama/geometry/conventions.h"
+#include "panorama/geometry/irregular_annotation.h"
+#include "panorama/geometry/layout_corners.h"
+#include "panorama/geometry/room_polygon.h"
+#include "panorama/output/npy_writer.h"
+#include "synth/sample_files.h"
+#include "synth/synth_sample.h"
 #include "read_file.h"
 #include "temp_dir.h"
 

@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/align/gravity_rotation.h"
-#include "pipeline/align/pano_rotation.h"
-#include "pipeline/align/panorama_alignment.h"
-#include "pipeline/align/vertical_vanishing.h"
-#include "pipeline/synth/room_generator.h"
-#include "pipeline/synth/tilted_panorama.h"
+#include "panorama/align/gravity_rotation.h"
+#include "panorama/align/pano_rotation.h"
+#include "panorama/align/panorama_alignment.h"
+#include "panorama/align/vertical_vanishing.h"
+#include "synth/room_generator.h"
+#include "synth/tilted_panorama.h"
 #include "test_support.h"
 
 using namespace pagc;

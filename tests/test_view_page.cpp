@@ -28,9 +28,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/output/npy_writer.h"
-#include "pipeline/safetensors.h"
-#include "pipeline/safetensors_writer.h"
+#include "panorama/output/npy_writer.h"
+#include "network/weights/safetensors.h"
+#include "network/weights/safetensors_writer.h"
 #include "child_process.h"
 #include "pagc_cli.h"
 #include "read_file.h"

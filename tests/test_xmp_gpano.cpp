@@ -9,8 +9,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/align/xmp_gpano.h"
-#include "pipeline/image_input.h"
+#include "panorama/align/xmp_gpano.h"
+#include "panorama/image_input.h"
 
 using namespace pagc;
 using namespace pagc::align;

@@ -6,7 +6,7 @@
 #include <cstdlib>
 
 #include "engine/validation.h"
-#include "pipeline/api/pagc.h"
+#include "api/pagc.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

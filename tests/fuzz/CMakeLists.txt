@@ -19,17 +19,18 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # elsewhere adds its sources (and find_package/link lines) here; keep Vulkan out.
 set(PAGC_FUZZ_HOST_SOURCES
   base/error.cpp
-  pipeline/safetensors.cpp
-  pipeline/safetensors_writer.cpp
-  pipeline/model_config.cpp
-  pipeline/model_calibration.cpp
-  pipeline/image_input.cpp
-  pipeline/geometry/conventions.cpp
-  pipeline/geometry/prism_depth.cpp
-  pipeline/geometry/room_polygon.cpp
-  pipeline/geometry/layout_corners.cpp
-  pipeline/geometry/dataset_layouts.cpp
-  pipeline/align/xmp_gpano.cpp
+  network/weights/safetensors.cpp
+  network/weights/safetensors_writer.cpp
+  network/model_config.cpp
+  network/model_calibration.cpp
+  panorama/image_input.cpp
+  api/model_input.cpp
+  panorama/geometry/conventions.cpp
+  panorama/geometry/prism_depth.cpp
+  panorama/geometry/room_polygon.cpp
+  panorama/geometry/layout_corners.cpp
+  panorama/geometry/dataset_layouts.cpp
+  panorama/align/xmp_gpano.cpp
 )
 set(HOST_SOURCES "")
 foreach(SRC ${PAGC_FUZZ_HOST_SOURCES})

@@ -1,4 +1,4 @@
-// libFuzzer target: the panorama decoder (pipeline/image_input.h, decode_panorama) on any bytes.
+// libFuzzer target: the panorama decoder (panorama/image_input.h, decode_panorama) on any bytes.
 // It either returns an 8-bit RGB image within the pixel limit or throws pagc::Error; a decoded
 // image then resizes and normalises. max_pixels is small so no input can make it allocate more
 // than a few MiB (the limit is checked from the PNG/JPEG header before decoding). Any other
@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "base/error.h"
-#include "pipeline/image_input.h"
+#include "api/model_input.h"
+#include "panorama/image_input.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);

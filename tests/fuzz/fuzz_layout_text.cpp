@@ -1,6 +1,6 @@
 // libFuzzer target: the room-layout readers on any text: HorizonNet label_cor text
 // (parse_cor_txt), HorizonNet inference JSON (from_uv_json), MatterportLayout and ZInD JSON
-// (pipeline/geometry/dataset_layouts.h). Each either returns a layout or throws pagc::Error; a
+// (panorama/geometry/dataset_layouts.h). Each either returns a layout or throws pagc::Error; a
 // corner layout that parses then goes through what eval does with it (per-column boundaries, the
 // floor plan) and survives the uv JSON round trip with the same corner count.
 #include <cstddef>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "base/error.h"
-#include "pipeline/geometry/dataset_layouts.h"
-#include "pipeline/geometry/layout_corners.h"
+#include "panorama/geometry/dataset_layouts.h"
+#include "panorama/geometry/layout_corners.h"
 
 namespace g = pagc::geometry;
 

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "pipeline/model_calibration.h"
-#include "pipeline/model_config.h"
-#include "pipeline/safetensors.h"
+#include "network/model_calibration.h"
+#include "network/model_config.h"
+#include "network/weights/safetensors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

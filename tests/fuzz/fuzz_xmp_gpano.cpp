@@ -1,4 +1,4 @@
-// libFuzzer target: the XMP GPano pose reader (pipeline/align/xmp_gpano.h) on any bytes, as a
+// libFuzzer target: the XMP GPano pose reader (panorama/align/xmp_gpano.h) on any bytes, as a
 // whole file (JPEG APP1 / PNG iTXt search) and as a bare packet. It promises never to throw, and
 // every value it returns to lie in its documented range; anything else is a crash here.
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/align/xmp_gpano.h"
+#include "panorama/align/xmp_gpano.h"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/model_config.h"
-#include "pipeline/safetensors_writer.h"
+#include "network/model_config.h"
+#include "network/weights/safetensors_writer.h"
 
 using namespace pagc;
 

@@ -1,11 +1,11 @@
 #pragma once
 // Helpers for the network golden tests (tests/data/README.md): pooled fingerprints, the
-// 1-D decoder layout change, digests (the input image is pipeline/test_pattern.h).
+// 1-D decoder layout change, digests (the input image is panorama/test_pattern.h).
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "pipeline/image_input.h"
+#include "panorama/image_input.h"
 
 namespace pagc::test {
 

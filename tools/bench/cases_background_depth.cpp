@@ -4,9 +4,9 @@
 // branches do real work.
 #include <random>
 
-#include "pipeline/geometry/analytic_scenes.h"
-#include "pipeline/geometry/background_depth_gpu.h"
-#include "pipeline/geometry/room_polygon.h"
+#include "panorama/geometry/analytic_scenes.h"
+#include "network/background_depth_gpu.h"
+#include "panorama/geometry/room_polygon.h"
 #include "tools/bench/bench_registry.h"
 
 namespace pagc::bench {

@@ -14,8 +14,9 @@
 #include "base/error.h"
 #include "engine/profile_report.h"
 #include "engine/profile_table.h"
-#include "pipeline/pagcnet_model.h"
-#include "pipeline/test_pattern.h"
+#include "api/model_input.h"
+#include "network/pagcnet_model.h"
+#include "panorama/test_pattern.h"
 #include "tools/bench/bench_stats.h"
 
 #ifndef PAGC_SOURCE_DIR

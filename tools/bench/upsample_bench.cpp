@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "base/error.h"
-#include "pipeline/resample/bilinear_upsample.h"
-#include "pipeline/resample/edge_aware_upsample.h"
-#include "pipeline/resample/sample_grid.h"
-#include "pipeline/synth/synth_sample.h"
+#include "panorama/resample/bilinear_upsample.h"
+#include "panorama/resample/edge_aware_upsample.h"
+#include "panorama/resample/sample_grid.h"
+#include "synth/synth_sample.h"
 #include "tools/bench/bench_stats.h"
 
 namespace pagc::bench {

@@ -188,27 +188,6 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-const char* height_source_name(geometry::HeightSource s, bool has_layout, bool has_pose) {
-  if (!has_layout) return has_pose ? "pose" : "none";
-  switch (s) {
-    case geometry::HeightSource::Fused: return "fused";
-    case geometry::HeightSource::PoseOnly: return "pose";
-    case geometry::HeightSource::GeometryOnly: return "geometry";
-    case geometry::HeightSource::None: break;
-  }
-  return "none";
-}
-
-const char* ceiling_source_name(geometry::CeilingSource s) {
-  switch (s) {
-    case geometry::CeilingSource::Kappa: return "kappa";
-    case geometry::CeilingSource::Depth: return "depth";
-    case geometry::CeilingSource::Pose: return "pose";
-    case geometry::CeilingSource::None: break;
-  }
-  return "none";
-}
-
 std::string format_number(double v, int digits) {
   if (std::isnan(v)) return "nan";
   char buf[64];

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "pipeline/api/pagc.h"
+#include "api/pagc.h"
 #include "tools/pagc/exit_codes.h"
 
 namespace pagc::cli {
@@ -74,10 +74,6 @@ bool stdout_is_tty();
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0);
-
-const char* height_source_name(geometry::HeightSource s, bool has_layout, bool has_pose);
-// The h_u chain's source as the summary JSON names it: "kappa", "depth", "pose" or "none".
-const char* ceiling_source_name(geometry::CeilingSource s);
 
 // "%.*g" of a double, "nan" for NaN (CSV and tables).
 std::string format_number(double v, int digits = 9);

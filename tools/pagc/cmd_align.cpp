@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/align/alignment_json.h"
-#include "pipeline/align/pano_rotation.h"
-#include "pipeline/align/panorama_alignment.h"
-#include "pipeline/output/png_file.h"
+#include "panorama/align/alignment_json.h"
+#include "panorama/align/pano_rotation.h"
+#include "panorama/align/panorama_alignment.h"
+#include "panorama/output/png_file.h"
 #include "tools/pagc/cli_common.h"
 
 namespace fs = std::filesystem;

@@ -9,10 +9,10 @@
 #include <limits>
 #include <sstream>
 
-#include "pipeline/metrics/camera_height_error.h"
-#include "pipeline/metrics/depth_metrics.h"
-#include "pipeline/metrics/layout_metrics.h"
-#include "pipeline/output/atomic_file.h"
+#include "metrics/camera_height_error.h"
+#include "metrics/depth_metrics.h"
+#include "metrics/layout_metrics.h"
+#include "panorama/output/atomic_file.h"
 #include "tools/pagc/cli_common.h"
 #include "tools/pagc/eval_list.h"
 #include "tools/pagc/progress_bar.h"

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "engine/profile_report.h"
-#include "pipeline/test_pattern.h"
+#include "panorama/test_pattern.h"
 #include "tools/pagc/cli_common.h"
 #include "engine/profile_table.h"
 

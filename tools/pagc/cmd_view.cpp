@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/output/atomic_file.h"
+#include "panorama/output/atomic_file.h"
 #include "tools/pagc/cli_common.h"
 #include "tools/pagc/view_assets.h"
 #include "tools/pagc/view_page.h"

@@ -12,8 +12,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.h"
-#include "pipeline/geometry/dataset_layouts.h"
-#include "pipeline/output/npy_writer.h"
+#include "panorama/geometry/dataset_layouts.h"
+#include "panorama/output/npy_writer.h"
 #include "tools/pagc/exit_codes.h"
 
 namespace fs = std::filesystem;

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/geometry/layout_corners.h"
+#include "panorama/geometry/layout_corners.h"
 
 namespace pagc::cli {
 

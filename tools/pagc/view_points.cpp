@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "pipeline/geometry/conventions.h"
+#include "panorama/geometry/conventions.h"
 #include "tools/pagc/exit_codes.h"
 
 namespace pagc::cli {

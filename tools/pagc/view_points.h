@@ -1,11 +1,11 @@
 #pragma once
 // The point cloud of the `pagc view` page: the depth map subsampled on a regular pixel grid so the
 // page stays small and fast, each point P = D·d(θ(x), φ(y)) in the camera frame of GEOMETRY.md
-// §1.2 (x right, y DOWN, z forward; metres), as in pipeline/output/point_cloud_ply.h.
+// §1.2 (x right, y DOWN, z forward; metres), as in panorama/output/point_cloud_ply.h.
 #include <cstdint>
 #include <vector>
 
-#include "pipeline/image_input.h"
+#include "panorama/image_input.h"
 
 namespace pagc::cli {
 

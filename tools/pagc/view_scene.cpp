@@ -7,9 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "base/error.h"
-#include "pipeline/image_input.h"
-#include "pipeline/output/npy_writer.h"
-#include "pipeline/output/png_file.h"
+#include "panorama/image_input.h"
+#include "panorama/output/npy_writer.h"
+#include "panorama/output/png_file.h"
 #include "tools/pagc/base64.h"
 #include "tools/pagc/cli_common.h"
 #include "tools/pagc/exit_codes.h"

@@ -118,7 +118,7 @@ def model_metadata(path):
 
 
 # ------------------------------------------------------------------------------------------------
-# Metrics in numpy (the same formulas as pipeline/metrics/depth_metrics.cpp)
+# Metrics in numpy (the same formulas as metrics/depth_metrics.cpp)
 
 
 def depth_metrics(pred, gt, mask=None, min_depth=0.0, max_depth=10.0):
@@ -219,7 +219,7 @@ def parse_eval_stdout(text):
     return out
 
 
-def corner_group(n):  # pipeline/metrics/layout_metrics.cpp group_of
+def corner_group(n):  # metrics/layout_metrics.cpp group_of
     if n % 2:
         return "odd"
     if n <= 4:

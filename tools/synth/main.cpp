@@ -11,8 +11,8 @@
 #include <string>
 
 #include "base/error.h"
-#include "pipeline/synth/sample_files.h"
-#include "pipeline/synth/synth_sample.h"
+#include "synth/sample_files.h"
+#include "synth/synth_sample.h"
 
 namespace {
 

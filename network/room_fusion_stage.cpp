@@ -1,0 +1,139 @@
+#include "network/room_fusion_stage.h"
+
+#include <chrono>
+
+#include "base/error.h"
+#include "panorama/geometry/room_polygon.h"
+
+namespace pagc {
+
+namespace {
+
+// Check mode (network/node_check.h) for the raw-mode node: compute_background_depth() in double
+// on host copies of the network outputs it reads. The scalars buffer is not compared (its
+// per-column parts are what the per-pixel outputs are made of).
+NodeCheck pa_bdr_check(const PagcnetGraph& g, const geometry::BackgroundDepthOptions& options,
+                       const std::vector<Graph::TensorId>& outputs) {
+  NodeCheck c;
+  c.op = "pa_bdr";
+  c.inputs = {g.layout, g.depth};
+  for (Graph::TensorId t : {g.seg_bg, g.seg_ir, g.pose})
+    if (t >= 0) c.inputs.push_back(t);
+  for (Graph::TensorId t : outputs) c.outputs.push_back({t});
+  c.expected = [options, H = g.H, W = g.W, bg = g.seg_bg >= 0, ir = g.seg_ir >= 0, pose = g.pose >= 0](
+                   const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+    std::vector<float> corner(W), ceil(W), floor(W);  // the layout tensor is {W, 3}
+    for (int x = 0; x < W; ++x) {
+      corner[x] = in[0][3 * x];
+      ceil[x] = in[0][3 * x + 1];
+      floor[x] = in[0][3 * x + 2];
+    }
+    geometry::BackgroundDepthInputs<float> ri;
+    ri.width = W;
+    ri.height = H;
+    ri.corner_logit = corner.data();
+    ri.phi_ceil = ceil.data();
+    ri.phi_floor = floor.data();
+    ri.depth = in[1].data();
+    size_t k = 2;
+    if (bg) ri.z_bg = in[k++].data();
+    if (ir) ri.z_ir = in[k++].data();
+    if (pose) {
+      ri.h_pose = in[k][0];
+      ri.h_u_pose = in[k][1];
+    }
+    const geometry::BackgroundDepthResult r = geometry::compute_background_depth(ri, options);
+    auto put = [](std::vector<float>& dst, const auto& src) { dst.assign(src.begin(), src.end()); };
+    put(out[0], r.background_depth);
+    put(out[1], r.weight);
+    put(out[2], r.fused_depth);
+    put(out[3], r.background_valid);
+  };
+  return c;
+}
+
+}  // namespace
+
+const char* fusion_mode_name(FusionMode m) { return m == FusionMode::Manhattan ? "manhattan" : "raw"; }
+
+RoomFusionStage::RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options)
+    : ctx_(ctx), g_(g), options_(options) {
+  if (g.layout < 0) throw Error(ErrorKind::InvalidArgument, "PA-BDR needs the layout decoder");
+  geo_ = std::make_unique<geometry::BackgroundDepthGpu>(ctx, options.background, g.H, g.W);
+  Graph& graph = g.graph;
+  const int64_t H = g.H, W = g.W;
+  db_ = graph.add_tensor("background_depth", {H, W});
+  w_ = graph.add_tensor("fusion_weight", {H, W});
+  df_ = graph.add_tensor("fused_depth", {H, W});
+  valid_ = graph.add_tensor("background_valid", {H, W});
+  scalars_ = graph.add_tensor("room_scalars", {geometry::BackgroundDepthGpu::scalars_floats(g.W)});
+  for (Graph::TensorId t : {db_, w_, df_, valid_, scalars_}) graph.keep(t);
+  if (options.mode == FusionMode::Manhattan) {
+    host_wall_ = graph.add_tensor("host_wall", {geometry::BackgroundDepthGpu::host_wall_floats(g.W)});
+    graph.mark_input(host_wall_);
+    graph.keep(host_wall_);
+  }
+  std::vector<Graph::TensorId> uses = {g.layout, g.depth, db_, w_, df_, valid_, scalars_};
+  for (Graph::TensorId t : {g.seg_bg, g.seg_ir, g.pose})
+    if (t >= 0) uses.push_back(t);
+  graph.add_node("pa_bdr", uses, [this](Recording& rec) { geo_->record(rec, inputs(false), outputs(), "pa_bdr"); },
+                 pa_bdr_check(g, options.background, {db_, w_, df_, valid_}));
+}
+
+geometry::GeometryInputs RoomFusionStage::inputs(bool with_host_wall) const {
+  const Graph& graph = g_.graph;
+  geometry::GeometryInputs in;
+  in.layout = graph.tensor(g_.layout);
+  in.depth = graph.tensor(g_.depth);
+  if (g_.seg_bg >= 0) in.z_bg = graph.tensor(g_.seg_bg);
+  if (g_.seg_ir >= 0) in.z_ir = graph.tensor(g_.seg_ir);
+  if (g_.pose >= 0) in.pose = graph.tensor(g_.pose);
+  if (with_host_wall) in.host_wall = graph.tensor(host_wall_);
+  return in;
+}
+
+geometry::GeometryOutputs RoomFusionStage::outputs() const {
+  const Graph& graph = g_.graph;
+  return {graph.tensor(db_), graph.tensor(w_), graph.tensor(df_), graph.tensor(valid_), graph.tensor(scalars_)};
+}
+
+void RoomFusionStage::record_second_pass(bool profile) {
+  second_.reset();
+  if (options_.mode != FusionMode::Manhattan) return;
+  second_ = std::make_unique<Recording>(ctx_, RecordingOptions{profile});
+  geo_->record(*second_, inputs(true), outputs(), "pa_bdr_manhattan");
+  second_->finish();
+}
+
+RoomFusionResult RoomFusionStage::finish(const std::vector<float>& layout) {
+  RoomFusionResult r;
+  const int W = g_.W, H = g_.H;
+  std::vector<double> corner(W), ceil(W), floor(W);
+  for (int x = 0; x < W; ++x) {
+    corner[x] = layout[x];
+    ceil[x] = layout[W + x];
+    floor[x] = layout[2 * W + x];
+  }
+  r.decoded = geometry::decode_manhattan_layout(corner.data(), ceil.data(), floor.data(), W, H, options_.decode);
+  if (options_.mode == FusionMode::Manhattan) {
+    geometry::HostWallRange wall;  // Raw unless the polygon is valid: the reference's fallback
+    if (r.decoded.valid)
+      wall = {geometry::HostWallMode::UnitRange, geometry::wall_range_per_column(r.decoded.plan_unit, W),
+              r.decoded.ratio.kappa};
+    r.used_polygon = r.decoded.valid;
+    geo_->upload_host_wall(ctx_, g_.graph.tensor(host_wall_), wall);
+    const auto t0 = std::chrono::steady_clock::now();
+    second_->submit();
+    r.second_pass_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const Graph& graph = g_.graph;
+  r.background_depth = download(ctx_, graph.tensor(db_));
+  r.weight = download(ctx_, graph.tensor(w_));
+  r.fused_depth = download(ctx_, graph.tensor(df_));
+  r.valid = download(ctx_, graph.tensor(valid_));
+  r.room = geo_->read_scalars(ctx_, graph.tensor(scalars_));
+  return r;
+}
+
+}  // namespace pagc

@@ -1,0 +1,72 @@
+#pragma once
+// PA-BDR, FMG and adaptive fusion as the last stage of an inference (PAGCNET.md §1,
+// GEOMETRY.md §3, §5), on the network's own output tensors.
+//
+// raw mode: the two geometry kernels are a node of the network graph, so they run in the
+// inference's single command buffer with no readback in between.
+// manhattan mode: the same node runs there too (its results are the raw ones); after the
+// submission the host decodes the layout (HorizonNet-style Manhattan fit), writes the polygon's
+// per-column wall range into a small input buffer and submits a second, short recording of the
+// same two kernels that reads it. An invalid polygon falls back to raw (reported).
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/context.h"
+#include "engine/recording.h"
+#include "network/background_depth_gpu.h"
+#include "panorama/geometry/layout_decode.h"
+#include "network/pagcnet_graph.h"
+
+namespace pagc {
+
+enum class FusionMode { Raw, Manhattan };
+const char* fusion_mode_name(FusionMode m);  // "raw" | "manhattan"
+
+struct RoomFusionOptions {
+  FusionMode mode = FusionMode::Raw;
+  geometry::BackgroundDepthOptions background;  // GEOMETRY.md defaults
+  geometry::LayoutDecodeOptions decode;         // manhattan mode and the reported corners
+};
+
+// What the stage produced for one image (read back after the submission(s)).
+struct RoomFusionResult {
+  std::vector<float> background_depth;  // D_b, H×W (D_p where invalid)
+  std::vector<float> weight;            // w, H×W
+  std::vector<float> fused_depth;       // D_f, H×W
+  std::vector<float> valid;             // valid_b as 0/1, H×W
+  geometry::BackgroundDepthScalars room;  // h_c and its parts, h_u, κ, per-column data
+  geometry::LayoutDecodeResult decoded;   // Manhattan decoding of the layout (both modes)
+  bool used_polygon = false;              // manhattan mode and the polygon was valid
+  double second_pass_ms = 0;              // manhattan: wall time of the second submission
+};
+
+class RoomFusionStage {
+ public:
+  // Adds the tensors and the geometry node to `g` (before it is allocated). Needs the layout
+  // decoder (g.layout ≥ 0); the region and pose decoders are optional (GEOMETRY.md fallbacks).
+  RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options);
+  RoomFusionStage(const RoomFusionStage&) = delete;
+  RoomFusionStage& operator=(const RoomFusionStage&) = delete;
+
+  // After g.graph.allocate(): records the manhattan pass (manhattan mode only).
+  void record_second_pass(bool profile);
+  // After the inference submission: reads everything back (and runs the manhattan pass).
+  RoomFusionResult finish(const std::vector<float>& layout_3xw);
+
+  const RoomFusionOptions& options() const { return options_; }
+  const Recording* second_pass() const { return second_.get(); }
+
+ private:
+  geometry::GeometryInputs inputs(bool with_host_wall) const;
+  geometry::GeometryOutputs outputs() const;
+
+  Context& ctx_;
+  PagcnetGraph& g_;
+  RoomFusionOptions options_;
+  std::unique_ptr<geometry::BackgroundDepthGpu> geo_;
+  Graph::TensorId db_ = -1, w_ = -1, df_ = -1, valid_ = -1, scalars_ = -1, host_wall_ = -1;
+  std::unique_ptr<Recording> second_;
+};
+
+}  // namespace pagc

@@ -1,0 +1,95 @@
+#pragma once
+// The per-image summary of `pagc infer` as JSON. The CLI fills a plain struct; every optional
+// field that is unset is left out of the file, one that is set but not finite is written as null
+// (computed but undefined, e.g. no valid column for h_geo).
+//
+// {
+//   "format": "pagc-summary/1",
+//   "image":  {"path", "width", "height"},            original image
+//   "input":  {"width", "height"},                    the network's grid
+//   "output": {"size", "width", "height", "depth", "maps"}   the per-pixel files' grid and methods
+//   "valid_band": {"vfov_deg", "band_vfov_deg", "rows", ...}  --vfov: where the image lies
+//   "model":  {"path", "name", "variant"},
+//   "device": "...",
+//   "camera_height_m":    {"value", "pose", "geometry", "source", "valid_columns"},
+//   "ceiling_distance_m": {"value", "pose", "geometry", "kappa", "source"},
+//   "metric_scale": {"factor", "camera_height_given_m", "camera_height_estimated_m", "note"},
+//   "layout": {"mode", "valid", "corners", "note"},
+//   "room": {"axes", "camera_height_m", "ceiling_distance_m", "ceiling_height_m", "floor_area_m2",
+//            "perimeter_m", "wall_lengths_m": [...], "floor_corners_m": [[x, y, z], ...],
+//            "ceiling_corners_m": [...]}      from the decoded polygon (room_measurements.h),
+//            after metric_scale; "axes" states the frame (x right, y down, z forward)
+//   "timings_ms": {"<stage>": ms, ..., "total": ms},   in the order given
+//   "outputs": {"<kind>": "<path>", ...},              in the order given
+//   "warnings": ["...", ...],
+//   "extra": {...}                                     anything else, as given
+// }
+// Empty strings, empty lists and empty groups are left out too.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "panorama/geometry/room_measurements.h"
+
+namespace pagc::output {
+
+struct InferenceSummary {
+  std::string image_path;
+  std::optional<int> image_width, image_height;  // as read
+  std::optional<int> input_width, input_height;  // as fed to the network
+  nlohmann::json output;      // null: left out (see above)
+  nlohmann::json valid_band;  // null: left out
+
+  std::string model_path, model_name, model_variant;
+  std::string device;  // e.g. the device banner
+
+  // Camera height (GEOMETRY.md §3.1): h_c = ½(h_pose + h_geo) or whichever is defined.
+  std::optional<double> camera_height_m;       // h_c used
+  std::optional<double> camera_height_pose_m;  // ĥ_c of the pose decoder
+  std::optional<double> camera_height_geo_m;   // h_geo from D_p at the floor boundary
+  std::string camera_height_source;            // "fused", "pose", "geometry", "none"
+  std::optional<int> valid_columns;            // |V|
+  // Ceiling distance h_u above the camera (§3.2).
+  std::optional<double> ceiling_distance_m;
+  std::optional<double> ceiling_distance_pose_m;
+  std::optional<double> ceiling_distance_geo_m;
+  std::optional<double> kappa;  // h_u / h_c from the layout
+  std::string ceiling_source;   // "kappa", "depth", "pose", "none"
+  // The two groups above are the network's estimates. With a known camera height M
+  // (--camera-height) every metric output file and the "room" group are rescaled by
+  // factor = M / h_c; without one the factor is 1 (the network's own scale).
+  std::optional<double> scale_factor;
+  std::optional<double> scale_camera_height_given_m;      // M
+  std::optional<double> scale_camera_height_estimated_m;  // h_c it replaced
+
+  std::string layout_mode;            // "raw", "manhattan", ...
+  std::optional<bool> layout_valid;
+  std::optional<int> layout_corners;
+  std::string layout_note;
+  std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
+  std::string layout_corner_threshold_source;     // "option" or "default"
+  std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon
+  // Fusion (GEOMETRY.md §5.1): the weight's cap w_max and where it came from ("option", "model":
+  // the file's pagc.calibration, or "default"); left out without fusion.
+  std::optional<double> fusion_weight_max;
+  std::string fusion_weight_max_source;
+
+  std::vector<std::pair<std::string, double>> timings_ms;  // stage → milliseconds
+  std::optional<double> total_ms;
+  std::vector<std::pair<std::string, std::string>> outputs;  // kind → path written
+  std::vector<std::string> warnings;
+  nlohmann::json extra;  // null: left out
+};
+
+// The frame sentence written as "room"."axes".
+extern const char* const kRoomAxes;
+
+nlohmann::ordered_json make_summary_json(const InferenceSummary& s);
+// Atomic (atomic_file.h), indented by 2.
+void write_summary_json(const std::string& path, const InferenceSummary& s);
+
+}  // namespace pagc::output

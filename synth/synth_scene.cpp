@@ -1,0 +1,59 @@
+#include "synth/synth_scene.h"
+
+namespace pagc::synth {
+
+const char* to_string(RoomShape s) {
+  switch (s) {
+    case RoomShape::Box: return "box";
+    case RoomShape::L: return "L";
+    case RoomShape::T: return "T";
+    case RoomShape::U: return "U";
+    case RoomShape::S: return "S";
+    case RoomShape::Complex: return "complex";
+  }
+  return "?";
+}
+
+const char* to_string(OpeningKind k) {
+  switch (k) {
+    case OpeningKind::Doorway: return "doorway";
+    case OpeningKind::Passage: return "passage";
+    case OpeningKind::Alcove: return "alcove";
+    case OpeningKind::Niche: return "niche";
+  }
+  return "?";
+}
+
+const char* to_string(StructureKind k) {
+  switch (k) {
+    case StructureKind::Beam: return "beam";
+    case StructureKind::Pilaster: return "pilaster";
+  }
+  return "?";
+}
+
+const char* to_string(FurnitureKind k) {
+  switch (k) {
+    case FurnitureKind::Wardrobe: return "wardrobe";
+    case FurnitureKind::Shelf: return "shelf";
+    case FurnitureKind::Cabinet: return "cabinet";
+    case FurnitureKind::Sofa: return "sofa";
+    case FurnitureKind::Bed: return "bed";
+    case FurnitureKind::Desk: return "desk";
+    case FurnitureKind::Table: return "table";
+    case FurnitureKind::CoffeeTable: return "coffee_table";
+    case FurnitureKind::Stool: return "stool";
+  }
+  return "?";
+}
+
+const char* to_string(FloorStyle s) {
+  switch (s) {
+    case FloorStyle::Wood: return "wood";
+    case FloorStyle::Tile: return "tile";
+    case FloorStyle::Carpet: return "carpet";
+  }
+  return "?";
+}
+
+}  // namespace pagc::synth
