@@ -1,5 +1,5 @@
 #pragma once
-// Per pixel, in one dispatch: background depth D_b (the prism min-form, GEOMETRY.md §3.4), its
+// Per pixel, in one dispatch: background depth D_b (the prism min-form, docs/spec/GEOMETRY.md §3.4), its
 // validity (§3.6), the fusion weight w = w_max·σ(z_bg)·[z_ir ≤ 0]·valid (§5.1) and the fused depth
 // D_f = w·D_b + (1 − w)·D_p, from D_p, the logits, the row table and the room scalars buffer that
 // RoomLayoutReduce wrote (h_c, ρ(x), per-column h_u). Steps (8)–(10) of

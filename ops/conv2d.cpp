@@ -26,7 +26,7 @@ int64_t slots(const Conv2d::Params& p, int64_t r) {
 }
 
 // Estimated time of a dense plan on lavapipe (2 cores at ~2.6 GHz, 8-wide lanes). Costs per
-// invocation in core cycles, from LAVAPIPE.md §3: a mul+add on 8 lanes ≈ 1 cycle; a texel-fetched
+// invocation in core cycles, from docs/spec/LAVAPIPE.md §3: a mul+add on 8 lanes ≈ 1 cycle; a texel-fetched
 // float ≈ 1.3 cycles per lane, an SSBO float ≈ 2.3; a stored float 2.6 (vec4); ~0.1 µs per
 // workgroup and ~10 µs per dispatch. vec_out: the stores are vec4. Measured times were ~2× these
 // estimates on a loaded host, but the ranking held within ~20 %.

@@ -6,7 +6,7 @@
 // upsample before their conv, never materialised), an input channel slice (ldi/in_offset) and an
 // output channel slice (ldc/c_offset: concatenation without a copy pass).
 //
-// Dense convs run as an implicit GEMM built for lavapipe's costs (shared/spec/LAVAPIPE.md): one
+// Dense convs run as an implicit GEMM built for lavapipe's costs (docs/spec/LAVAPIPE.md): one
 // invocation computes R horizontally adjacent output pixels × NS output channels; the NS
 // channels' weights for a chunk of the Cin·kh·kw reduction sit in shared memory and, with the
 // whole body unrolled, are read at compile-time-constant offsets (broadcast operands); input

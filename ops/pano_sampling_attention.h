@@ -1,5 +1,5 @@
 #pragma once
-// PanoFormer's sampling attention core (PSA, spec PANOFORMER.md §2.4 steps 5–6), fused: per query
+// PanoFormer's sampling attention core (PSA, docs/spec/PANOFORMER.md §2.4 steps 5–6), fused: per query
 // pixel and head, 9 points p_k = ref[h,w,k] + off[(m·9+k)·2 + {0: row, 1: col}], a softmax over the
 // 9 logits, bilinear samples of the head's channels of the value map, and their weighted sum.
 // The 9 sampled maps are never materialised.

@@ -1,5 +1,5 @@
 #pragma once
-// PanoFormer's spherical reference points (STLM, spec PANOFORMER.md §2.5): for every pixel (h, w)
+// PanoFormer's spherical reference points (STLM, docs/spec/PANOFORMER.md §2.5): for every pixel (h, w)
 // of an H×W level, the 9 (row, col) positions in pixels of that level where the 3×3 tangent-plane
 // kernel centred on the pixel lands after the inverse gnomonic projection, k = ky·3 + kx.
 //

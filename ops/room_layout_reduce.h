@@ -1,5 +1,5 @@
 #pragma once
-// PA-BDR's reductions on the GPU in one workgroup (GEOMETRY.md §3.1–§3.3): from the layout
+// PA-BDR's reductions on the GPU in one workgroup (docs/spec/GEOMETRY.md §3.1–§3.3): from the layout
 // decoder's per-column boundaries, D_p, the region logits and the pose decoder's (ĥ_c, ĥ_u) to
 // column validity, h(x), h_geo, h_c, κ, h_u and the per-column wall range ρ(x), written to a room
 // scalars buffer (ops/room_scalars.h) that BackgroundFusion reads. No host round trip: it records
@@ -35,7 +35,7 @@ class RoomLayoutReduce {
     Ceiling ceiling = Ceiling::Kappa;
     WallRange wall_range = WallRange::Ceiling;
     float height_min = 0.3f, height_max = 5.0f, rho_max = 50.0f;
-    // Boundary clip range (GEOMETRY.md §2.1), already rounded inward to floats so that float
+    // Boundary clip range (docs/spec/GEOMETRY.md §2.1), already rounded inward to floats so that float
     // comparisons decide exactly as the double ones: floor_lat_min = the smallest float ≥
     // 1.5π/H, floor_lat_max = the largest float ≤ π/2 − 1.5π/H, and likewise for the ceiling.
     float floor_lat_min = 0, floor_lat_max = 0, ceil_lat_min = 0, ceil_lat_max = 0;

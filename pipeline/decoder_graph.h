@@ -1,5 +1,5 @@
 #pragma once
-// The layout and pose decoders of spec/PAGCNET.md on top of the backbone's pool_0..3: HoHoNet's
+// The layout and pose decoders of docs/spec/PAGCNET.md on top of the backbone's pool_0..3: HoHoNet's
 // EHC height compression, sinusoidal position table, TransEn, and for layout Upsample1D and the
 // boundary/corner heads; for pose the mean over positions and a two-layer MLP.
 #include <vector>

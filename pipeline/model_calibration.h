@@ -2,7 +2,7 @@
 // Inference settings calibrated for one trained model: the `pagc.calibration` metadata JSON of its
 // safetensors file, written by tools/results/calibrate_fusion.py from a tuning set that neither
 // training nor the reported results use. Each setting is optional. The engine takes an explicit
-// option first, then the model's calibration, then the GEOMETRY.md default (pipeline/api/pagc.h).
+// option first, then the model's calibration, then the docs/spec/GEOMETRY.md default (pipeline/api/pagc.h).
 //
 //   {"fusion_weight_max": 0.35, "tuning_set": "pagc-synth seeds 810000-810199", ...}
 //
@@ -16,7 +16,7 @@ namespace pagc {
 class SafeTensors;
 
 struct ModelCalibration {
-  // w_max of GEOMETRY.md §5.1 (w = w_max·σ(z_bg)·[z_ir ≤ 0]·valid), in (0, 1]. The paper's fusion
+  // w_max of docs/spec/GEOMETRY.md §5.1 (w = w_max·σ(z_bg)·[z_ir ≤ 0]·valid), in (0, 1]. The paper's fusion
   // is w_max = 1; RGCNet's tester divides by its impact factor 2.
   std::optional<double> fusion_weight_max;
   std::string tuning_set;  // where it was calibrated (free text), empty when not said

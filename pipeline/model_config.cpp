@@ -379,7 +379,7 @@ std::vector<TensorSpec> expected_tensors(const ModelConfig& c) {
   validate(c);
   std::vector<TensorSpec> out;
   const std::int64_t C = c.embed_dim;
-  // Backbone, in the official state-dict order (spec/panoformer_state_dict.txt).
+  // Backbone, in the official state-dict order (tests/data/official_keys/panoformer_state_dict.txt).
   add(out, "input_proj.proj.0.weight", {C, 3, 3, 3});
   add(out, "input_proj.proj.0.bias", {C});
   add(out, "output_proj.proj.0.weight", {1, 2 * C, 3, 3});

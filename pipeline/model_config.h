@@ -1,5 +1,5 @@
 #pragma once
-// The PAGCNet configuration (spec/PAGCNET.md §2): sizes from the `pagc.config` metadata JSON,
+// The PAGCNet configuration (docs/spec/PAGCNET.md §2): sizes from the `pagc.config` metadata JSON,
 // missing fields inferred from the tensor shapes, the decoders present from the keys, and the
 // complete list of tensors such a model has, used to check a weights file in one pass.
 #include <array>

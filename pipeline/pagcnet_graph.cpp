@@ -21,7 +21,7 @@ namespace {
 using ops::Activation;
 using Id = Graph::TensorId;
 
-// One PanoFormer block (PANOFORMER.md §2.3): x = in + PSA(LN1(in)); out = x + LeFF(LN2(x)).
+// One PanoFormer block (docs/spec/PANOFORMER.md §2.3): x = in + PSA(LN1(in)); out = x + LeFF(LN2(x)).
 // `in` may be x (in place); a stage's first block reads the downsample output without changing
 // it (the layout and pose decoders read it later). `out`/`out_ldc`/`out_offset`: where the
 // result goes (x itself, or a channel slice of a concat buffer for an encoder's last block).

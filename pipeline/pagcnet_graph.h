@@ -1,5 +1,5 @@
 #pragma once
-// Builds the whole PAGCNet of spec/PAGCNET.md (backbone per PANOFORMER.md) for one input size as
+// Builds the whole PAGCNet of docs/spec/PAGCNET.md (backbone per docs/spec/PANOFORMER.md) for one input size as
 // a Graph: every op a node, every activation a planned tensor, weights uploaded once (with
 // BatchNorm folded, projections concatenated and layouts repacked at load).
 #include <map>

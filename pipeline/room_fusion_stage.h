@@ -1,6 +1,6 @@
 #pragma once
-// PA-BDR, FMG and adaptive fusion as the last stage of an inference (PAGCNET.md §1,
-// GEOMETRY.md §3, §5), on the network's own output tensors.
+// PA-BDR, FMG and adaptive fusion as the last stage of an inference (docs/spec/PAGCNET.md §1,
+// docs/spec/GEOMETRY.md §3, §5), on the network's own output tensors.
 //
 // raw mode: the two geometry kernels are a node of the network graph, so they run in the
 // inference's single command buffer with no readback in between.
@@ -25,7 +25,7 @@ const char* fusion_mode_name(FusionMode m);  // "raw" | "manhattan"
 
 struct RoomFusionOptions {
   FusionMode mode = FusionMode::Raw;
-  geometry::BackgroundDepthOptions background;  // GEOMETRY.md defaults
+  geometry::BackgroundDepthOptions background;  // docs/spec/GEOMETRY.md defaults
   geometry::LayoutDecodeOptions decode;         // manhattan mode and the reported corners
 };
 
@@ -44,7 +44,7 @@ struct RoomFusionResult {
 class RoomFusionStage {
  public:
   // Adds the tensors and the geometry node to `g` (before it is allocated). Needs the layout
-  // decoder (g.layout ≥ 0); the region and pose decoders are optional (GEOMETRY.md fallbacks).
+  // decoder (g.layout ≥ 0); the region and pose decoders are optional (docs/spec/GEOMETRY.md fallbacks).
   RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options);
   RoomFusionStage(const RoomFusionStage&) = delete;
   RoomFusionStage& operator=(const RoomFusionStage&) = delete;

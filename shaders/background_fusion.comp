@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "read4.glsl"
-// Background depth, validity, fusion weight and fused depth per pixel (GEOMETRY.md §3.4, §3.6,
+// Background depth, validity, fusion weight and fused depth per pixel (docs/spec/GEOMETRY.md §3.4, §3.6,
 // §5.1; steps (8)–(10) of pipeline/geometry/background_depth_ref.h), four pixels of one row per
 // invocation (W % 4 == 0). Inputs are read through RGBA32F texel buffers and outputs written as
 // vec4 stores: the cheap per-lane paths on lavapipe, and coalesced on GPUs. (Several rows per

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 // C[m, c_off + n] = act(sum_k A[m, a_off + k] · W[n, k] + bias[n]) (+ R[m, r_off + n]), fp32.
-// The CPU-driver path ("shared broadcast, row per lane", docs: shared/spec/LAVAPIPE.md §2):
+// The CPU-driver path ("shared broadcast, row per lane", docs/spec/LAVAPIPE.md §2):
 // one invocation computes NS consecutive columns of one row; the workgroup's W[n0:n0+NS, 0:K]
 // tile is copied to shared memory once (one barrier, no loop around it) and then read only at
 // offsets that are compile-time constants once the [[unroll]] loops are unrolled (all trip

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// PA-BDR scalars in ONE workgroup (GEOMETRY.md §3.1–§3.3; the step list is in
+// PA-BDR scalars in ONE workgroup (docs/spec/GEOMETRY.md §3.1–§3.3; the step list is in
 // pipeline/geometry/background_depth_ref.h): clamp the boundaries, κ from the layout (trimmed
 // mean of z1 over the finite columns), column validity V and h(x), h_geo over V (mean, or trimmed
 // mean), h_c and h_u with their fallbacks and clamps, then ρ(x) and the per-column h_u. W ≤ 4096,

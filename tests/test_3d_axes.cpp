@@ -1,5 +1,5 @@
 // One axis convention for every 3D output (pipeline/output/axis_convention.h): the analytic box
-// room of GEOMETRY.md §4.1 (x ∈ [−1.2, 2.8], z ∈ [−1.9, 3.1], floor 1.5 m below the camera,
+// room of docs/spec/GEOMETRY.md §4.1 (x ∈ [−1.2, 2.8], z ∈ [−1.9, 3.1], floor 1.5 m below the camera,
 // ceiling 1.3 m above) is rendered to depth, written as the point cloud, the depth mesh (PLY and
 // OBJ) and the room mesh (OBJ), and read back from the files with plain parsers. Every file
 // must put the floor at y = +1.5 (y down), the wall seen at θ = +90° at x = +2.8 (x right, not

@@ -62,7 +62,7 @@ TEST(Api, RunReturnsEveryOutputOfTheFullModel) {
     ASSERT_LE(r.fusion_weight[i], 1.0f);
     ASSERT_GT(r.background_prob[i], 0.0f);
     ASSERT_LT(r.background_prob[i], 1.0f);
-    // D_f = w·D_b + (1 − w)·D_p, fp32 (GEOMETRY.md §5.2).
+    // D_f = w·D_b + (1 − w)·D_p, fp32 (docs/spec/GEOMETRY.md §5.1).
     const double want = r.fusion_weight[i] * double(r.background_depth[i]) +
                         (1.0 - r.fusion_weight[i]) * double(r.predicted_depth[i]);
     ASSERT_NEAR(r.fused_depth[i], want, 1e-5 * std::abs(want) + 1e-6) << i;

@@ -1,6 +1,6 @@
 // GPU PA-BDR + FMG + fusion (ops/room_layout_reduce, ops/background_fusion, composed by
 // geometry::BackgroundDepthGpu) against the double-precision CPU reference run on the very same
-// float buffers (GEOMETRY.md §4.2 T2), the fallbacks of §3.1/§3.2, the fusion semantics of §5.1,
+// float buffers (docs/spec/GEOMETRY.md §4.2 T2), the fallbacks of §3.1/§3.2, the fusion semantics of §5.1,
 // random perturbations over awkward sizes, manhattan mode (host ρ), and one-recording use.
 //
 // Tolerances (fp32 GPU vs fp64 reference on identical inputs):

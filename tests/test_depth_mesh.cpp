@@ -1,5 +1,5 @@
 // The depth mesh (pipeline/output/depth_mesh.h) and its PLY / OBJ writers (mesh_ply.h,
-// mesh_obj.h) on rendered depth of the analytic box room (GEOMETRY.md §4.1) and on a depth map
+// mesh_obj.h) on rendered depth of the analytic box room (docs/spec/GEOMETRY.md §4.1) and on a depth map
 // with a known jump: topology (closed seam, pole caps, watertight), winding, positions, the
 // depth-jump rule, the pole masks and the files read back. Host only.
 // pagc-sanitize: host geometry and file writers

@@ -1,4 +1,4 @@
-// GEOMETRY.md §3 and §5 on the CPU reference: T4, T5, T9, T10, T11, column validity, fallbacks
+// docs/spec/GEOMETRY.md §3 and §5 on the CPU reference: T4, T5, T9, T10, T11, column validity, fallbacks
 // and fusion semantics.
 // pagc-sanitize: host geometry
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// GEOMETRY.md §1.1–§1.2 and §2.1: pixel ↔ angle conventions, rays, boundary rows, clamps.
+// docs/spec/GEOMETRY.md §1.1–§1.2 and §2.1: pixel ↔ angle conventions, rays, boundary rows, clamps.
 // pagc-sanitize: host geometry
 #include <gtest/gtest.h>
 

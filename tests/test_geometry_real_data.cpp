@@ -1,4 +1,4 @@
-// Real data (GEOMETRY.md §1.3–§1.4, §3, §5.2; data/README.md). Skips with a message when
+// Real data (docs/spec/GEOMETRY.md §1.3–§1.4, §3, §5.2; data/README.md). Skips with a message when
 // PAGC_SHARED_DIR/data is absent. Licensed data is only read, never copied.
 //
 // mp3d_jtcxE69GiFV_001ad2ad: MatterportLayout GT layout (normalised to a 1.6 m camera) and the

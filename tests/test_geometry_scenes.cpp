@@ -1,4 +1,4 @@
-// GEOMETRY.md §4: analytic scenes BOX, L and BOX_YAW30 — T1, T3, T7, T8 and the §4.1 samples.
+// docs/spec/GEOMETRY.md §4: analytic scenes BOX, L and BOX_YAW30 — T1, T3, T7, T8 and the §4.1 samples.
 // pagc-sanitize: host geometry
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// GEOMETRY.md §5.2 irregular label (pipeline/geometry/irregular_annotation.h) on single pixels
+// docs/spec/GEOMETRY.md §5.2 irregular label (pipeline/geometry/irregular_annotation.h) on single pixels
 // and a small grid: both signs count, furniture and invalid depth never, a pixel no layout wall
 // explains always, absolute and relative thresholds.
 #include <gtest/gtest.h>

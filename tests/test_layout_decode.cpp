@@ -1,4 +1,4 @@
-// GEOMETRY.md §2.4: Manhattan layout decoding (T6), peaks, votes, fallbacks, corner formats.
+// docs/spec/GEOMETRY.md §2.4: Manhattan layout decoding (T6), peaks, votes, fallbacks, corner formats.
 // pagc-sanitize: host geometry
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// GEOMETRY.md §6: depth metrics (standard and PanoFormer-compat), layout IoU (2D/3D, non-convex),
+// docs/spec/GEOMETRY.md §6: depth metrics (standard and PanoFormer-compat), layout IoU (2D/3D, non-convex),
 // layout RMSE/δ1, binary mIoU, camera-height error.
 // pagc-sanitize: host geometry
 #include <gtest/gtest.h>

@@ -18,6 +18,7 @@
 #include "pipeline/model_config.h"
 #include "pipeline/safetensors.h"
 #include "pipeline/safetensors_writer.h"
+#include "test_support.h"
 
 using namespace pagc;
 
@@ -133,7 +134,7 @@ TEST(ModelConfig, DefaultsAreThoseOfTheSpec) {
   EXPECT_EQ(c.transen.ffn, 2048);
   EXPECT_EQ(c.pose_hidden, 256);
   EXPECT_NO_THROW(validate(c));
-  // PAGCNET.md §3 counts parameters per part.
+  // docs/spec/PAGCNET.md §3 counts parameters per part.
   std::map<std::string, std::int64_t> params = count_params(c);
   EXPECT_EQ(params["backbone"], 20381183);
   EXPECT_EQ(params["seg_bg"], 37633);
@@ -144,9 +145,10 @@ TEST(ModelConfig, DefaultsAreThoseOfTheSpec) {
 }
 
 TEST(ModelConfig, BackboneMatchesOfficialPanoFormerStateDict) {
-  const std::string path = shared_dir() + "/spec/panoformer_state_dict.txt";
+  // The official key list lives in the source tree (tests/data/official_keys/README.md).
+  const std::string path = test::source_dir() + "/tests/data/official_keys/panoformer_state_dict.txt";
   std::ifstream f(path);
-  if (!f) GTEST_SKIP() << "no " << path;
+  ASSERT_TRUE(f) << "cannot read " << path;
   std::vector<std::pair<std::string, Shape>> official;
   std::string line;
   while (std::getline(f, line)) {
@@ -170,7 +172,7 @@ TEST(ModelConfig, BackboneMatchesOfficialPanoFormerStateDict) {
   }
   std::int64_t params = 0;
   for (const auto& t : ours) params += shape_numel(t.shape);
-  EXPECT_EQ(params, 20381183);  // PAGCNET.md §3
+  EXPECT_EQ(params, 20381183);  // docs/spec/PAGCNET.md §3
 }
 
 TEST(ModelConfig, GoldenConfigsParseAndTheExpectedListIsExactlyTheFile) {

@@ -67,7 +67,7 @@ float float_of(uint32_t b) {
   return f;
 }
 
-// GEOMETRY.md §1.1/§1.2 written out here independently of pipeline/geometry.
+// docs/spec/GEOMETRY.md §1.1/§1.2 written out here independently of pipeline/geometry.
 void expected_ray(int x, int y, int W, int H, double d[3]) {
   const double th = 2.0 * kPi * (x + 0.5) / W - kPi;
   const double ph = kPi * (y + 0.5) / H - kPi / 2.0;
@@ -110,7 +110,7 @@ void expect_error(F f, ErrorKind kind, const std::vector<std::string>& needles) 
   }
 }
 
-// The box room of GEOMETRY.md §4.1 at 1024×512: boundaries, HorizonNet-style corner logits and
+// The box room of docs/spec/GEOMETRY.md §4.1 at 1024×512: boundaries, HorizonNet-style corner logits and
 // the decoded layout.
 struct BoxLayout {
   static constexpr int W = 1024, H = 512;

@@ -1,6 +1,6 @@
 // PanoFormer reference points: bit for bit against the official tables in the golden files, and
 // against an independent long-double evaluation of the formula at the five levels of a 512×1024
-// input; plus the spec's worked examples (PANOFORMER.md §2.5) and the col == W cases.
+// input; plus the spec's worked examples (docs/spec/PANOFORMER.md §2.5) and the col == W cases.
 // pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
@@ -52,7 +52,7 @@ std::vector<float> long_double_table(int H, int W) {
 }
 
 // Points whose double-precision value is rounding noise, amplified by asin near ±1 or by atan of
-// a huge quotient cancelling lon0 (PANOFORMER.md §2.5 math at the poles). There libm, numpy's SIMD
+// a huge quotient cancelling lon0 (docs/spec/PANOFORMER.md §2.5 math at the poles). There libm, numpy's SIMD
 // functions (which built the official tables) and long double legitimately disagree in the last
 // float bits, so these get a stated tolerance instead of bit equality:
 //  - row of the centre point at the pole row (asin(−cos ν), ν = 1e-8);

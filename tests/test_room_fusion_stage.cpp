@@ -143,7 +143,7 @@ TEST(RoomFusionStage, FusionOffLeavesThePredictedDepth) {
 
 TEST(RoomFusionStage, LayoutOnlyModelFallsBackWithoutRegionAndPose) {
   // The tiny config with the layout decoder alone (seeded weights): σ(z_bg) = 1, nothing
-  // irregular, h_c from the geometry alone (GEOMETRY.md fallbacks), same as the reference.
+  // irregular, h_c from the geometry alone (docs/spec/GEOMETRY.md fallbacks), same as the reference.
   const std::string dir = test::source_dir() + "/tests/data/golden_tiny";
   ModelConfig cfg = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors")->config();
   cfg.decoders.region = false;

@@ -1,4 +1,4 @@
-// Room numbers (pipeline/geometry/room_measurements.h) on the analytic rooms of GEOMETRY.md §4.1,
+// Room numbers (pipeline/geometry/room_measurements.h) on the analytic rooms of docs/spec/GEOMETRY.md §4.1,
 // exactly from their polygons and, for the box, after the whole layout chain (boundaries →
 // corner logits → Manhattan decoding → metric plan). Host only.
 // pagc-sanitize: host geometry
@@ -51,7 +51,7 @@ TEST(RoomMeasurements, LShapedRoomAreaIsNotItsHull) {
 
 TEST(RoomMeasurements, BoxThroughTheLayoutDecoderWithinAMillimetre) {
   // Exact boundaries of the box at 1024×512 and HorizonNet-style corner logits (0.96^distance),
-  // decoded as in manhattan mode; the decoded corners are within 0.01 px (GEOMETRY.md T6), so
+  // decoded as in manhattan mode; the decoded corners are within 0.01 px (docs/spec/GEOMETRY.md T6), so
   // lengths within 1 mm and the area within 5e-3 m² (≈ perimeter × 1 mm / 4 … generous).
   const int W = 1024, H = 512;
   const AnalyticRoom box = box_room();

@@ -1,5 +1,5 @@
 // The room mesh of a layout (pipeline/geometry/room_mesh.h, output/room_mesh_obj.h) on the
-// analytic rooms of GEOMETRY.md §4.1: closed, wound inward (signed volume = −room volume), every
+// analytic rooms of docs/spec/GEOMETRY.md §4.1: closed, wound inward (signed volume = −room volume), every
 // vertex on the room's planes, texture coordinates that are the vertices' own (θ, φ) and a
 // linear interpolation inside each face that stays close to the true equirectangular mapping.
 // pagc-sanitize: host geometry

@@ -1,4 +1,4 @@
-// pipeline/synth ray casting on hand-built scenes with closed-form answers: the GEOMETRY.md §4.1
+// pipeline/synth ray casting on hand-built scenes with closed-form answers: the docs/spec/GEOMETRY.md §4.1
 // BOX room (closed form of §4.1 for every ray), a doorway in its +z wall (rays through it end on
 // the volume's back wall or floor), a furniture box and a ceiling beam (entry faces), and the
 // §5.2 rule on single pixels. Tolerance 1e-12 m (double, a few roundings).

@@ -6,7 +6,7 @@
 //   regular background (bg ∧ ¬ir): |D_b − D| ≤ τ by construction; where the ray hits the
 //                     enclosed room itself, the layout-rendered depth equals the depth
 //                     (≤ 1e-4 relative; measured ~1e-16) and the §3.4 label matches
-//   irregular.png:    exactly GEOMETRY.md §5.2 recomputed from the files (background.png,
+//   irregular.png:    exactly docs/spec/GEOMETRY.md §5.2 recomputed from the files (background.png,
 //                     depth.npy, D_b from layout.txt corners + meta heights)
 //   layout.txt:       round-trips through parse/read_cor_txt and layout.json's uv through
 //                     from_uv_json; cor_2_1d boundaries of the read corners = render_boundaries
@@ -202,7 +202,7 @@ void check_files(const std::string& dir, const SynthSample& s) {
       if (std::abs(std::abs(db.depth[i] - d) - 0.05) < 1e-6) ++near_tie;
       else mismatch += rule != (i8 == 255);
     }
-  EXPECT_EQ(mismatch, 0) << "irregular.png vs GEOMETRY.md 5.2 (" << near_tie << " pixels within 1e-6 m of tau skipped)";
+  EXPECT_EQ(mismatch, 0) << "irregular.png vs docs/spec/GEOMETRY.md 5.2 (" << near_tie << " pixels within 1e-6 m of tau skipped)";
   EXPECT_LE(near_tie, 2);
 }
 

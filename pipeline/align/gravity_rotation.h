@@ -1,7 +1,7 @@
 #pragma once
 // The rotation that levels a panorama, and its pitch/roll (docs/ALIGN.md).
 //
-// Frames: both use the camera axes of GEOMETRY.md §1.2 / output/axis_convention.h (x right,
+// Frames: both use the camera axes of docs/spec/GEOMETRY.md §1.2 / output/axis_convention.h (x right,
 // y down, z forward). The PHOTO frame is the camera as it was held; the UPRIGHT frame has y along
 // gravity (down) and keeps the photo's heading (yaw is never changed). R maps photo directions
 // to upright directions: d_upright = R · d_photo, and the upright panorama's pixel with ray d

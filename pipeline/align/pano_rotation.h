@@ -1,6 +1,6 @@
 #pragma once
 // Rotating an equirectangular panorama (or a per-pixel map on its grid) by a 3×3 rotation, by
-// inverse mapping: destination pixel (x, y) has the ray d (GEOMETRY.md §1.1/§1.2) and shows the
+// inverse mapping: destination pixel (x, y) has the ray d (docs/spec/GEOMETRY.md §1.1/§1.2) and shows the
 // source at Rᵀ·d, where R maps source directions to destination directions (d_dst = R·d_src).
 // Columns wrap around the seam; rows clamp at the poles. Destination and source share the grid
 // size. A round trip (rotate, then rotate by Rᵀ) loses only what two bilinear resamplings lose.

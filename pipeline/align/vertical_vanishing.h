@@ -10,7 +10,7 @@
 //      RANSAC over pairs (v = n_i × n_j, inliers |n·v| < sin(inlier_deg), weighted by the
 //      segment's angular length), then weighted least squares: v = the eigenvector of Σ w n nᵀ
 //      with the smallest eigenvalue, re-selecting inliers around it a few times.
-// Deterministic (a fixed RANSAC seed). Axes: GEOMETRY.md §1.2 (y down); the result points down.
+// Deterministic (a fixed RANSAC seed). Axes: docs/spec/GEOMETRY.md §1.2 (y down); the result points down.
 #include <Eigen/Core>
 #include <string>
 

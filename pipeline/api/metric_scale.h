@@ -1,7 +1,7 @@
 #pragma once
 // Metric scale from a known camera height (`pagc infer --camera-height M`).
 //
-// Every metric quantity of PAGCNet scales with the camera height (GEOMETRY.md §4.2 T9: depth,
+// Every metric quantity of PAGCNet scales with the camera height (docs/spec/GEOMETRY.md §4.2 T9: depth,
 // D_b, floor plan and h_u are proportional to h_c for a given image), so a camera height the user
 // knows fixes the scale: factor s = M / h_c, with h_c the network's estimate (Result::camera_height).
 // The estimate must be defined: when h_c is NaN (no pose decoder and too few valid floor-boundary

@@ -55,12 +55,12 @@ class Engine {
 struct ModelLoadOptions {
   int input_height = 0;       // 0: the model's img_h (fixed when it has layout/pose decoders)
   FusionMode mode = FusionMode::Raw;
-  geometry::BackgroundDepthOptions background;  // PA-BDR/fusion options (GEOMETRY.md defaults)
+  geometry::BackgroundDepthOptions background;  // PA-BDR/fusion options (docs/spec/GEOMETRY.md defaults)
   geometry::LayoutDecodeOptions decode;
   // The corner-peak threshold of the layout decoding (HorizonNet's --min_v). nullopt:
   // decode.min_peak_general (HorizonNet's 0.05).
   std::optional<double> corner_threshold;
-  // The fusion weight's cap w_max (GEOMETRY.md §5.1), in (0, 1]. nullopt: the model file's
+  // The fusion weight's cap w_max (docs/spec/GEOMETRY.md §5.1), in (0, 1]. nullopt: the model file's
   // pagc.calibration (pipeline/model_calibration.h), else background.w_max (the paper's 1).
   std::optional<double> fusion_weight_max;
   bool profile = false;       // per-dispatch GPU timestamps (Result::dispatches)

@@ -8,10 +8,10 @@
 //   w, σ(z_bg), σ(z_ir)   bilinear (smooth maps)
 //   valid(D_b)  bilinear, then ≥ ½ → 1 (it stays a 0/1 flag)
 //   D_f         recomposed at the new size, w·D_b + (1 − w)·D_p from the upsampled maps, so the
-//               fusion identity (GEOMETRY.md §5.1) holds exactly at every output pixel; upsampling
+//               fusion identity (docs/spec/GEOMETRY.md §5.1) holds exactly at every output pixel; upsampling
 //               D_f itself would break it wherever w changes
 // Layout: the per-column φ_c, φ_f and corner logits are resampled periodically to the new width
-// (GEOMETRY.md §3.3, different resolutions), the decoded corners and peaks are rescaled to the
+// (docs/spec/GEOMETRY.md §3.3, different resolutions), the decoded corners and peaks are rescaled to the
 // output grid (continuous index coordinates, pixel centres onto pixel centres).
 // Scalars (h_c, h_u, κ, timings, ...) are unchanged. Unlike Model::run, this is host-only work.
 #include "pipeline/api/pagc.h"

@@ -1,5 +1,5 @@
 #pragma once
-// The analytic rooms of GEOMETRY.md §4.1, camera-centric (x_c, z_c) in metres, for tests and
+// The analytic rooms of docs/spec/GEOMETRY.md §4.1, camera-centric (x_c, z_c) in metres, for tests and
 // synthetic data. Vertices are listed as the spec lists them.
 #include "pipeline/geometry/room_polygon.h"
 

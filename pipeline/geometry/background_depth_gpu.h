@@ -1,5 +1,5 @@
 #pragma once
-// PA-BDR + FMG + adaptive fusion on the GPU (GEOMETRY.md §3, §5; PAGCNET.md §1), recorded into
+// PA-BDR + FMG + adaptive fusion on the GPU (docs/spec/GEOMETRY.md §3, §5; docs/spec/PAGCNET.md §1), recorded into
 // the caller's Recording with no readback in between: ops::RoomLayoutReduce (one workgroup:
 // column validity, h_geo, h_c, κ, h_u, ρ(x)) then ops::BackgroundFusion (per pixel: D_b, valid,
 // w, D_f). Same semantics as compute_background_depth() (background_depth_ref.h), which T2 checks.
@@ -9,7 +9,7 @@
 //   geo.record(rec, {layout, depth, z_bg, z_ir, pose}, {D_b, w, D_f, valid, scalars});
 //   ... submit ...;  auto s = geo.read_scalars(ctx, scalars);  // h_c, h_u, κ, sources (optional)
 //
-// Manhattan mode (PAGCNET.md §1): after the inference submission the host reads the layout back,
+// Manhattan mode (docs/spec/PAGCNET.md §1): after the inference submission the host reads the layout back,
 // decodes it (decode_manhattan_layout) and fills `host_wall` with upload_host_wall(): the polygon's
 // ρ/h_c per column and its κ, or HostWallMode::Raw when the polygon is invalid (the reference's
 // fallback). A second, short recording made once with host_wall bound then runs both kernels.

@@ -1,6 +1,6 @@
 #pragma once
-// CPU reference (double precision) of PA-BDR + FMG + adaptive fusion (GEOMETRY.md §3, §5;
-// PAGCNET.md §1 rows PA-BDR, FMG, fusion). Inputs are plain arrays, float or double, so a GPU
+// CPU reference (double precision) of PA-BDR + FMG + adaptive fusion (docs/spec/GEOMETRY.md §3, §5;
+// docs/spec/PAGCNET.md §1 rows PA-BDR, FMG, fusion). Inputs are plain arrays, float or double, so a GPU
 // kernel can be run on the very same buffers and compared (T2).
 //
 // ===== What the GPU kernel (raw mode) must reproduce, in this order =====

@@ -1,5 +1,5 @@
 #pragma once
-// Equirectangular conventions of GEOMETRY.md §1 (the only place they are written down in code).
+// Equirectangular conventions of docs/spec/GEOMETRY.md §1 (the only place they are written down in code).
 //
 //   θ(x) = 2π(x + 0.5)/W − π      longitude, increases to the right, θ = 0 looks along +z_c
 //   φ(y) = π(y + 0.5)/H − π/2     latitude, POSITIVE BELOW the horizon

@@ -1,5 +1,5 @@
 #pragma once
-// Readers for dataset room layouts, converted to this project's camera frame (GEOMETRY.md §1.3).
+// Readers for dataset room layouts, converted to this project's camera frame (docs/spec/GEOMETRY.md §1.3).
 //
 // MatterportLayout JSON (PanoAnnotator): points `xyz` with y up, u = 0.5 + atan2(x, −z)/(2π);
 //   (x_c, z_c) = (x, −z); polygon order from layoutWalls[].pointsIdx; the floor is cameraHeight

@@ -1,5 +1,5 @@
 #pragma once
-// Ceiling-to-floor height ratio from the layout alone (GEOMETRY.md §2.4 step 2, §3.2 default):
+// Ceiling-to-floor height ratio from the layout alone (docs/spec/GEOMETRY.md §2.4 step 2, §3.2 default):
 // HorizonNet units put the ceiling at z0 = 50 above the camera;
 //   c0(x) = z0 / tan(−φ_c(x)),  z1(x) = −c0(x)·tan φ_f(x),  z1 = TM₂₅,₇₅{z1(x)},  κ = z0/|z1|.
 // TM_{p,q}(v) is the mean of the v_i with P_p ≤ v_i ≤ P_q, P = numpy's default percentile

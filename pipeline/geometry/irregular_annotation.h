@@ -1,5 +1,5 @@
 #pragma once
-// The irregular-region label of GEOMETRY.md §5.2 (annotation generation):
+// The irregular-region label of docs/spec/GEOMETRY.md §5.2 (annotation generation):
 //   ir(p) = bg(p) ∧ valid(p) ∧ |D_b(p) − D(p)| > τ        (Absolute, default τ = 0.05 m)
 //   ir(p) = bg(p) ∧ valid(p) ∧ |D_b(p) − D(p)|/D(p) > τ   (Relative option)
 // bg: the background GT (wall/floor/ceiling); D: the GT depth; valid(p) = D finite ∧ D > 0;

@@ -1,5 +1,5 @@
 #pragma once
-// Room corners in HorizonNet's format (GEOMETRY.md §2.2, §2.3, §2.5) and conversions.
+// Room corners in HorizonNet's format (docs/spec/GEOMETRY.md §2.2, §2.3, §2.5) and conversions.
 //
 // A corner is a wall–wall junction seen at continuous column x (index coordinates, pixel i's
 // centre at i) with its ceiling row y_ceil and floor row y_floor. `cor_id` is HorizonNet's 2N×2

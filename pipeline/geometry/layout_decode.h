@@ -1,5 +1,5 @@
 #pragma once
-// Manhattan layout decoding of the network's per-column layout (GEOMETRY.md §2.4), the host
+// Manhattan layout decoding of the network's per-column layout (docs/spec/GEOMETRY.md §2.4), the host
 // step of `manhattan` mode: corner peaks → Manhattan walls → corners → floor-plan polygon.
 //
 // 1. φ_c, φ_f clamped as in §2.1.

@@ -1,7 +1,7 @@
 #pragma once
 // --mask-zenith / --mask-nadir: pixels whose ray is within a given angle of the top (zenith) or
 // bottom (nadir) pole are left out of the 3D outputs (the tripod, a stitching hole, a logo).
-// With φ positive down (GEOMETRY.md §1.1), the angle to the zenith is φ + π/2 and to the nadir
+// With φ positive down (docs/spec/GEOMETRY.md §1.1), the angle to the zenith is φ + π/2 and to the nadir
 // π/2 − φ.
 #include "pipeline/geometry/conventions.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Per-pixel depth of the enclosed room (GEOMETRY.md §3.4): the prism over the floor plan between
+// Per-pixel depth of the enclosed room (docs/spec/GEOMETRY.md §3.4): the prism over the floor plan between
 // the ceiling plane y_c = −h_u and the floor plane y_c = +h_c, seen from the camera.
 //
 //   s = sin φ(y), c = cos φ(y)

@@ -2,7 +2,7 @@
 // Room numbers from a floor-plan polygon and the two plane distances: what a user of a metric
 // layout asks first (how high, how big, how long is each wall, where are the corners).
 //
-// Frame: the camera frame of GEOMETRY.md §1.2, metres, camera at the origin: x right, y DOWN,
+// Frame: the camera frame of docs/spec/GEOMETRY.md §1.2, metres, camera at the origin: x right, y DOWN,
 // z forward (θ = 0, the image's centre column). The floor is the plane y = +h_c, the ceiling
 // y = −h_u, so a floor corner is (x_k, +h_c, z_k) and a ceiling corner (x_k, −h_u, z_k), with
 // (x_k, z_k) the polygon's vertex k (floor-plan coordinates (x_c, z_c)).

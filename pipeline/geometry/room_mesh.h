@@ -1,7 +1,7 @@
 #pragma once
 // The room of a floor-plan polygon as a closed triangle mesh textured by the panorama: floor
 // (y = +h_c), ceiling (y = −h_u) and one wall per polygon edge, in the camera frame of
-// GEOMETRY.md §1.2 (metres; x right, y DOWN, z forward).
+// docs/spec/GEOMETRY.md §1.2 (metres; x right, y DOWN, z forward).
 //
 // - Floor and ceiling: the polygon ear-clipped (any simple polygon, L-shaped rooms included),
 //   with the point below / above the camera inserted as a vertex when it lies inside a

@@ -1,6 +1,6 @@
 #pragma once
 // Floor-plan polygons in camera coordinates (x_c, z_c), metres or any consistent unit, camera at
-// the origin (GEOMETRY.md §1.2, §3.3 mode P, §3.7).
+// the origin (docs/spec/GEOMETRY.md §1.2, §3.3 mode P, §3.7).
 //
 // ρ(x) is the first hit of the column's horizontal ray u = (sin θ, cos θ) on the polygon's edges:
 //   den = u × e (skip |den| < 1e-12), t = (a × e)/den, s = (a × u)/den, p × q = p_X q_Z − p_Z q_X

@@ -1,5 +1,5 @@
 #pragma once
-// A triangle mesh as the 3D writers take it: positions (metres, camera frame of GEOMETRY.md
+// A triangle mesh as the 3D writers take it: positions (metres, camera frame of docs/spec/GEOMETRY.md
 // §1.2: x right, y down, z forward), optional per-position colours, and texture coordinates
 // indexed separately per face corner (as OBJ does), so a vertex on the panorama's seam or at a
 // pole keeps one position but gets a texture coordinate per side.

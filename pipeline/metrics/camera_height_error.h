@@ -1,5 +1,5 @@
 #pragma once
-// Camera-height error (GEOMETRY.md §6.1.4, Tab. VI): mean_i |h_c,i − h_c,i^GT| in metres.
+// Camera-height error (docs/spec/GEOMETRY.md §6.1.4, Tab. VI): mean_i |h_c,i − h_c,i^GT| in metres.
 #include <cstddef>
 
 namespace pagc::metrics {

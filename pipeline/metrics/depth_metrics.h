@@ -1,5 +1,5 @@
 #pragma once
-// Depth metrics of GEOMETRY.md §6.1.
+// Depth metrics of docs/spec/GEOMETRY.md §6.1.
 //
 // Standard (the project's canonical metrics, §6.1.1), per image on M = mask ∧ finite(gt) ∧
 // gt > min_depth ∧ gt ≤ max_depth, with p = pred[M], g = gt[M]:

@@ -1,5 +1,5 @@
 #pragma once
-// Layout metrics with HorizonNet eval_general semantics (GEOMETRY.md §6.2), per image:
+// Layout metrics with HorizonNet eval_general semantics (docs/spec/GEOMETRY.md §6.2), per image:
 //   floor polygons from the floor corners at an assumed camera height of 1.6 m
 //   (ρ_k = 1.6/tan φ_f,k); 2D IoU = A∩/(A_dt + A_gt − A∩), exact for non-convex rooms
 //   (geometry/polygon_intersection.h); room height h = |mean_k ρ_k tan(−φ_c,k) + 1.6|;

@@ -1,5 +1,5 @@
 #pragma once
-// Binary segmentation mIoU (GEOMETRY.md §6.3): background vs not, irregular vs regular.
+// Binary segmentation mIoU (docs/spec/GEOMETRY.md §6.3): background vs not, irregular vs regular.
 // Default: TP/FP/FN of both classes accumulated over the whole set (ignore-label pixels left
 // out), IoU_c = TP_c/(TP_c + FP_c + FN_c), mIoU = ½(IoU_0 + IoU_1). Option: the mean of per-image
 // mIoUs, where a class absent from both prediction and GT of an image is left out of that image.

@@ -1,5 +1,5 @@
 #pragma once
-// HorizonNet `label_cor` text of a corner layout (GEOMETRY.md §2.2): 2N lines "x y", corner k's
+// HorizonNet `label_cor` text of a corner layout (docs/spec/GEOMETRY.md §2.2): 2N lines "x y", corner k's
 // ceiling point then its floor point, in the layout's order, index coordinates (pixel i's centre
 // at i) of the layout's W×H grid. Read back by geometry::parse_cor_txt / read_cor_txt.
 #include <string>

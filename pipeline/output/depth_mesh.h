@@ -2,7 +2,7 @@
 // The equirectangular depth map as a triangle mesh (the surface the camera saw).
 //
 // Grid: pixels (x, y) with x % stride == 0 and y % stride == 0; vertex P = D·d(θ(x), φ(y)) in the
-// camera frame of GEOMETRY.md §1.2 (metres; x right, y DOWN, z forward), as the point cloud.
+// camera frame of docs/spec/GEOMETRY.md §1.2 (metres; x right, y DOWN, z forward), as the point cloud.
 // A pixel is a vertex when D is finite and > 0 and the pole mask keeps it.
 // - Each grid cell gives two triangles, split along its (x+s, y)–(x, y+s) diagonal. The seam is
 //   closed: the last sampled column joins column 0 (positions shared; the texture coordinate of

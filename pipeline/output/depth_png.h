@@ -1,9 +1,9 @@
 #pragma once
-// Depth as a 16-bit grey PNG, Structured3D convention (GEOMETRY.md §1.4): uint16 millimetres,
+// Depth as a 16-bit grey PNG, Structured3D convention (docs/spec/GEOMETRY.md §1.4): uint16 millimetres,
 // 0 = invalid. Other datasets' scales are an option (Stanford2D3D 512 per metre, the MP3D
 // stitching 4000 per metre).
 //
-// Per pixel, D in metres (Euclidean range along the ray, GEOMETRY.md §1.4):
+// Per pixel, D in metres (Euclidean range along the ray, docs/spec/GEOMETRY.md §1.4):
 //   D not finite (NaN, ±inf) or D ≤ 0   → 0 (invalid)
 //   otherwise v = ⌊D·units_per_metre + ½⌋ (round half up), clamped to [1, 65535]
 // so a positive depth never turns into the invalid code (values below half a unit become 1) and

@@ -1,5 +1,5 @@
 #pragma once
-// The network's per-column layout (S_room, GEOMETRY.md §2.1) as the layout writers take it.
+// The network's per-column layout (S_room, docs/spec/GEOMETRY.md §2.1) as the layout writers take it.
 #include <string>
 #include <vector>
 

@@ -57,7 +57,7 @@ ojson make(const LayoutColumns& c, const geometry::LayoutDecodeResult* d, std::o
   j["width"] = c.width();
   j["height"] = c.height;
   j["conventions"] =
-      "GEOMETRY.md 1.1: theta(x) = 2pi(x+0.5)/W - pi, phi(y) = pi(y+0.5)/H - pi/2 (positive down); "
+      "docs/spec/GEOMETRY.md 1.1: theta(x) = 2pi(x+0.5)/W - pi, phi(y) = pi(y+0.5)/H - pi/2 (positive down); "
       "row y = H(phi/pi + 0.5) - 0.5";
   ojson cols;
   cols["phi_ceil_rad"] = float_array(c.phi_ceil);

@@ -6,7 +6,7 @@
 //                        present only when a decoded layout is given and it is valid
 //   "format"             "pagc-layout/1"
 //   "width", "height"    the grid the columns and rows refer to
-//   "conventions"        one line restating GEOMETRY.md §1.1
+//   "conventions"        one line restating docs/spec/GEOMETRY.md §1.1
 //   "columns"            "phi_ceil_rad", "phi_floor_rad" (W each, the network's values as given,
 //                        not clamped), "ceil_row", "floor_row" (y = H(φ/π + ½) − ½, continuous
 //                        rows, pixel i's centre at i, §2.1), "corner_prob" (σ of the corner logit;

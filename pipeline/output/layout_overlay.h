@@ -3,7 +3,7 @@
 // polylines through every column's boundary point, and each corner of a decoded layout as a
 // vertical segment from its ceiling row to its floor row (the wall–wall edge).
 //
-// Column x of the layout (W_l columns) sits at θ(x) (GEOMETRY.md §1.1), drawn at the image's
+// Column x of the layout (W_l columns) sits at θ(x) (docs/spec/GEOMETRY.md §1.1), drawn at the image's
 // continuous column x(θ) for the image width and at row y(φ) = H_i(φ/π + ½) − ½ for the image
 // height, rounded to the nearest pixel: an image of the layout's size gets boundary pixel
 // (x, round(y(φ(x)))) exactly. The polylines do not join across the seam (column W−1 to 0); a

@@ -4,7 +4,7 @@
 // One vertex per sampled pixel (x, y) with finite D > 0 (and D ≤ max_depth_m when that is > 0,
 // and not within the pole mask's angles of the zenith or nadir, pole_mask.h),
 // pixels sampled where x % stride == 0 and y % stride == 0, in row-major order. Position, in
-// metres, in the camera frame of GEOMETRY.md §1.2 (x right, y DOWN, z forward at θ = 0):
+// metres, in the camera frame of docs/spec/GEOMETRY.md §1.2 (x right, y DOWN, z forward at θ = 0):
 //   P = D · d(θ(x), φ(y)),  d = (cosφ sinθ, sinφ, cosφ cosθ),
 //   θ(x) = 2π(x + ½)/W − π,  φ(y) = π(y + ½)/H − π/2   (§1.1, pixel centres, φ positive down)
 // since D is the Euclidean range along the ray (§1.4), never z-depth. Computed in double

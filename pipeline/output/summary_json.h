@@ -47,7 +47,7 @@ struct InferenceSummary {
   std::string model_path, model_name, model_variant;
   std::string device;  // e.g. the device banner
 
-  // Camera height (GEOMETRY.md §3.1): h_c = ½(h_pose + h_geo) or whichever is defined.
+  // Camera height (docs/spec/GEOMETRY.md §3.1): h_c = ½(h_pose + h_geo) or whichever is defined.
   std::optional<double> camera_height_m;       // h_c used
   std::optional<double> camera_height_pose_m;  // ĥ_c of the pose decoder
   std::optional<double> camera_height_geo_m;   // h_geo from D_p at the floor boundary
@@ -73,7 +73,7 @@ struct InferenceSummary {
   std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
   std::string layout_corner_threshold_source;     // "option" or "default"
   std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon
-  // Fusion (GEOMETRY.md §5.1): the weight's cap w_max and where it came from ("option", "model":
+  // Fusion (docs/spec/GEOMETRY.md §5.1): the weight's cap w_max and where it came from ("option", "model":
   // the file's pagc.calibration, or "default"); left out without fusion.
   std::optional<double> fusion_weight_max;
   std::string fusion_weight_max_source;

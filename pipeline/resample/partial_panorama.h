@@ -1,7 +1,7 @@
 #pragma once
 // A partial panorama (`pagc infer --vfov DEG`): an image that covers 360° horizontally and DEG
 // vertically, centred on the horizon, placed on the full 2:1 equirectangular canvas the network
-// expects (GEOMETRY.md §1.1).
+// expects (docs/spec/GEOMETRY.md §1.1).
 //
 // Canvas: width W (the image's), height C = W/2. Its rows whose centre latitude lies inside the
 // band, |φ(y)| < DEG/2, hold the image; there are B of them, B ≈ C·DEG/180, symmetric about the

@@ -2,7 +2,7 @@
 // Where each pixel of an output grid falls on a (smaller) source grid, for resampling the
 // network's model-size outputs to another size. Separable: column X of the output samples the
 // continuous source column src_x[X] and row Y the continuous source row src_y[Y], in index
-// coordinates (pixel i's centre at i, GEOMETRY.md §1.1). Source columns are periodic (the seam:
+// coordinates (pixel i's centre at i, docs/spec/GEOMETRY.md §1.1). Source columns are periodic (the seam:
 // column −0.3 lies between W−1 and 0); source rows are clamped to [0, H−1].
 #include <vector>
 

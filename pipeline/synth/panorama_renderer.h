@@ -1,5 +1,5 @@
 #pragma once
-// Renders a synthetic scene as an equirectangular panorama (GEOMETRY.md §1.1 pixel grid).
+// Renders a synthetic scene as an equirectangular panorama (docs/spec/GEOMETRY.md §1.1 pixel grid).
 //
 // Depth, labels and masks come from one ray through each pixel centre, θ(x) = 2π(x+½)/W − π,
 // φ(y) = π(y+½)/H − π/2, so they are exact at the pixel the GT refers to. The colour averages

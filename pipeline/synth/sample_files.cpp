@@ -86,7 +86,7 @@ ojson synth_meta_json(const SynthSample& s) {
   j["camera_position_m"] = ojson::array({sc.camera.x(), sc.camera_height, sc.camera.y()});
   j["frames"] =
       "world: X, Z floor plan (room's bounding box from the origin), height above the floor; camera: "
-      "GEOMETRY.md 1.2 (x right, y down, z forward), x_c = X - camera.X, z_c = Z - camera.Z, "
+      "docs/spec/GEOMETRY.md 1.2 (x right, y down, z forward), x_c = X - camera.X, z_c = Z - camera.Z, "
       "y_c = camera height - height";
   j["floor_plan_world_m"] = plan_json(sc.plan_world);
   j["floor_plan_camera_m"] = plan_json(sc.plan);

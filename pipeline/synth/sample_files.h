@@ -5,7 +5,7 @@
 //   depth.npy        float32 metres, (H, W)
 //   background.png   8-bit, 255 where the pixel sees wall/floor/ceiling (room, openings,
 //                    structures), 0 on furniture
-//   irregular.png    8-bit, 255 where GEOMETRY.md §5.2 marks the pixel irregular
+//   irregular.png    8-bit, 255 where docs/spec/GEOMETRY.md §5.2 marks the pixel irregular
 //   labels.png       8-bit semantic class: 0 object, 1 wall, 2 floor, 3 ceiling
 //   layout.txt       HorizonNet cor_id of the enclosed layout at the panorama's W×H
 //   layout.json      per-column boundaries (output/layout_json.h) + HorizonNet z0/z1/uv +

@@ -1,7 +1,7 @@
 #pragma once
 // Nearest surface along a camera ray in a synthetic scene, by exact analytic intersection.
 //
-// The enclosed room uses the min-form of GEOMETRY.md §3.4 with ρ(θ) from
+// The enclosed room uses the min-form of docs/spec/GEOMETRY.md §3.4 with ρ(θ) from
 // geometry::first_wall_hit, i.e. the very formula of geometry::render_room_depth:
 //   D_wall = ρ(θ)/cos φ,  D_flr = h_c/sin φ (sin φ > 0),  D_ceil = h_u/(−sin φ) (sin φ < 0),
 // nearest wins, ties go to the wall. A wall hit that falls inside an opening of that wall
@@ -18,7 +18,7 @@ namespace pagc::synth {
 enum class HitSource : uint8_t { Room = 0, Opening = 1, Structure = 2, Furniture = 3 };
 
 struct SceneHit {
-  double t = 0.0;                  // range along the unit ray, metres (GEOMETRY.md §1.4)
+  double t = 0.0;                  // range along the unit ray, metres (docs/spec/GEOMETRY.md §1.4)
   HitSource source = HitSource::Room;
   int index = -1;                  // room: wall edge (−1 floor/ceiling); else the element's index
   SurfaceClass cls = SurfaceClass::Wall;
@@ -27,7 +27,7 @@ struct SceneHit {
   bool background() const { return source != HitSource::Furniture; }
 };
 
-// Ray d(θ, φ) from the camera (GEOMETRY.md §1.2). Pass θ(x), φ(y) of a pixel centre for the
+// Ray d(θ, φ) from the camera (docs/spec/GEOMETRY.md §1.2). Pass θ(x), φ(y) of a pixel centre for the
 // depth of that pixel.
 SceneHit cast_scene_ray(const SynthScene& scene, double theta, double phi);
 

@@ -5,7 +5,7 @@
 //                 (geometry::corners_from_floor_plan with the true h_c, h_u)
 //   columns       per-column φ_c, φ_f and ρ (geometry::render_boundaries)
 //   layout_depth  D_b^GT = geometry::render_room_depth(plan, h_c, h_u): the prism of the layout
-//   irregular     GEOMETRY.md §5.2: background ∧ valid ∧ |D_b^GT − D| > τ (τ = 0.05 m), with D
+//   irregular     docs/spec/GEOMETRY.md §5.2: background ∧ valid ∧ |D_b^GT − D| > τ (τ = 0.05 m), with D
 //                 the depth as depth.npy stores it (float32) and D_b^GT in double
 #include <cstdint>
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 // A synthetic indoor scene around an upright panoramic camera (docs/SYNTH.md).
 //
-// Everything geometric is in the camera frame of GEOMETRY.md §1.2: x_c right, y_c DOWN, z_c
+// Everything geometric is in the camera frame of docs/spec/GEOMETRY.md §1.2: x_c right, y_c DOWN, z_c
 // forward, metres, camera at the origin; the floor is the plane y_c = +h_c and the ceiling
 // y_c = −h_u. The enclosed layout is the vertical prism over `plan` between those planes; it is
 // what the layout GT describes. Beyond it:

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Convert a PyTorch checkpoint (official PanoFormer, or a full PAGCNet one) to the
-.safetensors file the pagc engine loads (PAGCNET.md §2), with `pagc.config` metadata.
+.safetensors file the pagc engine loads (docs/spec/PAGCNET.md §2), with `pagc.config` metadata.
 
     /usr/bin/python3 tools/convert/pagc_convert.py IN.pth -o OUT.safetensors [options]
 
@@ -8,7 +8,7 @@
   "module." prefixes;
 - infers the config from the shapes (embed_dim, depths, heads, mlp_ratio, img_h, layout_dim,
   transen layers/ffn, pose_hidden); flags override what shapes cannot tell;
-- checks the key set against the one PAGCNET.md gives for that config and refuses (exit 2)
+- checks the key set against the one docs/spec/PAGCNET.md gives for that config and refuses (exit 2)
   unknown or missing keys unless --drop-unknown / --allow-missing;
 - converts F16/BF16/F64 to F32, drops num_batches_tracked, folds nothing.
 Exit codes: 0 written, 2 refused (the message says why), 1 other errors.
@@ -173,7 +173,7 @@ def convert(sd, meta, args):
         raise Refused(f"inferred config is not valid: {e}")
 
     expected = pagcnet.expected_state_dict_shapes(cfg, tuple(decoders))
-    if "layout" in decoders:                     # PAGCNET.md: pred_bon/pred_cor bias optional
+    if "layout" in decoders:                     # docs/spec/PAGCNET.md: pred_bon/pred_cor bias optional
         expected["layout.modalities.0.pred_bon.bias"] = (2,)
         expected["layout.modalities.0.pred_cor.bias"] = (1,)
     optional = {k for k in expected if k.endswith("horizon_refine.pos")
@@ -200,7 +200,7 @@ def convert(sd, meta, args):
             print(f"error: {k}: shape {got}, expected {exp} for this config", file=sys.stderr)
         raise Refused(f"{len(bad_shape)} tensors have shapes that do not fit the inferred config")
     if unknown:
-        print(f"{len(unknown)} unknown keys (not in PAGCNET.md's key set for this config):",
+        print(f"{len(unknown)} unknown keys (not in docs/spec/PAGCNET.md's key set for this config):",
               file=sys.stderr)
         for k in unknown:
             print(f"  unknown: {k} {list(present[k].shape)}", file=sys.stderr)

@@ -1,4 +1,4 @@
-// `pagc eval MODEL LIST`: depth metrics of D_p and D_f against GT depth (GEOMETRY.md §6.1: the
+// `pagc eval MODEL LIST`: depth metrics of D_p and D_f against GT depth (docs/spec/GEOMETRY.md §6.1: the
 // standard per-image metrics averaged over images, and the PanoFormer-compat ones), layout IoU
 // (§6.2) where a GT layout is given, camera-height error (§6.1.4) where a GT camera height is
 // given. A table on stdout, one CSV row per entry (written atomically at the end). The list
@@ -185,7 +185,7 @@ void print_table(const std::vector<Row>& rows, const EvalOptions& o, const Model
     line("D_p PanoFormer-compat", dp_c.samples(), values(dp_c.mean()));
     line("D_f PanoFormer-compat", df_c.samples(), values(df_c.mean()));
     std::printf("(standard: per-image means over the mask, averaged over images; compat: masked pixels count as "
-                "0.1/0.1, both clamped to [0.1, 16], GEOMETRY.md 6.1.3; its code calls AbsRel 'mae' and SqRel 'mre'; "
+                "0.1/0.1, both clamped to [0.1, 16], docs/spec/GEOMETRY.md 6.1.3; its code calls AbsRel 'mae' and SqRel 'mre'; "
                 "entries without GT pixels are left out of both)\n");
   }
   if (lay.overall().images > 0 || lay.skipped() > 0) {

@@ -1,6 +1,6 @@
 #pragma once
 // The point cloud of the `pagc view` page: the depth map subsampled on a regular pixel grid so the
-// page stays small and fast, each point P = D·d(θ(x), φ(y)) in the camera frame of GEOMETRY.md
+// page stays small and fast, each point P = D·d(θ(x), φ(y)) in the camera frame of docs/spec/GEOMETRY.md
 // §1.2 (x right, y DOWN, z forward; metres), as in pipeline/output/point_cloud_ply.h.
 #include <cstdint>
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 // The room of the `pagc view` page, from what `pagc infer` wrote: the decoded corners' floor plan
 // (layout.json "decode"."floor_plan_unit", [x_c, z_c] in units of h_c) scaled by the camera height
-// h_c, extruded from the floor plane y = +h_c up to the ceiling plane y = −h_u (GEOMETRY.md §1.2,
+// h_c, extruded from the floor plane y = +h_c up to the ceiling plane y = −h_u (docs/spec/GEOMETRY.md §1.2,
 // y down; h_c and h_u from summary.json, the values the fusion used). The page triangulates it.
 #include <optional>
 #include <string>

@@ -2,7 +2,7 @@
 """Check the project's PyTorch reference against the official-module goldens.
 
 For each folder of /work/shared/golden (or the ones given), loads pagcnet.safetensors
-(strict, keys of PAGCNET.md §2), the image and run/*.npy, runs tools/reference/pagcnet.py and
+(strict, keys of docs/spec/PAGCNET.md §2), the image and run/*.npy, runs tools/reference/pagcnet.py and
 prints the relative L2 (‖ref − golden‖ / ‖golden‖) of every stage. Also checks the
 reference-point tables bit for bit and, where there is one, loads pagcnet.pth strictly.
 Exit 1 if any stage is above --tol (default 1e-5).

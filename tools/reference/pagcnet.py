@@ -1,7 +1,7 @@
-"""PyTorch reference of PAGCNet as /work/shared/spec/PAGCNET.md defines it.
+"""PyTorch reference of PAGCNet as docs/spec/PAGCNET.md defines it.
 
-Written from the specs (PAGCNET.md, PANOFORMER.md), not from the official code. State-dict keys
-are those of PAGCNET.md §2, so official PanoFormer checkpoints and PAGCNet exports load with
+Written from the specs (docs/spec/PAGCNET.md, docs/spec/PANOFORMER.md), not from the official code. State-dict keys
+are those of docs/spec/PAGCNET.md §2, so official PanoFormer checkpoints and PAGCNet exports load with
 strict=True (see `PAGCNet.load_pagc_state_dict` for the two tolerated omissions: BatchNorm
 `num_batches_tracked`, and the TransEn `pos` table, which is recomputed when absent).
 
@@ -187,7 +187,7 @@ def circw_conv1d(cin, cout, k=3, p=1):
 # ----------------------------------------------------------------------------- backbone
 
 class PanoSelfAttention(nn.Module):
-    """PSA (PANOFORMER.md §2.4): 9 fixed spherical reference points + learned (row, col)
+    """PSA (docs/spec/PANOFORMER.md §2.4): 9 fixed spherical reference points + learned (row, col)
     offsets, softmax weights over the 9 points per head, bilinear sampling of k_proj(x)."""
 
     def __init__(self, c, heads):
@@ -437,7 +437,7 @@ def upsample1d(cin, cout):
 
 class LayoutModality(nn.Module):
     """pred_bon / pred_cor, Conv1d k1. HoHoNet's layout config has no bias (last_bias False);
-    PAGCNET.md allows one: `PAGCNet.load_pagc_state_dict` adds the biases when a state dict
+    docs/spec/PAGCNET.md allows one: `PAGCNet.load_pagc_state_dict` adds the biases when a state dict
     carries them."""
 
     def __init__(self, c, bias=False):
@@ -643,7 +643,7 @@ class PAGCNet(nn.Module):
 
 
 def expected_state_dict_shapes(cfg, decoders=DECODERS, with_pos=True):
-    """Ordered {key: shape} of the PAGCNET.md §2 key set for a config (no num_batches_tracked)."""
+    """Ordered {key: shape} of the docs/spec/PAGCNET.md §2 key set for a config (no num_batches_tracked)."""
     m = PAGCNet(cfg, decoders)
     shapes = {k: tuple(v.shape) for k, v in m.state_dict().items()}
     if not with_pos:

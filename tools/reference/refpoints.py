@@ -1,4 +1,4 @@
-"""PanoFormer spherical reference points (PANOFORMER.md §2.5), float64 math then float32.
+"""PanoFormer spherical reference points (docs/spec/PANOFORMER.md §2.5), float64 math then float32.
 
 ref[h, w, k] = (row, col) in pixels of an H×W level, k = ky*3 + kx (ky, kx in -1, 0, +1):
 the inverse gnomonic projection of a 3×3 tangent-plane kernel centred on pixel (h, w).

@@ -1,6 +1,6 @@
 """Portable seeded weights for PAGCNet (specified bit-exactly in docs/SEEDED_WEIGHTS.md).
 
-Every tensor of the PAGCNET.md §2 key set (except the TransEn `pos` tables, which are the fixed
+Every tensor of the docs/spec/PAGCNET.md §2 key set (except the TransEn `pos` tables, which are the fixed
 sinusoidal tables, and BatchNorm `num_batches_tracked`, which is not emitted) is filled with
     value[i] = float32(a + b·(2u_i − 1)),   u_i = (x_i >> 40)·2⁻²⁴,
     x_i = SplitMix64 output number i+1 of the generator seeded with seed64 XOR FNV1a64(name),
@@ -105,7 +105,7 @@ def rule_for(name, shape, keys):
 
 
 def seeded_numpy_state_dict(cfg, seed, decoders=None):
-    """OrderedDict name -> float32 numpy array for the PAGCNET.md key set of `cfg`.
+    """OrderedDict name -> float32 numpy array for the docs/spec/PAGCNET.md key set of `cfg`.
     The TransEn `pos` tables are left out (the model computes them)."""
     import pagcnet
     shapes = pagcnet.expected_state_dict_shapes(cfg, decoders or pagcnet.DECODERS, with_pos=False)

@@ -2,7 +2,7 @@
 """Calibrates a trained PAGCNet's fusion weight cap w_max on a tuning set and (with --write)
 records it in the model file's `pagc.calibration` metadata, which the engine then uses by default.
 
-Fusion (GEOMETRY.md §5.1): D_f = w·D_b + (1−w)·D_p with w = w_max·σ(z_bg)·[z_ir ≤ 0]·valid. The
+Fusion (docs/spec/GEOMETRY.md §5.1): D_f = w·D_b + (1−w)·D_p with w = w_max·σ(z_bg)·[z_ir ≤ 0]·valid. The
 paper uses w_max = 1; the authors' RGCNet tester divides by its impact factor 2. Which is better
 depends on how good a model's D_b is next to its D_p, so it is measured per model, on panoramas that
 neither training, validation nor docs/RESULTS.md use (default: pagc-synth seeds 810000–810199).

@@ -3,7 +3,7 @@
 
 Everything goes through the engine: one `pagc infer --save-raw` call over the set (D_f, D_p, D_b,
 valid, w, sigma(z_bg), sigma(z_ir), layout, camera-height parts) and one `pagc eval` call over the
-same set (the engine's own depth, layout and camera-height metrics, GEOMETRY.md section 6).
+same set (the engine's own depth, layout and camera-height metrics, docs/spec/GEOMETRY.md section 6).
 The headline depth, layout and h_c numbers are pagc eval's; this script computes with numpy only
 what eval does not (the Table XII ablation, mask mIoU, the h_pose / h_geo / h_c split, D_b
 accuracy) and first checks that its numpy metrics equal eval's per image (it stops, writing no
@@ -454,7 +454,7 @@ def evaluate_synth(args, model, out, metas, seeds):
 
         # D_b on regular background (Tab. VII): bg_gt ∧ ¬ir_gt ∧ valid; beside it D_p on the same
         # pixels, and D_b with the GT camera height: D_b·h_GT/h_c, exact under the κ ceiling
-        # (GEOMETRY.md §3.2, D_b is linear in h_c), so it shows what the camera-height error costs.
+        # (docs/spec/GEOMETRY.md §3.2, D_b is linear in h_c), so it shows what the camera-height error costs.
         regular = bg_gt & ~ir_gt & valid
         h_c, h_gt = summ["camera_height_m"].get("value"), float(metas[s]["camera_height_m"])
         scalable = h_c is not None and (summ.get("ceiling_distance_m") or {}).get("source") == "kappa"
@@ -465,7 +465,7 @@ def evaluate_synth(args, model, out, metas, seeds):
             row[f"{tag}_count"] = m["count"] if m else 0
         row["valid_fraction"] = float(valid.mean())
 
-        # Masks (GEOMETRY.md 6.3): binarised at σ > 0.5; ignore: GT depth invalid (none in pagc-synth).
+        # Masks (docs/spec/GEOMETRY.md 6.3): binarised at σ > 0.5; ignore: GT depth invalid (none in pagc-synth).
         ignore = ~(np.isfinite(gt) & (gt > 0))
         for name, pred, g in (("bg", b_bg, bg_gt), ("ir", b_ir, ir_gt)):
             c = binary_counts(pred, g, ignore)
@@ -751,7 +751,7 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
         A("")
 
     # Depth.
-    A("## Depth (pagc eval, GEOMETRY.md §6.1)")
+    A("## Depth (pagc eval, docs/spec/GEOMETRY.md §6.1)")
     A("")
     A(f"Standard metrics per image on M = finite(gt) ∧ 0 < gt ≤ {args.max_depth:g} m, averaged over images "
       "(§6.1.1; MRE = AbsRel = mean |p−g|/g, MAE and RMSE in metres, δ_t = mean[max(p/g, g/p) < 1.25^t]). "
@@ -771,9 +771,9 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A("## Ablation (paper Table XII), from the `--save-raw` arrays")
     A("")
     A("Every row from the same inference: D_p, D_b (PA-BDR background depth), valid (D_b defined), "
-      "σ(z_bg), σ(z_ir). Fusion D = w·D_b + (1−w)·D_p (GEOMETRY.md §5.1, eq. 5); masks binarised at σ > 0.5. "
+      "σ(z_bg), σ(z_ir). Fusion D = w·D_b + (1−w)·D_p (docs/spec/GEOMETRY.md §5.1, eq. 5); masks binarised at σ > 0.5. "
       "Row 5 recomputed from the arrays equals the engine's D_f (checked per pixel, below); the "
-      "definitions follow GEOMETRY.md §5.1 (w uses the complement of the irregular mask).")
+      "definitions follow docs/spec/GEOMETRY.md §5.1 (w uses the complement of the irregular mask).")
     A("")
     A(f"The engine fuses with w_max = {w_max:g} ({fusion_source_text(w_src, meta)}); row 4 is the paper's "
       "w_max = 1, row 5 the engine's D_f." if w_max != 1 else
@@ -803,11 +803,11 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
         A(f"| {name} | {v[0][1]} | " + " | ".join(f4(x[0]) for x in v) + " |")
     A("")
     A("The last row rescales D_b, which is exactly linear in h_c under the default κ ceiling "
-      "(GEOMETRY.md §3.2); it is what the camera-height error costs the background depth.")
+      "(docs/spec/GEOMETRY.md §3.2); it is what the camera-height error costs the background depth.")
     A("")
 
     # Layout.
-    A("## Layout (pagc eval, GEOMETRY.md §6.2)")
+    A("## Layout (pagc eval, docs/spec/GEOMETRY.md §6.2)")
     A("")
     A("HorizonNet `eval_general` semantics: the engine's decoded corners (Manhattan post-processing of the "
       "layout head; the same in both fusion modes) vs the GT `layout.txt`, floor polygons at an assumed "
@@ -832,7 +832,7 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A("")
 
     # Camera height.
-    A("## Camera height (paper Table VI, GEOMETRY.md §3.1, §6.1.4)")
+    A("## Camera height (paper Table VI, docs/spec/GEOMETRY.md §3.1, §6.1.4)")
     A("")
     A("Mean |h − h_GT| in metres against `meta.json` `camera_height_m`. h_pose = ĥ_c (pose decoder), "
       "h_geo = mean over valid columns of D_p·sin φ at the first pixel below the floor boundary (§3.1 E1; defined "
@@ -855,11 +855,11 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A("")
 
     # Masks.
-    A("## Region masks (GEOMETRY.md §6.3)")
+    A("## Region masks (docs/spec/GEOMETRY.md §6.3)")
     A("")
     A("Prediction σ > 0.5 vs the GT mask (`background.png`, `irregular.png`: 255 = mask), over all pixels "
       "with valid GT depth (all of them in pagc-synth). IoU_1 = the mask class, IoU_0 = its complement, "
-      "mIoU = ½(IoU_0 + IoU_1). Main number: TP/FP/FN accumulated over the whole set (GEOMETRY.md's "
+      "mIoU = ½(IoU_0 + IoU_1). Main number: TP/FP/FN accumulated over the whole set (docs/spec/GEOMETRY.md's "
       "default); also the mean of per-image mIoUs (a class absent from both prediction and GT of an image "
       "left out of that image).")
     A("")

@@ -1,6 +1,6 @@
 """Export a trained reference model as the engine's safetensors (docs/WEIGHTS.md).
 
-Keys are the PAGCNET.md §2 names the model already uses; the TransEn `pos` tables are left out
+Keys are the docs/spec/PAGCNET.md §2 names the model already uses; the TransEn `pos` tables are left out
 (the engine computes them, and they are fixed). Float tensors are stored as F16 by default
 (the engine widens F16 exactly; halves the file) or F32. Metadata: `pagc.config` (the model
 config JSON) and `pagc.training` (steps, time, validation losses). Written to a temporary name,

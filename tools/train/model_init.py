@@ -4,7 +4,7 @@ Initialisation follows the modules the network is built from: PanoFormer's `_ini
 (Linear weights trunc-normal std 0.02, biases 0; LayerNorm 1/0), PyTorch defaults for convs.
 Output biases start where the targets are, so the first steps do not spend themselves on
 offsets: HorizonNet's boundary init (phi_c -0.478 rad, phi_f +0.425 rad) on `pred_bon` (which
-then carries a bias, as PAGCNET.md §2 allows), a low corner prior on `pred_cor`, a typical indoor
+then carries a bias, as docs/spec/PAGCNET.md §2 allows), a low corner prior on `pred_cor`, a typical indoor
 range on the depth output and typical heights on the pose head.
 """
 import torch

@@ -2,7 +2,7 @@
 
 One sample directory holds rgb.png, depth.npy (metres), background.png, irregular.png,
 layout.json (per-column phi_ceil_rad / phi_floor_rad and the corner list) and meta.json.
-Targets, per GEOMETRY.md:
+Targets, per docs/spec/GEOMETRY.md:
 - depth: Euclidean range in metres (H, W);
 - bg / ir: the background and irregular-region masks in {0, 1} (H, W);
 - bon: per-column [phi_c, phi_f] in radians (2, W), the layout decoder's channels 1 and 2;
@@ -25,7 +25,7 @@ from PIL import Image
 def visible_corner_columns(corners):
     """Corner x of the non-occluded corners. The list is rolled so the minimum x comes first;
     a corner whose x falls behind the largest x so far is hidden by a nearer wall (HorizonNet's
-    occlusion convention, GEOMETRY.md §2.2)."""
+    occlusion convention, docs/spec/GEOMETRY.md §2.2)."""
     xs = [c[0] for c in corners]
     if not xs:
         return np.zeros(0)

@@ -2,7 +2,7 @@
 // layout overlay), a three.js scene with the point cloud and the room mesh (orbit, zoom, toggles),
 // and #status, which says when the first frame is drawn (the page test reads it).
 //
-// Scene data (#pagc-data, format "pagc-view/1") is in the camera frame of GEOMETRY.md §1.2:
+// Scene data (#pagc-data, format "pagc-view/1") is in the camera frame of docs/spec/GEOMETRY.md §1.2:
 // x right, y DOWN, z forward, metres. Everything is put in one group turned 180° about x, a
 // rotation (no mirror), so the display has three.js's y up and the ceiling on top.
 import * as THREE from 'three';
