@@ -11,7 +11,7 @@ namespace {
 using ops::Activation;
 using Id = Graph::TensorId;
 
-// EHC (PANOSFORMER.md §3.2): per pool_i conv-BN-ReLU, width upsample ×2^i, conv-BN-ReLU, (h_i×1)
+// EHC (docs/spec/PANOFORMER.md §3.2): per pool_i conv-BN-ReLU, width upsample ×2^i, conv-BN-ReLU, (h_i×1)
 // depthwise collapse into a channel slice of one {1, W/4, Σc_i/4} map; then the 1×1 fuse with BN
 // and ReLU. The positional table is added by the fuse GEMM as its residual (x = ReLU(..) + pos).
 Id ehc(GraphBuilder& b, const ModelConfig& cfg, const std::string& p, const std::vector<Id>& pools, int H) {
