@@ -1,14 +1,12 @@
 // The decoder-side ops at their real shapes for a 512×1024 input: PanoFormer's upsampling
-// (ConvTranspose2d k2 s2 into the concat slice, nearest ×2), HoHoNet's EHC width upsampling and
-// Upsample1D (pano_upsample_w ×4 with halo + circular Conv1d k3 1024→256), the layout heads
-// (Conv1d k1 into the [cor, bon] rows), TransEn (MHA, whole layer) and the pose decoder's mean.
-#include "ops/conv1d.h"
+// (ConvTranspose2d k2 s2 into the concat slice), HoHoNet's EHC width upsampling and the
+// Upsample1D width step (pano_upsample_w; its convs are conv2d cases), TransEn (MHA, whole layer)
+// and the pose decoder's mean. (The nearest ×2 upsampling is fused into conv2d.)
 #include "ops/conv_transpose2x2.h"
 #include "ops/multi_head_attention.h"
 #include "ops/pano_upsample_w.h"
 #include "ops/reduce_mean.h"
 #include "ops/transen_layer.h"
-#include "ops/upsample_nearest2x.h"
 #include "tools/bench/bench_registry.h"
 
 namespace pagc::bench {
@@ -33,12 +31,6 @@ const Registrar cases([](Registry& r) {
                 b.tensor({op.scratch_floats()}), b.tensor({2 * s.H, 2 * s.W, 2 * s.Cout}));
     });
 
-  r.add("upsample_nearest2x", "256x512x64", [](Bench& b) {
-    auto& op = b.make<ops::UpsampleNearest2x>(b.ctx(), ops::UpsampleNearest2x::Params{256, 512, 64});
-    b.note(std::string("output_proj / segmenters") + (op.vec4() ? " vec4" : " scalar"));
-    op.record(b.rec(), b.random({256, 512, 64}), b.tensor({512, 1024, 64}));
-  });
-
   struct Pano {
     int64_t H, W, C, s, halo;
     const char* where;
@@ -50,36 +42,6 @@ const Registrar cases([](Registry& r) {
       b.note(std::string(s.where) + (op.vec4() ? " vec4" : " scalar"));
       op.record(b.rec(), b.random({s.H, s.W, s.C}), b.tensor({op.out_floats()}));
     });
-
-  // Upsample1D: pano_upsample_w(4) writes the circular halo in Conv1d's padded layout, then the
-  // k3 conv (BN folded into it) with ReLU: no pad copy.
-  r.add("upsample1d", "256x1024->1024x256", [](Bench& b) {
-    ops::Conv1d::Params cp{1024, 1024, 256, 3, true, ops::Activation::Relu};
-    cp.input_halo = true;
-    auto& conv = b.make<ops::Conv1d>(b.ctx(), cp);
-    auto& up = b.make<ops::PanoUpsampleW>(b.ctx(), ops::PanoUpsampleW::Params{1, 256, 1024, 4, 1, conv.padded_ld(), 0});
-    b.note("pano_upsample_w halo + 3 gemm taps + relu");
-    Tensor padded = b.tensor({conv.padded_floats()});
-    up.record(b.rec(), b.random({256, 1024}), padded);
-    const Tensor bias = b.random({256});
-    conv.record(b.rec(), padded, b.random({conv.packed_weight_floats()}, -0.02f, 0.02f), &bias, nullptr,
-                b.tensor({1024, 256}));
-  });
-  r.add("conv1d", "1024x1024->256/k3", [](Bench& b) {
-    auto& conv = b.make<ops::Conv1d>(b.ctx(), ops::Conv1d::Params{1024, 1024, 256, 3, true, ops::Activation::Relu});
-    b.note("own circular pad + 3 gemm taps + relu");
-    const Tensor bias = b.random({256}), scratch = b.tensor({conv.scratch_floats()});
-    conv.record(b.rec(), b.random({1024, 1024}), b.random({conv.packed_weight_floats()}, -0.02f, 0.02f), &bias,
-                &scratch, b.tensor({1024, 256}));
-  });
-  r.add("conv1d", "1024x256->2+1/k1", [](Bench& b) {
-    // pred_cor (1) and pred_bon (2) into the rows of the [corner, phi_c, phi_f] output.
-    auto& cor = b.make<ops::Conv1d>(b.ctx(), ops::Conv1d::Params{1024, 256, 1, 1, false, ops::Activation::None, 3, 0});
-    auto& bon = b.make<ops::Conv1d>(b.ctx(), ops::Conv1d::Params{1024, 256, 2, 1, false, ops::Activation::None, 3, 1});
-    Tensor u = b.random({1024, 256}), out = b.tensor({1024, 3});
-    cor.record(b.rec(), u, b.random({256}), nullptr, nullptr, out);
-    bon.record(b.rec(), u, b.random({512}), nullptr, nullptr, out);
-  });
 
   for (int64_t L : {256, 64})
     r.add("multi_head_attention", dims_str({L, 1024}) + "/h8", [L](Bench& b) {
