@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "engine/device_peaks_cache.h"
 #include "tools/pagc/cli_common.h"
 
 namespace pagc::cli {
@@ -12,6 +13,8 @@ struct InfoOptions {
   std::string model;
   std::string device;
   std::string mode = "raw";
+  bool peaks = false;
+  bool remeasure = false;
 };
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
@@ -51,6 +54,16 @@ std::string decoders_text(const Decoders& d) {
   return s;
 }
 
+void print_device_peaks(Context& ctx, bool remeasure) {
+  if (!ctx.caps().timestamps)
+    throw CliError(kDevice, "device '" + ctx.caps().name + "' has no timestamps; its peaks cannot be measured");
+  const auto t0 = Clock::now();
+  const DevicePeaks p = load_or_measure_device_peaks(ctx, remeasure);
+  std::printf("\ndevice peaks (%s):\n%s", p.from_cache ? "cached, from the last measurement on this device and driver; --remeasure measures again"
+                                                        : ("measured now in " + std::to_string(static_cast<int>(ms_since(t0))) + " ms").c_str(),
+              p.table_markdown().c_str());
+}
+
 int run_info(const InfoOptions& o) {
   if (!o.model.empty()) require_readable_file(o.model, "model");
   std::vector<DeviceSummary> devices;
@@ -73,6 +86,7 @@ int run_info(const InfoOptions& o) {
       break;
     }
   std::printf("selected: [%d] %s\n", index, sel.name.c_str());
+  if (o.peaks) print_device_peaks(engine->context(), o.remeasure);
   if (o.model.empty()) return kOk;
 
   ModelLoadOptions mo;
@@ -112,7 +126,9 @@ Command add_info_command(CLI::App& app) {
   sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file: decoders, parameters, FLOPs, device memory");
   add_device_option(*sub, o->device);
   add_mode_option(*sub, o->mode);
-  sub->footer(exit_code_help());
+  sub->add_flag("--peaks", o->peaks, "measure the device's peaks (arithmetic, bandwidth, dispatch cost; cached)");
+  sub->add_flag("--remeasure", o->remeasure, "with --peaks: ignore the cached peaks and measure again");
+  sub->footer(std::string("--peaks: see docs/PROFILING.md.\n\n") + exit_code_help());
   return {sub, [o] { return run_info(*o); }};
 }
 

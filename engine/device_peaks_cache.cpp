@@ -1,0 +1,109 @@
+#include "engine/device_peaks_cache.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "base/error.h"
+#include "base/log.h"
+#include "engine/context.h"
+#include "engine/pipeline_cache_file.h"
+
+namespace pagc {
+
+std::string device_peaks_key(const DeviceCaps& caps) {
+  char head[96];
+  std::snprintf(head, sizeof head, "%04x:%04x:%08x:", caps.vendor_id, caps.device_id, caps.driver_version);
+  std::string key = head;
+  for (uint8_t b : caps.pipeline_cache_uuid) {
+    char h[3];
+    std::snprintf(h, sizeof h, "%02x", b);
+    key += h;
+  }
+  char build[32];
+  std::snprintf(build, sizeof build, ":%016llx", static_cast<unsigned long long>(shader_build_hash()));
+  key += build;
+  key += ":limits=" + (caps.limits_profile.empty() ? std::string("none") : caps.limits_profile);
+  const char* threads = std::getenv("LP_NUM_THREADS");  // lavapipe's rasterizer threads: the CPU it may use
+  key += std::string(":LP_NUM_THREADS=") + (threads ? threads : "");
+  return key;
+}
+
+nlohmann::json device_peaks_to_json(const DevicePeaks& p) {
+  nlohmann::json lines = nlohmann::json::array();
+  for (const auto& l : p.lines) lines.push_back({{"name", l.name}, {"value", l.value}, {"unit", l.unit}, {"method", l.method}});
+  return {{"key", p.key},
+          {"fp32_gflops", p.fp32_gflops},
+          {"fp16_gflops", p.fp16_gflops},
+          {"read_gbps", p.read_gbps},
+          {"copy_gbps", p.copy_gbps},
+          {"texel_gbps", p.texel_gbps},
+          {"shared_gbps", p.shared_gbps},
+          {"dispatch_us", p.dispatch_us},
+          {"barrier_us", p.barrier_us},
+          {"lines", lines}};
+}
+
+DevicePeaks device_peaks_from_json(const nlohmann::json& j) {
+  try {
+    DevicePeaks p;
+    p.key = j.at("key").get<std::string>();
+    p.fp32_gflops = j.at("fp32_gflops").get<double>();
+    p.fp16_gflops = j.at("fp16_gflops").get<double>();
+    p.read_gbps = j.at("read_gbps").get<double>();
+    p.copy_gbps = j.at("copy_gbps").get<double>();
+    p.texel_gbps = j.at("texel_gbps").get<double>();
+    p.shared_gbps = j.at("shared_gbps").get<double>();
+    p.dispatch_us = j.at("dispatch_us").get<double>();
+    p.barrier_us = j.at("barrier_us").get<double>();
+    for (const auto& l : j.at("lines"))
+      p.lines.push_back({l.at("name").get<std::string>(), l.at("value").get<double>(), l.at("unit").get<std::string>(),
+                         l.at("method").get<std::string>()});
+    return p;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorKind::BadFile, std::string("device peaks JSON: ") + e.what());
+  }
+}
+
+DevicePeaks load_or_measure_device_peaks(Context& ctx, bool remeasure) {
+  const DeviceCaps& caps = ctx.caps();
+  const std::string key = device_peaks_key(caps);
+  std::string path;
+  if (!ctx.pipeline_cache_path().empty()) {
+    char name[64];
+    std::snprintf(name, sizeof name, "device_peaks_%04x_%04x.json", caps.vendor_id, caps.device_id);
+    path = (std::filesystem::path(ctx.pipeline_cache_path()).parent_path() / name).string();
+  }
+  if (!path.empty() && !remeasure) {
+    std::ifstream f(path);
+    if (f) {
+      try {
+        DevicePeaks p = device_peaks_from_json(nlohmann::json::parse(f));
+        if (p.key == key) {
+          p.from_cache = true;
+          return p;
+        }
+      } catch (const std::exception& e) {
+        log_warning("ignoring device peaks " + path + ": " + e.what() + "; measuring again");
+      }
+    }
+  }
+  DevicePeaks p = measure_device_peaks(ctx);
+  p.key = key;
+  if (!path.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::trunc);
+      f << device_peaks_to_json(p).dump(1) << "\n";
+      if (!f) ec = std::make_error_code(std::errc::io_error);
+    }
+    if (!ec) std::filesystem::rename(tmp, path, ec);
+    if (ec) log_warning("could not save device peaks to " + path + ": " + ec.message());
+  }
+  return p;
+}
+
+}  // namespace pagc
