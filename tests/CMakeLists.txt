@@ -86,6 +86,11 @@ if(TARGET test_cli)
   add_dependencies(test_cli pagc_cli)
 endif()
 
+# test_profile_cli runs `pagc profile` and `pagc info --peaks`.
+if(TARGET test_profile_cli)
+  add_dependencies(test_profile_cli pagc_cli)
+endif()
+
 # test_bench_upsample_cli runs the built pagc-bench binary.
 if(TARGET test_bench_upsample_cli AND TARGET pagc_bench)
   add_dependencies(test_bench_upsample_cli pagc_bench)

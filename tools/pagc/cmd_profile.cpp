@@ -1,15 +1,22 @@
 // `pagc profile MODEL [--runs N] [--trace out.json]`: per-dispatch GPU times from timestamps
 // (a pair around every dispatch), the median of each dispatch over the timed runs, grouped by op
 // and by network stage with GFLOP/s and GB/s from the FLOPs and bytes every op declares; the
-// last run as a Chrome trace-event JSON (Perfetto, chrome://tracing). docs/PROFILING.md.
+// last run as a Chrome trace-event JSON (Perfetto, chrome://tracing). With --roofline each op
+// and stage against the device's measured peaks (table and SVG); --json writes the whole profile,
+// --compare A B sets two of them side by side. docs/PROFILING.md.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
+#include "engine/device_peaks_cache.h"
+#include "engine/profile_compare.h"
+#include "engine/profile_document.h"
 #include "engine/profile_report.h"
+#include "engine/profile_table.h"
+#include "engine/roofline.h"
 #include "pipeline/test_pattern.h"
 #include "tools/pagc/cli_common.h"
-#include "engine/profile_table.h"
 
 namespace pagc::cli {
 namespace {
@@ -18,22 +25,70 @@ struct ProfileOptions {
   std::string model;
   std::string image;
   std::string trace;
+  std::string json;
+  std::string svg;
+  std::vector<std::string> compare;
   std::string mode = "raw";
   std::string device;
   int runs = 5;
   int warmup = 1;
   int top = 25;
   bool force_resize = false;
+  bool roofline = false;
+  bool remeasure = false;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+double median(std::vector<double> v) { return median_of(std::move(v)); }
+
+std::string parent_or_dot(const std::string& path) {
+  const auto p = std::filesystem::path(path).parent_path();
+  return p.empty() ? std::string(".") : p.string();
+}
+
+void write_text(const std::string& path, const std::string& text, const char* what) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    if (!f) throw Error(ErrorKind::BadFile, std::string("cannot write ") + what + " '" + path + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(ErrorKind::BadFile, std::string("cannot rename ") + what + " to '" + path + "': " + ec.message());
+}
+
+// `--compare A.json B.json`: no device needed.
+int run_compare(const ProfileOptions& o) {
+  ProfileDocument a, b;
+  for (const auto& path : o.compare) require_readable_file(path, "profile");
+  try {
+    a = read_profile_json(o.compare[0]);
+    b = read_profile_json(o.compare[1]);
+  } catch (const Error& e) {
+    throw CliError(kBadInput, e.what());
+  }
+  auto describe_doc = [](const char* tag, const std::string& path, const ProfileDocument& d) {
+    std::printf("%s: %s: %s, %s, input %s, %zu dispatches, %zu run(s)%s\n", tag, path.c_str(),
+                d.info.value("device", std::string("?")).c_str(), d.info.value("model", std::string("?")).c_str(),
+                d.info.value("input", std::string("?")).c_str(), d.dispatches.size(), d.runs(),
+                d.has_peaks ? ", with device peaks" : "");
+  };
+  describe_doc("A", o.compare[0], a);
+  describe_doc("B", o.compare[1], b);
+  if (a.runs() < 2 || b.runs() < 2)
+    std::printf("note: a profile with one run has no noise estimate (noise 0); take --runs 5 or more\n");
+  std::printf("B/A < 1 is faster. noise: half the range of the per-run times over their median, A and B combined "
+              "(sqrt(a^2 + b^2)); a ratio within 1 +- noise is 'within noise'. Of bound: each profile's own peaks.\n");
+  const auto top = static_cast<size_t>(o.top);
+  std::fputs(compare_table_markdown("by op", compare_profiles(a, b, GroupBy::Op), top).c_str(), stdout);
+  std::fputs(compare_table_markdown("by network stage", compare_profiles(a, b, GroupBy::TopStage), top).c_str(), stdout);
+  std::fputs(compare_table_markdown("by sub-stage", compare_profiles(a, b, GroupBy::Stage), top).c_str(), stdout);
+  return kOk;
 }
 
 int run_profile(const ProfileOptions& o) {
+  if (!o.compare.empty()) return run_compare(o);
+  if (o.model.empty()) throw CliError(kUsage, "pagc profile needs a MODEL (or --compare A.json B.json)");
   require_readable_file(o.model, "model");
   RgbImage image;
   if (!o.image.empty()) {
@@ -41,9 +96,8 @@ int run_profile(const ProfileOptions& o) {
     lo.force_resize = o.force_resize;
     image = load_panorama(o.image, lo);  // Error(BadFile) → exit 3
   }
-  if (!o.trace.empty()) prepare_output_dir(std::filesystem::path(o.trace).parent_path().empty()
-                                               ? std::string(".")
-                                               : std::filesystem::path(o.trace).parent_path().string());
+  for (const std::string* out : {&o.trace, &o.json, &o.svg})
+    if (!out->empty()) prepare_output_dir(parent_or_dot(*out));
   auto engine = open_engine(o.device);
   const DeviceCaps& caps = engine->device();
   if (!caps.timestamps)
@@ -71,6 +125,7 @@ int run_profile(const ProfileOptions& o) {
                 i == 0 ? " (includes first-use shader compilation on some drivers)" : "");
   }
   std::vector<std::vector<double>> per_dispatch;
+  std::vector<std::vector<DispatchRecord>> runs;
   std::vector<double> wall, gpu_sum, gpu_submit;
   Result last;
   for (int i = 0; i < o.runs; ++i) {
@@ -78,6 +133,7 @@ int run_profile(const ProfileOptions& o) {
     last = model->run(sized);
     wall.push_back(ms_since(t0));
     gpu_submit.push_back(last.timings.gpu_ms);
+    runs.push_back(last.dispatches);
     if (per_dispatch.empty()) per_dispatch.resize(last.dispatches.size());
     if (last.dispatches.size() != per_dispatch.size())
       throw CliError(kInternal, "the number of profiled dispatches changed between runs");
@@ -109,6 +165,55 @@ int run_profile(const ProfileOptions& o) {
              stdout);
   std::fputs(profile_table_markdown("by sub-stage", group_records(med, GroupBy::Stage), total, top).c_str(), stdout);
 
+  const bool roofline = o.roofline || !o.svg.empty();
+  DevicePeaks peaks;
+  if (roofline) {
+    t0 = Clock::now();
+    peaks = load_or_measure_device_peaks(engine->context(), o.remeasure);
+    std::printf("\ndevice peaks (%s):\n%s", peaks.from_cache ? "cached for this device, driver and build; --remeasure measures again"
+                                                            : ("measured now in " + std::to_string(static_cast<int>(ms_since(t0))) + " ms").c_str(),
+                peaks.table_markdown().c_str());
+    std::printf("\nroofline: fp32 peak %.1f GFLOP/s, bandwidth %.1f GB/s (the better of storage read and texel fetch), "
+                "ridge at %.2f FLOP/B. Bound: the slower of FLOPs / peak and bytes / bandwidth; of bound: that time "
+                "over the measured one; saved at 80 %%: the measured time minus bound / 0.8.\n",
+                peaks.fp32_gflops, peaks.memory_gbps(), peaks.fp32_gflops / std::max(peaks.memory_gbps(), 1e-9));
+    const auto by_op = roofline_rows(group_records(med, GroupBy::Op), peaks);
+    std::fputs(roofline_table_markdown("roofline by op (sorted by the time saved at 80 % of the bound)", by_op, top).c_str(), stdout);
+    std::fputs(roofline_table_markdown("roofline by network stage", roofline_rows(group_records(med, GroupBy::TopStage), peaks), top).c_str(), stdout);
+    std::fputs(roofline_table_markdown("roofline by sub-stage", roofline_rows(group_records(med, GroupBy::Stage), peaks), top).c_str(), stdout);
+    if (!o.svg.empty()) {
+      char title[256];
+      std::snprintf(title, sizeof title, "pagc roofline: %s, %dx%d, %s", caps.name.c_str(), W, H,
+                    std::filesystem::path(o.model).filename().string().c_str());
+      write_output([&] { write_text(o.svg, roofline_svg(title, by_op, peaks), "roofline SVG"); });
+      std::printf("\nroofline plot: %s (one dot per op; open in any browser)\n", o.svg.c_str());
+    }
+  }
+  if (!o.json.empty()) {
+    nlohmann::json info = {{"device", caps.name},
+                           {"banner", caps.banner()},
+                           {"driver", caps.driver_name},
+                           {"driver_info", caps.driver_info},
+                           {"model", std::filesystem::path(o.model).filename().string()},
+                           {"model_path", o.model},
+                           {"config", describe(model->config())},
+                           {"input", std::to_string(W) + "x" + std::to_string(H)},
+                           {"image", o.image.empty() ? std::string("synthetic test panorama") : o.image},
+                           {"mode", o.mode},
+                           {"flops", model->flops()},
+                           {"runs", o.runs},
+                           {"warmup", o.warmup},
+                           {"wall_ms", wall},
+                           {"command_buffer_ms", gpu_submit},
+                           {"dispatch_sum_ms", gpu_sum}};
+    ProfileDocument doc = profile_from_runs(runs, info);
+    doc.has_peaks = roofline;
+    doc.peaks = peaks;
+    write_output([&] { write_profile_json(o.json, doc); });
+    std::printf("\nprofile: %s (%zu dispatches x %d runs%s; pagc profile --compare A.json B.json)\n", o.json.c_str(),
+                doc.dispatches.size(), o.runs, roofline ? ", device peaks" : "");
+  }
+
   if (!o.trace.empty()) {
     write_output([&] { write_chrome_trace(o.trace, last.dispatches, caps.banner()); });
     std::printf("\ntrace: %s (the last run, %zu dispatches; open in https://ui.perfetto.dev or chrome://tracing)\n",
@@ -122,12 +227,18 @@ int run_profile(const ProfileOptions& o) {
 Command add_profile_command(CLI::App& app) {
   auto o = std::make_shared<ProfileOptions>();
   CLI::App* sub = app.add_subcommand("profile", "per-dispatch GPU times by op and by stage; Chrome trace");
-  sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file")->required();
+  sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file (not with --compare)");
   sub->add_option("--runs", o->runs, "timed runs (each dispatch's median is reported)")
       ->check(positive_number())
       ->capture_default_str();
   sub->add_option("--warmup", o->warmup, "untimed runs first")->check(non_negative_number())->capture_default_str();
   sub->add_option("--trace", o->trace, "write the last run as Chrome trace-event JSON (Perfetto)");
+  sub->add_flag("--roofline", o->roofline, "place every op and stage against the device's measured peaks (cached)");
+  sub->add_option("--svg", o->svg, "write the roofline by op as an SVG plot (implies --roofline)");
+  sub->add_flag("--remeasure", o->remeasure, "measure the device peaks again instead of using the cached ones");
+  sub->add_option("--json", o->json, "write the whole profile (device, model, every dispatch in every run, peaks)");
+  sub->add_option("--compare", o->compare, "A.json B.json: per op and stage B/A with the noise of the runs")
+      ->expected(2);
   sub->add_option("--image", o->image, "profile on this panorama (default: the synthetic test panorama)");
   sub->add_flag("--force-resize", o->force_resize, "accept an --image that is not 2:1");
   sub->add_option("--top", o->top, "rows per table")->check(positive_number())->capture_default_str();
