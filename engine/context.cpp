@@ -12,6 +12,7 @@
 #include "base/log.h"
 #include "engine/pipeline_cache_file.h"
 #include "engine/shader_registry.h"
+#include "engine/spirv_local_size.h"
 #include "engine/validation.h"
 #include "engine/vk_check.h"
 
@@ -138,6 +139,14 @@ DeviceCaps query_caps(VkPhysicalDevice pd) {
   c.int8_arithmetic = has_f16 && f16.shaderInt8;
   c.storage_8bit = has_s8 && s8.storageBuffer8BitAccess;
   c.push_descriptors = has_extension(pd, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
+  c.pipeline_statistics = f2.features.pipelineStatisticsQuery;
+  if (has_extension(pd, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME)) {
+    VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR pe{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+    VkPhysicalDeviceFeatures2 fe{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &pe};
+    vkGetPhysicalDeviceFeatures2(pd, &fe);
+    c.pipeline_executable_info = pe.pipelineExecutableInfo;
+  }
 
   VkPhysicalDeviceMemoryProperties mem{};
   vkGetPhysicalDeviceMemoryProperties(pd, &mem);
@@ -423,6 +432,15 @@ void Context::create_device() {
   if (caps_.push_descriptors) exts.push_back(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
   if (has_extension(physical_, VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME))
     exts.push_back(VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME);
+  f2.features.pipelineStatisticsQuery = caps_.pipeline_statistics;
+  VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR pe{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR};
+  if (caps_.pipeline_executable_info) {
+    exts.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+    pe.pipelineExecutableInfo = VK_TRUE;
+    pe.pNext = f2.pNext;
+    f2.pNext = &pe;
+  }
 
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f2};
   dci.queueCreateInfoCount = 1;
@@ -536,6 +554,8 @@ const Pipeline& Context::pipeline(const PipelineDesc& desc) {
   p->create_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   vkDestroyShaderModule(device_, module, nullptr);
   vk_check(r, (std::string("vkCreateComputePipelines(") + desc.shader_name() + ")").c_str());
+  const auto local = spirv_local_size(blob->words, blob->word_count, desc.spec);
+  for (int i = 0; i < 3; ++i) p->local_size[i] = local[i];
   if (env_flag("PAGC_LOG_PIPELINES", false))
     std::fprintf(stderr, "pagc: pipeline %s: %.0f ms\n", key.c_str(), p->create_ms);
   const Pipeline& ref = *p;

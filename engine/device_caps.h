@@ -59,6 +59,11 @@ struct DeviceCaps {
   bool push_descriptors = false;
   bool debug_utils = false;
 
+  // Driver-side counters (pagc profile): pipeline statistics queries (compute invocations per
+  // dispatch) and VK_KHR_pipeline_executable_properties (per-pipeline compiler statistics).
+  bool pipeline_statistics = false;
+  bool pipeline_executable_info = false;
+
   // Timestamps
   bool timestamps = false;
   double timestamp_period_ns = 1.0;

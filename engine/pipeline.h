@@ -48,6 +48,7 @@ struct Pipeline {
   VkPipelineLayout layout = VK_NULL_HANDLE;
   VkPipeline pipeline = VK_NULL_HANDLE;
   double create_ms = 0;  // driver compile time (JIT on lavapipe), for load-time profiles
+  uint32_t local_size[3] = {1, 1, 1};  // the workgroup size after specialisation (from the SPIR-V)
 };
 
 }  // namespace pagc

@@ -59,7 +59,9 @@ nlohmann::json profile_to_json(const ProfileDocument& doc) {
                         {"barrier_before", r.barrier_before},
                         {"gpu_ms", r.gpu_ms},
                         {"start_ms", r.start_ms},
-                        {"run_ms", doc.run_ms[i]}};
+                        {"run_ms", doc.run_ms[i]},
+                        {"declared_invocations", r.declared_invocations}};
+    if (r.invocations >= 0) d["invocations"] = r.invocations;  // pipeline statistics, where the driver has them
     ds.push_back(std::move(d));
   }
   nlohmann::json j = {{"format", "pagc-profile"}, {"version", 1}, {"info", doc.info}, {"dispatches", ds}};
@@ -86,6 +88,8 @@ ProfileDocument profile_from_json(const nlohmann::json& j) {
       r.barrier_before = d.at("barrier_before").get<bool>();
       r.gpu_ms = d.at("gpu_ms").get<double>();
       r.start_ms = d.at("start_ms").get<double>();
+      r.declared_invocations = d.value("declared_invocations", uint64_t{0});
+      r.invocations = d.value("invocations", int64_t{-1});
       auto run_ms = d.at("run_ms").get<std::vector<double>>();
       if (doc.dispatches.empty()) runs = run_ms.size();
       if (run_ms.size() != runs || runs == 0)

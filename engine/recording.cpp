@@ -1,5 +1,6 @@
 #include "engine/recording.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -21,6 +22,7 @@ Recording::Recording(Context& ctx, RecordingOptions options) : ctx_(ctx), option
   if (options_.profile && !ctx_.caps().timestamps)
     throw Error(ErrorKind::MissingFeature,
                 "profiling needs GPU timestamps, which device '" + ctx_.caps().name + "' lacks");
+  stats_ = options_.profile && options_.pipeline_statistics && ctx_.caps().pipeline_statistics;
   std::lock_guard<std::mutex> lock(ctx_.pool_mutex());
   VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   ai.commandPool = ctx_.command_pool();
@@ -40,6 +42,7 @@ Recording::~Recording() {
     vkFreeCommandBuffers(dev, ctx_.command_pool(), 1, &cmd_);
   }
   for (VkQueryPool q : query_pools_) vkDestroyQueryPool(dev, q, nullptr);
+  for (VkQueryPool q : stats_pools_) vkDestroyQueryPool(dev, q, nullptr);
   for (VkBufferView v : views_) vkDestroyBufferView(dev, v, nullptr);
   for (VkDescriptorPool p : pools_) vkDestroyDescriptorPool(dev, p, nullptr);
 }
@@ -133,6 +136,20 @@ void Recording::write_timestamp(VkPipelineStageFlagBits stage) {
   ++queries_;
 }
 
+void Recording::begin_statistics_query() {
+  if (stats_queries_ % kQueriesPerPool == 0) {
+    VkQueryPoolCreateInfo ci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    ci.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+    ci.queryCount = kQueriesPerPool;
+    ci.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_COMPUTE_SHADER_INVOCATIONS_BIT;
+    VkQueryPool pool;
+    vk_check(vkCreateQueryPool(ctx_.device(), &ci, nullptr, &pool), "vkCreateQueryPool(pipeline statistics)");
+    stats_pools_.push_back(pool);
+    vkCmdResetQueryPool(cmd_, pool, 0, kQueriesPerPool);
+  }
+  vkCmdBeginQuery(cmd_, stats_pools_.back(), stats_queries_ % kQueriesPerPool, 0);
+}
+
 void Recording::dispatch(const Dispatch& d) {
   if (finished_) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "' after the recording finished");
   if (!d.pipeline) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "' without a pipeline");
@@ -164,6 +181,8 @@ void Recording::dispatch(const Dispatch& d) {
   rec.flops = d.flops;
   rec.bytes = d.bytes;
   rec.barrier_before = need;
+  rec.declared_invocations = uint64_t(d.groups[0]) * d.groups[1] * d.groups[2] * p.local_size[0] * p.local_size[1] *
+                             p.local_size[2];
   if (need && !barriers_disabled_) barrier();
 
   VkDescriptorSet set = allocate_set(p);
@@ -206,6 +225,8 @@ void Recording::dispatch(const Dispatch& d) {
     label.pLabelName = name.c_str();
     vkCmdBeginDebugUtilsLabelEXT(cmd_, &label);
   }
+  // The statistics query encloses the timestamps, so its own cost stays out of the timed interval.
+  if (stats_) begin_statistics_query();
   if (options_.profile) write_timestamp(VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT);
   vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
   vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
@@ -214,6 +235,10 @@ void Recording::dispatch(const Dispatch& d) {
                        static_cast<uint32_t>(d.push.size()), d.push.data());
   vkCmdDispatch(cmd_, d.groups[0], d.groups[1], d.groups[2]);
   if (options_.profile) write_timestamp(VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
+  if (stats_) {
+    vkCmdEndQuery(cmd_, stats_pools_.back(), stats_queries_ % kQueriesPerPool);
+    ++stats_queries_;
+  }
   if (labels) vkCmdEndDebugUtilsLabelEXT(cmd_);
 
   for (const Binding& b : d.bindings) note(b.range, b.access != Access::Write, b.access != Access::Read);
@@ -245,6 +270,21 @@ void Recording::submit() {
   finish();
   ctx_.submit_and_wait(cmd_);
   if (options_.profile) read_timestamps();
+  if (stats_) read_statistics();
+}
+
+void Recording::read_statistics() {
+  std::vector<uint64_t> counts(stats_queries_);
+  for (size_t p = 0; p < stats_pools_.size(); ++p) {
+    const uint32_t first = static_cast<uint32_t>(p) * kQueriesPerPool;
+    const uint32_t count = std::min(kQueriesPerPool, stats_queries_ - first);
+    vk_check(vkGetQueryPoolResults(ctx_.device(), stats_pools_[p], 0, count, count * sizeof(uint64_t),
+                                   counts.data() + first, sizeof(uint64_t),
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+             "vkGetQueryPoolResults(pipeline statistics)");
+  }
+  for (size_t i = 0; i < records_.size() && i < counts.size(); ++i)
+    records_[i].invocations = static_cast<int64_t>(counts[i]);
 }
 
 void Recording::read_timestamps() {

@@ -50,10 +50,15 @@ struct DispatchRecord {
   bool barrier_before = false;
   double gpu_ms = -1.0;  // from timestamps after a profiled submit; -1 when unknown
   double start_ms = -1.0;
+  uint64_t declared_invocations = 0;  // groups × the pipeline's workgroup size
+  int64_t invocations = -1;           // compute invocations the driver counted; -1 when not queried
 };
 
 struct RecordingOptions {
   bool profile = false;  // timestamps + labels around every dispatch
+  // With profile: a pipeline-statistics query (compute invocations) around every dispatch too,
+  // where the device has pipelineStatisticsQuery.
+  bool pipeline_statistics = true;
 };
 
 class Recording {
@@ -74,6 +79,8 @@ class Recording {
   uint32_t barrier_count() const { return barriers_; }
   uint32_t dispatch_count() const { return static_cast<uint32_t>(records_.size()); }
   bool profiling() const { return options_.profile; }
+  // Whether this recording queries pipeline statistics (profiling on and the device has them).
+  bool counts_invocations() const { return stats_; }
   // Per-dispatch records; GPU times are filled after each profiled submit.
   const std::vector<DispatchRecord>& records() const { return records_; }
   uint64_t total_flops() const;
@@ -90,7 +97,9 @@ class Recording {
   VkDescriptorSet allocate_set(const Pipeline& p);
   VkBufferView texel_view(const BufferRange& r);
   void write_timestamp(VkPipelineStageFlagBits stage);
+  void begin_statistics_query();
   void read_timestamps();
+  void read_statistics();
 
   Context& ctx_;
   RecordingOptions options_;
@@ -104,6 +113,9 @@ class Recording {
   std::vector<VkBufferView> views_;
   std::vector<VkQueryPool> query_pools_;
   uint32_t queries_ = 0;
+  bool stats_ = false;
+  std::vector<VkQueryPool> stats_pools_;
+  uint32_t stats_queries_ = 0;
   std::vector<DispatchRecord> records_;
 };
 

@@ -521,10 +521,13 @@ TEST_F(Cli, ProfilePrintsGroupedTimesAndWritesAChromeTrace) {
   const size_t dispatches = std::stoul(m[1]);
   EXPECT_GT(std::stod(m[2]), 0.0);
   const auto trace = read_json(dir.file("t/trace.json"));
-  ASSERT_EQ(trace.at("traceEvents").size(), dispatches);
+  std::vector<nlohmann::json> slices;  // the dispatches; barriers, counters and track names are other phases
+  for (const auto& e : trace.at("traceEvents"))
+    if (e.at("ph") == "X") slices.push_back(e);
+  ASSERT_EQ(slices.size(), dispatches);
+  EXPECT_EQ(trace.at("otherData").at("profile").at("dispatches").size(), dispatches);
   double last_end = 0;
-  for (const auto& e : trace["traceEvents"]) {
-    EXPECT_EQ(e.at("ph"), "X");
+  for (const auto& e : slices) {
     EXPECT_GE(e.at("dur").get<double>(), 0.0);
     EXPECT_GE(e.at("ts").get<double>() + 1e-3, last_end - 1e-3);  // in submission order, no overlap
     last_end = e["ts"].get<double>() + e["dur"].get<double>();

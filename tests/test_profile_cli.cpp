@@ -59,6 +59,32 @@ TEST(ProfileCli, RooflineTablesPeaksAndFilesAreWritten) {
   EXPECT_NE(svg.find(">gemm</text>"), std::string::npos);
 }
 
+// Where the driver counts compute invocations (lavapipe), every dispatch's count is its groups ×
+// workgroup size; where it does not (SwiftShader), the report says so.
+TEST(ProfileCli, PipelineStatisticsAgreeWithEveryDispatchOrAreSaidToBeMissing) {
+  const auto& p = profiled();
+  ASSERT_EQ(p.run.rc, 0) << p.run.err;
+  ASSERT_NE(p.run.out.find("driver counters: pipeline statistics "), std::string::npos) << p.run.out;
+  EXPECT_NE(p.run.out.find("VK_KHR_pipeline_executable_properties "), std::string::npos) << p.run.out;
+  const auto j = read_json(p.dir.file("out/p.json"));
+  if (p.run.out.find("pipeline statistics not available on this device") != std::string::npos) {
+    EXPECT_FALSE(j.at("info").at("pipeline_statistics").get<bool>());
+    for (const auto& d : j.at("dispatches")) EXPECT_FALSE(d.contains("invocations"));
+    GTEST_SKIP() << "the device has no pipeline statistics (the report says so)";
+  }
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(p.run.out, m,
+                                std::regex("pipeline statistics: (\\d+) of (\\d+) dispatches counted; (\\d+) agree")))
+      << p.run.out;
+  EXPECT_EQ(m[1], m[2]);
+  EXPECT_EQ(m[1], m[3]);
+  EXPECT_EQ(std::stoul(m[2]), j.at("dispatches").size());
+  for (const auto& d : j.at("dispatches")) {
+    EXPECT_GT(d.at("declared_invocations").get<uint64_t>(), 0u);
+    EXPECT_EQ(d.at("invocations").get<int64_t>(), d.at("declared_invocations").get<int64_t>()) << d.at("stage");
+  }
+}
+
 TEST(ProfileCli, Fp32PeakIsAtLeastTheBestRateOfAnyOp) {
   const auto& p = profiled();
   ASSERT_EQ(p.run.rc, 0) << p.run.err;

@@ -181,6 +181,9 @@ int main(int argc, char** argv) {
   net->add_option("--rounds", n.rounds, "rounds of engine runs, each followed by a reference run")
       ->capture_default_str();
   net->add_flag("--profile", n.profile, "per-dispatch timestamps: GPU time by op and by stage");
+  net->add_flag("--roofline", n.roofline, "with --profile: every op and stage against the measured device peaks");
+  net->add_option("--json", n.json, "with --profile: write the whole profile as JSON (pagc profile --compare)");
+  net->add_option("--svg", n.svg, "with --profile: the roofline by op as an SVG plot");
   net->add_flag("--reference", n.reference,
                 "also run tools/reference/bench_reference.py (/usr/bin/python3 + python3-torch) each round");
   net->add_option("--threads", n.threads, "torch threads of the reference")->capture_default_str();

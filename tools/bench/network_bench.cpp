@@ -12,8 +12,13 @@
 
 #include "engine/context.h"
 #include "base/error.h"
+#include <fstream>
+
+#include "engine/device_peaks_cache.h"
+#include "engine/profile_document.h"
 #include "engine/profile_report.h"
 #include "engine/profile_table.h"
+#include "engine/roofline.h"
 #include "pipeline/pagcnet_model.h"
 #include "pipeline/test_pattern.h"
 #include "tools/bench/bench_stats.h"
@@ -93,10 +98,53 @@ ReferenceRun run_reference(const NetworkBenchOptions& o) {
   return r;
 }
 
+// --roofline / --svg / --json: the medians of every timed run against the device's measured peaks.
+void roofline_report(Context& ctx, const NetworkBenchOptions& o, PagcnetModel& model,
+                     const std::vector<std::vector<DispatchRecord>>& runs, const std::vector<double>& engine_s) {
+  const bool roofline = o.roofline || !o.svg.empty();
+  if (!roofline && o.json.empty()) return;
+  const int H = model.config().img_h, W = 2 * H;
+  ProfileDocument doc = profile_from_runs(runs, {{"device", ctx.caps().name},
+                                                 {"banner", ctx.caps().banner()},
+                                                 {"driver", ctx.caps().driver_name},
+                                                 {"driver_info", ctx.caps().driver_info},
+                                                 {"model", o.model.empty() ? "seeded seed " + std::to_string(o.seed) : o.model},
+                                                 {"config", describe(model.config())},
+                                                 {"input", std::to_string(W) + "x" + std::to_string(H)},
+                                                 {"image", "synthetic test panorama"},
+                                                 {"flops", model.flops()},
+                                                 {"runs", runs.size()},
+                                                 {"engine_s", engine_s}});
+  if (roofline) {
+    doc.peaks = load_or_measure_device_peaks(ctx);
+    doc.has_peaks = true;
+    std::printf("\ndevice peaks (%s):\n%s", doc.peaks.from_cache ? "cached" : "measured now", doc.peaks.table_markdown().c_str());
+    const auto by_op = roofline_rows(group_records(doc.dispatches, GroupBy::Op), doc.peaks);
+    std::printf("\nroofline over the medians of %zu runs: fp32 peak %.1f GFLOP/s, bandwidth %.1f GB/s\n", runs.size(),
+                doc.peaks.fp32_gflops, doc.peaks.memory_gbps());
+    std::fputs(roofline_table_markdown("roofline by op", by_op, 40).c_str(), stdout);
+    std::fputs(roofline_table_markdown("roofline by stage", roofline_rows(group_records(doc.dispatches, GroupBy::TopStage), doc.peaks), 40).c_str(), stdout);
+    std::fputs(roofline_table_markdown("roofline by sub-stage", roofline_rows(group_records(doc.dispatches, GroupBy::Stage), doc.peaks), 25).c_str(), stdout);
+    if (!o.svg.empty()) {
+      std::ofstream(o.svg, std::ios::trunc) << roofline_svg("pagc roofline: " + ctx.caps().name + ", " + std::to_string(W) +
+                                                              "x" + std::to_string(H) + " PAGCNet", by_op, doc.peaks);
+      std::printf("roofline plot: %s\n", o.svg.c_str());
+    }
+  }
+  if (!o.json.empty()) {
+    write_profile_json(o.json, doc);
+    std::printf("profile: %s\n", o.json.c_str());
+  }
+}
+
 }  // namespace
 
 int cmd_network(const NetworkBenchOptions& o) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they happen, also into a file
+  if (!o.profile && (o.roofline || !o.json.empty() || !o.svg.empty())) {
+    std::fprintf(stderr, "pagc-bench: --roofline, --json and --svg need --profile\n");
+    return 2;
+  }
   ContextOptions co;
   co.device = o.device;
   Context ctx(co);
@@ -143,6 +191,7 @@ int cmd_network(const NetworkBenchOptions& o) {
   for (int i = 1; i < o.warmup; ++i) model->run(input);
 
   std::vector<double> engine_s, engine_cpu, ref_s;
+  std::vector<std::vector<DispatchRecord>> profiled_runs;  // every timed run's records, for --roofline / --json
   ReferenceRun ref;
   double ref_rss = 0;
   for (int round = 0; round < o.rounds; ++round) {
@@ -152,6 +201,7 @@ int cmd_network(const NetworkBenchOptions& o) {
       out = model->run(input);
       engine_s.push_back(seconds_since(t));
       engine_cpu.push_back(cpu_seconds() - c);
+      if (o.profile) profiled_runs.push_back(model->recording().records());
     }
     if (o.reference) {
       ref = run_reference(o);
@@ -192,6 +242,7 @@ int cmd_network(const NetworkBenchOptions& o) {
     std::printf("\nlast run: %.1f ms in %zu dispatches (sum of timestamp intervals)\n", total, recs.size());
     std::fputs(profile_table_markdown("by op", group_records(recs, GroupBy::Op), total, 40).c_str(), stdout);
     std::fputs(profile_table_markdown("by stage", group_records(recs, GroupBy::TopStage), total, 40).c_str(), stdout);
+    roofline_report(ctx, o, *model, profiled_runs, engine_s);
   }
   return 0;
 }

@@ -12,6 +12,9 @@ struct NetworkBenchOptions {
   uint64_t seed = 3;
   int runs = 5, warmup = 1, rounds = 1;
   bool profile = false;   // per-dispatch timestamps: a table by op and by stage
+  bool roofline = false;  // with profile: every op and stage against the measured device peaks
+  std::string json;       // with profile: the whole profile (every timed run) as JSON (pagc profile --compare)
+  std::string svg;        // with profile: the roofline by op as an SVG plot (implies roofline)
   bool reference = false; // run the PyTorch reference each round (subprocess, /usr/bin/python3)
   int threads = 2;        // the reference's torch threads
   std::string device;

@@ -165,6 +165,27 @@ int run_profile(const ProfileOptions& o) {
              stdout);
   std::fputs(profile_table_markdown("by sub-stage", group_records(med, GroupBy::Stage), total, top).c_str(), stdout);
 
+  // Driver-side counters: what this driver offers, and the invocation check where it counts them.
+  std::printf("\ndriver counters: pipeline statistics %s; VK_KHR_pipeline_executable_properties %s\n",
+              caps.pipeline_statistics ? "yes (compute invocations per dispatch)" : "not available on this device",
+              caps.pipeline_executable_info ? "available (not read by this pagc)" : "not available on this device");
+  if (caps.pipeline_statistics) {
+    size_t counted = 0, agree = 0;
+    for (const auto& r : last.dispatches) {
+      if (r.invocations < 0) continue;
+      ++counted;
+      if (static_cast<uint64_t>(r.invocations) == r.declared_invocations) {
+        ++agree;
+      } else if (counted - agree <= 10) {
+        std::printf("  invocations differ: %s @ %s counted %lld, declared %llu (groups %u x %u x %u)\n", r.op.c_str(),
+                    r.stage.c_str(), static_cast<long long>(r.invocations),
+                    static_cast<unsigned long long>(r.declared_invocations), r.groups[0], r.groups[1], r.groups[2]);
+      }
+    }
+    std::printf("pipeline statistics: %zu of %zu dispatches counted; %zu agree with groups x workgroup size\n", counted,
+                last.dispatches.size(), agree);
+  }
+
   const bool roofline = o.roofline || !o.svg.empty();
   DevicePeaks peaks;
   if (roofline) {
@@ -189,7 +210,8 @@ int run_profile(const ProfileOptions& o) {
       std::printf("\nroofline plot: %s (one dot per op; open in any browser)\n", o.svg.c_str());
     }
   }
-  if (!o.json.empty()) {
+  ProfileDocument doc;
+  {
     nlohmann::json info = {{"device", caps.name},
                            {"banner", caps.banner()},
                            {"driver", caps.driver_name},
@@ -205,17 +227,21 @@ int run_profile(const ProfileOptions& o) {
                            {"warmup", o.warmup},
                            {"wall_ms", wall},
                            {"command_buffer_ms", gpu_submit},
-                           {"dispatch_sum_ms", gpu_sum}};
-    ProfileDocument doc = profile_from_runs(runs, info);
+                           {"dispatch_sum_ms", gpu_sum},
+                           {"pipeline_statistics", caps.pipeline_statistics},
+                           {"pipeline_executable_properties", caps.pipeline_executable_info}};
+    doc = profile_from_runs(runs, info);
     doc.has_peaks = roofline;
     doc.peaks = peaks;
+  }
+  if (!o.json.empty()) {
     write_output([&] { write_profile_json(o.json, doc); });
     std::printf("\nprofile: %s (%zu dispatches x %d runs%s; pagc profile --compare A.json B.json)\n", o.json.c_str(),
                 doc.dispatches.size(), o.runs, roofline ? ", device peaks" : "");
   }
 
   if (!o.trace.empty()) {
-    write_output([&] { write_chrome_trace(o.trace, last.dispatches, caps.banner()); });
+    write_output([&] { write_chrome_trace(o.trace, last.dispatches, caps.banner(), profile_to_json(doc)); });
     std::printf("\ntrace: %s (the last run, %zu dispatches; open in https://ui.perfetto.dev or chrome://tracing)\n",
                 o.trace.c_str(), last.dispatches.size());
   }
