@@ -132,7 +132,7 @@ std::string roofline_svg(const std::string& title, const std::vector<RooflineRow
                   "stroke-width=\"1.5\" points=\"%.1f,%.1f %.1f,%.1f\"/>"
                   "<text x=\"%.1f\" y=\"%.1f\" fill=\"#c0392b\" font-size=\"11\">storage read %.1f GB/s</text>\n",
                   X(xmin), Y(std::max(ymin, xmin * r)), X(std::min(rr, xmax)), Y(std::min(peak, xmax * r)),
-                  X(std::min(rr, xmax)) + 4, Y(std::min(peak, xmax * r)) + 14, r);
+                  X(xmin) + 6, Y(std::max(ymin, xmin * r)) + 16, r);
     s += b;
   }
   std::snprintf(b, sizeof b,
@@ -143,14 +143,35 @@ std::string roofline_svg(const std::string& title, const std::vector<RooflineRow
                 X(ridge), Y(peak), X(ridge) + 8, Y(peak) + 16, ridge, W - right - 4, Y(peak) - 6, peak,
                 X(xmin) + 6, Y(std::max(ymin, xmin * bw)) - 10, bw);
   s += b;
+  // Labels go right of their dot unless that overlaps a label already placed; then above, below,
+  // or to the left (a greedy search, enough for the dozen ops of a network).
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> placed = {{X(ridge) + 6, Y(peak) + 4, X(ridge) + 130, Y(peak) + 20}};  // the ridge label
   for (const auto& r : rows) {
     if (r.intensity <= 0 || r.gflops <= 0) continue;  // no FLOPs declared: not on a FLOP roofline
+    const double cx = X(r.intensity), cy = Y(r.gflops), w = 6.6 * static_cast<double>(r.name.size()), h = 13;
+    const double tries[6][3] = {{7, 4, 0}, {7, -8, 0}, {7, 16, 0}, {-7, 4, 1}, {-7, -8, 1}, {-7, 16, 1}};
+    double tx = cx + 7, ty = cy + 4;
+    bool left = false;
+    for (const auto& t : tries) {
+      const double x = cx + t[0], y = cy + t[1];
+      const Box box = t[2] > 0 ? Box{x - w, y - h + 3, x, y + 3} : Box{x, y - h + 3, x + w, y + 3};
+      bool clash = false;
+      for (const Box& o : placed) clash = clash || (box.x0 < o.x1 && o.x0 < box.x1 && box.y0 < o.y1 && o.y0 < box.y1);
+      if (!clash) {
+        tx = x, ty = y, left = t[2] > 0;
+        placed.push_back(box);
+        break;
+      }
+    }
     std::snprintf(b, sizeof b,
                   "<g class=\"op\"><title>%s: %.2f ms, %.1f GFLOP/s, %.1f GB/s, %.1f %% of bound</title>"
                   "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4.5\" fill=\"#2e86c1\" fill-opacity=\"0.8\"/>"
-                  "<text x=\"%.1f\" y=\"%.1f\" fill=\"#1b4f72\">%s</text></g>\n",
-                  xml_escape(r.name).c_str(), r.gpu_ms, r.gflops, r.gbps, 100 * r.fraction, X(r.intensity),
-                  Y(r.gflops), X(r.intensity) + 7, Y(r.gflops) + 4, xml_escape(r.name).c_str());
+                  "<text x=\"%.1f\" y=\"%.1f\" fill=\"#1b4f72\"%s>%s</text></g>\n",
+                  xml_escape(r.name).c_str(), r.gpu_ms, r.gflops, r.gbps, 100 * r.fraction, cx, cy, tx, ty,
+                  left ? " text-anchor=\"end\"" : "", xml_escape(r.name).c_str());
     s += b;
   }
   s += "</svg>\n";

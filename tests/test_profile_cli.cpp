@@ -161,6 +161,22 @@ TEST(ProfileCli, TwoProfilesOfOneBuildAreComparable) {
   EXPECT_NE(r.out.find("with device peaks\nB:"), std::string::npos) << r.out;
 }
 
+// --from: the same roofline again from the saved profile, without a device.
+TEST(ProfileCli, RooflineFromASavedProfileMatchesTheLiveOne) {
+  const auto& p = profiled();
+  ASSERT_EQ(p.run.rc, 0) << p.run.err;
+  const auto r = test::run_pagc("profile --from " + shell_quote(p.dir.file("out/p.json")) + " --svg " +
+                                shell_quote(p.dir.file("again/r.svg")));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto table = [](const std::string& out) {
+    const size_t a = out.find("roofline by op"), b = out.find("roofline by network stage");
+    return a == std::string::npos || b == std::string::npos ? std::string() : out.substr(a, b - a);
+  };
+  EXPECT_FALSE(table(r.out).empty()) << r.out;
+  EXPECT_EQ(table(r.out), table(p.run.out));
+  EXPECT_NE(test::read_file(p.dir.file("again/r.svg")).find(">gemm</text>"), std::string::npos);
+}
+
 TEST(ProfileCli, InfoPeaksPrintsTheMethodAndUsesTheCache) {
   test::TempDir dir("pagc_info_peaks_");
   const std::string env = "PAGC_CACHE_DIR=" + shell_quote(dir.file("cache"));
@@ -189,4 +205,7 @@ TEST(ProfileCli, BadInputIsAClearError) {
   r = test::run_pagc("profile --compare " + shell_quote(dir.file("none.json")) + " " + shell_quote(dir.file("bad.json")));
   EXPECT_EQ(r.rc, 3) << r.err;
   EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
+  r = test::run_pagc("profile --from " + shell_quote(dir.file("bad.json")));
+  EXPECT_EQ(r.rc, 3) << r.err;
+  EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
 }

@@ -28,6 +28,7 @@ struct ProfileOptions {
   std::string json;
   std::string svg;
   std::vector<std::string> compare;
+  std::string from;
   std::string mode = "raw";
   std::string device;
   int runs = 5;
@@ -86,9 +87,40 @@ int run_compare(const ProfileOptions& o) {
   return kOk;
 }
 
+// `--from A.json`: the roofline tables (and --svg) of a saved profile, again; no device needed.
+int run_from(const ProfileOptions& o) {
+  require_readable_file(o.from, "profile");
+  ProfileDocument doc;
+  try {
+    doc = read_profile_json(o.from);
+  } catch (const Error& e) {
+    throw CliError(kBadInput, e.what());
+  }
+  if (!doc.has_peaks)
+    throw CliError(kBadInput, "profile '" + o.from + "' has no device peaks (it was written without --roofline)");
+  std::printf("profile %s: %s, %s, input %s, %zu dispatches, %zu run(s)\n", o.from.c_str(),
+              doc.info.value("device", std::string("?")).c_str(), doc.info.value("model", std::string("?")).c_str(),
+              doc.info.value("input", std::string("?")).c_str(), doc.dispatches.size(), doc.runs());
+  std::printf("\ndevice peaks (as measured with the profile):\n%s", doc.peaks.table_markdown().c_str());
+  const auto top = static_cast<size_t>(o.top);
+  const auto by_op = roofline_rows(group_records(doc.dispatches, GroupBy::Op), doc.peaks);
+  std::fputs(roofline_table_markdown("roofline by op (sorted by the time saved at 80 % of the bound)", by_op, top).c_str(), stdout);
+  std::fputs(roofline_table_markdown("roofline by network stage", roofline_rows(group_records(doc.dispatches, GroupBy::TopStage), doc.peaks), top).c_str(), stdout);
+  std::fputs(roofline_table_markdown("roofline by sub-stage", roofline_rows(group_records(doc.dispatches, GroupBy::Stage), doc.peaks), top).c_str(), stdout);
+  if (!o.svg.empty()) {
+    prepare_output_dir(parent_or_dot(o.svg));
+    const std::string title = "pagc roofline: " + doc.info.value("device", std::string("?")) + ", " +
+                              doc.info.value("input", std::string("?")) + ", " + doc.info.value("model", std::string("?"));
+    write_output([&] { write_text(o.svg, roofline_svg(title, by_op, doc.peaks), "roofline SVG"); });
+    std::printf("\nroofline plot: %s (one dot per op; open in any browser)\n", o.svg.c_str());
+  }
+  return kOk;
+}
+
 int run_profile(const ProfileOptions& o) {
   if (!o.compare.empty()) return run_compare(o);
-  if (o.model.empty()) throw CliError(kUsage, "pagc profile needs a MODEL (or --compare A.json B.json)");
+  if (!o.from.empty()) return run_from(o);
+  if (o.model.empty()) throw CliError(kUsage, "pagc profile needs a MODEL (or --compare A.json B.json, or --from A.json)");
   require_readable_file(o.model, "model");
   RgbImage image;
   if (!o.image.empty()) {
@@ -265,6 +297,7 @@ Command add_profile_command(CLI::App& app) {
   sub->add_option("--json", o->json, "write the whole profile (device, model, every dispatch in every run, peaks)");
   sub->add_option("--compare", o->compare, "A.json B.json: per op and stage B/A with the noise of the runs")
       ->expected(2);
+  sub->add_option("--from", o->from, "A.json: the roofline tables (and --svg) of a profile saved with --roofline --json");
   sub->add_option("--image", o->image, "profile on this panorama (default: the synthetic test panorama)");
   sub->add_flag("--force-resize", o->force_resize, "accept an --image that is not 2:1");
   sub->add_option("--top", o->top, "rows per table")->check(positive_number())->capture_default_str();
