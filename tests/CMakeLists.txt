@@ -91,6 +91,11 @@ if(TARGET test_profile_cli)
   add_dependencies(test_profile_cli pagc_cli)
 endif()
 
+# test_bench_roofline_cli runs `pagc-bench network --profile --roofline` and `pagc profile --from`.
+if(TARGET test_bench_roofline_cli AND TARGET pagc_bench)
+  add_dependencies(test_bench_roofline_cli pagc_bench pagc_cli)
+endif()
+
 # test_bench_upsample_cli runs the built pagc-bench binary.
 if(TARGET test_bench_upsample_cli AND TARGET pagc_bench)
   add_dependencies(test_bench_upsample_cli pagc_bench)

@@ -40,6 +40,8 @@ void print_device(const DeviceCaps& c) {
   std::printf("      types: fp16 %s, int8 %s, 16-bit storage %s, 8-bit storage %s; push descriptors %s\n",
               yes_no(c.fp16_arithmetic).c_str(), yes_no(c.int8_arithmetic).c_str(), yes_no(c.storage_16bit).c_str(),
               yes_no(c.storage_8bit).c_str(), yes_no(c.push_descriptors).c_str());
+  std::printf("      counters: pipeline statistics %s, VK_KHR_pipeline_executable_properties %s\n",
+              yes_no(c.pipeline_statistics).c_str(), yes_no(c.pipeline_executable_info).c_str());
   std::printf("      timestamps: %s", yes_no(c.timestamps).c_str());
   if (c.timestamps) std::printf(" (%.3g ns per tick, %u valid bits)", c.timestamp_period_ns, c.timestamp_valid_bits);
   std::printf("; memory: %s, %llu MiB device-local\n", c.unified_memory ? "unified (host-mapped)" : "discrete",

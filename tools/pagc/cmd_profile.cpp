@@ -231,6 +231,17 @@ int run_profile(const ProfileOptions& o) {
                 "over the measured one; saved at 80 %%: the measured time minus bound / 0.8.\n",
                 peaks.fp32_gflops, peaks.memory_gbps(), peaks.fp32_gflops / std::max(peaks.memory_gbps(), 1e-9));
     const auto by_op = roofline_rows(group_records(med, GroupBy::Op), peaks);
+    // A sanity check of the peak itself: no real kernel can beat the microkernel's rate.
+    const auto fastest = std::max_element(by_op.begin(), by_op.end(), [](const auto& a, const auto& b) { return a.gflops < b.gflops; });
+    if (fastest != by_op.end()) {
+      if (fastest->gflops <= peaks.fp32_gflops)
+        std::printf("fastest op: %s at %.1f GFLOP/s, %.0f %% of the fp32 peak\n", fastest->name.c_str(), fastest->gflops,
+                    100 * fastest->gflops / std::max(peaks.fp32_gflops, 1e-9));
+      else
+        std::printf("warning: %s reached %.1f GFLOP/s, above the measured fp32 peak %.1f: the peak was measured under "
+                    "more load than this profile (--remeasure)\n",
+                    fastest->name.c_str(), fastest->gflops, peaks.fp32_gflops);
+    }
     std::fputs(roofline_table_markdown("roofline by op (sorted by the time saved at 80 % of the bound)", by_op, top).c_str(), stdout);
     std::fputs(roofline_table_markdown("roofline by network stage", roofline_rows(group_records(med, GroupBy::TopStage), peaks), top).c_str(), stdout);
     std::fputs(roofline_table_markdown("roofline by sub-stage", roofline_rows(group_records(med, GroupBy::Stage), peaks), top).c_str(), stdout);
