@@ -549,6 +549,8 @@ const Pipeline& Context::pipeline(const PipelineDesc& desc) {
   ci.stage.pName = "main";
   ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &spec;
   ci.layout = p->layout;
+  // Where the driver reports per-pipeline compiler statistics (engine/pipeline_executable_stats.h).
+  if (caps_.pipeline_executable_info) ci.flags |= VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR;
   const auto t0 = std::chrono::steady_clock::now();
   VkResult r = vkCreateComputePipelines(device_, cache_, 1, &ci, nullptr, &p->pipeline);
   p->create_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -561,6 +563,13 @@ const Pipeline& Context::pipeline(const PipelineDesc& desc) {
   const Pipeline& ref = *p;
   pipelines_.emplace(key, std::move(p));
   return ref;
+}
+
+std::vector<const Pipeline*> Context::pipelines() const {
+  std::lock_guard<std::mutex> lock(pipelines_mutex_);
+  std::vector<const Pipeline*> out;
+  for (const auto& [key, p] : pipelines_) out.push_back(p.get());
+  return out;
 }
 
 size_t Context::pipeline_count() const {

@@ -61,6 +61,8 @@ class Context {
   // Built once per distinct description, then shared.
   const Pipeline& pipeline(const PipelineDesc& desc);
   size_t pipeline_count() const;
+  // Every pipeline built so far (stable addresses; they live as long as the context).
+  std::vector<const Pipeline*> pipelines() const;
 
   // Memory type for arenas: device-local, host-visible when the device has unified memory.
   uint32_t arena_memory_type(uint32_t type_bits) const;

@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "engine/pipeline_executable_stats.h"
 #include "engine/profile_report.h"
 #include "engine/shader_registry.h"
 #include "engine/spirv_local_size.h"
@@ -158,4 +159,23 @@ TEST(Profiler, PipelineStatisticsAgreeWithEachDispatchsInvocationCount) {
   EXPECT_FALSE(plain.counts_invocations());
   EXPECT_EQ(plain.records()[0].invocations, -1);
   for (auto t : {x, w, y}) test::release(t);
+}
+
+// VK_KHR_pipeline_executable_properties: where the driver has it, every pipeline reports at least
+// one executable with named statistics; where it does not (lavapipe, SwiftShader), nothing.
+TEST(Profiler, PipelineExecutableStatisticsWhereTheDriverHasThem) {
+  auto& ctx = test::context();
+  ops::Elementwise gelu(ctx, {ops::Elementwise::Kind::Unary, ops::Activation::Gelu});
+  ASSERT_FALSE(ctx.pipelines().empty());
+  const auto stats = pipeline_executable_statistics(ctx, *ctx.pipelines().front());
+  if (!ctx.caps().pipeline_executable_info) {
+    EXPECT_TRUE(stats.empty());
+    GTEST_SKIP() << "device '" << ctx.caps().name << "' has no VK_KHR_pipeline_executable_properties";
+  }
+  ASSERT_FALSE(stats.empty());
+  for (const auto& e : stats) {
+    EXPECT_FALSE(e.executable.empty());
+    EXPECT_FALSE(e.statistics.empty()) << e.shader << " / " << e.executable;
+    for (const auto& s : e.statistics) EXPECT_FALSE(s.name.empty());
+  }
 }

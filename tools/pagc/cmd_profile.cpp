@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "engine/device_peaks_cache.h"
+#include "engine/pipeline_executable_stats.h"
 #include "engine/profile_compare.h"
 #include "engine/profile_document.h"
 #include "engine/profile_report.h"
@@ -200,7 +201,27 @@ int run_profile(const ProfileOptions& o) {
   // Driver-side counters: what this driver offers, and the invocation check where it counts them.
   std::printf("\ndriver counters: pipeline statistics %s; VK_KHR_pipeline_executable_properties %s\n",
               caps.pipeline_statistics ? "yes (compute invocations per dispatch)" : "not available on this device",
-              caps.pipeline_executable_info ? "available (not read by this pagc)" : "not available on this device");
+              caps.pipeline_executable_info ? "yes (per-pipeline compiler statistics below)" : "not available on this device");
+  nlohmann::json executables = nlohmann::json::array();
+  if (caps.pipeline_executable_info) {
+    std::printf("\npipeline executables (the driver's statistics, its names)\n| shader | executable | statistics |\n|---|---|---|\n");
+    size_t rows = 0;
+    for (const Pipeline* p : engine->context().pipelines())
+      for (const auto& pe : pipeline_executable_statistics(engine->context(), *p)) {
+        std::string text;
+        nlohmann::json values = nlohmann::json::object();
+        for (const auto& st : pe.statistics) {
+          char v[64];
+          std::snprintf(v, sizeof v, "%g", st.value);
+          text += (text.empty() ? "" : ", ") + st.name + " " + v;
+          values[st.name] = st.value;
+        }
+        executables.push_back({{"shader", pe.shader}, {"executable", pe.executable}, {"statistics", values}});
+        if (rows++ < static_cast<size_t>(o.top))
+          std::printf("| %s | %s | %s |\n", pe.shader.c_str(), pe.executable.c_str(), text.c_str());
+      }
+    if (rows > static_cast<size_t>(o.top)) std::printf("| (%zu more; all in --json) | | |\n", rows - o.top);
+  }
   if (caps.pipeline_statistics) {
     size_t counted = 0, agree = 0;
     for (const auto& r : last.dispatches) {
@@ -272,7 +293,8 @@ int run_profile(const ProfileOptions& o) {
                            {"command_buffer_ms", gpu_submit},
                            {"dispatch_sum_ms", gpu_sum},
                            {"pipeline_statistics", caps.pipeline_statistics},
-                           {"pipeline_executable_properties", caps.pipeline_executable_info}};
+                           {"pipeline_executable_properties", caps.pipeline_executable_info},
+                           {"pipeline_executables", executables}};
     doc = profile_from_runs(runs, info);
     doc.has_peaks = roofline;
     doc.peaks = peaks;
