@@ -47,12 +47,22 @@ PhotoInference infer_photo(Model& model, const std::string& image_path, const Ph
   p.options = options;
   ImageLoadOptions lo;
   lo.force_resize = options.force_resize || options.vfov > 0.0;
-  const RgbImage image = load_panorama(image_path, lo);
+  RgbImage image = load_panorama(image_path, lo);
   p.decode_ms = ms_since(p.started);
   p.image_width = image.width;
   p.image_height = image.height;
+  const int64_t pixels = int64_t(image.width) * image.height;
+  if (options.original_size && options.max_output_pixels > 0 && pixels > options.max_output_pixels)
+    throw Error(ErrorKind::InvalidArgument,
+                "image '" + image_path + "' is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                    " (" + std::to_string(pixels) + " pixels): per-pixel results at its size would take more than " +
+                    "the output limit of " + std::to_string(options.max_output_pixels) +
+                    " pixels allows (--max-output-pixels, about 55 bytes of host memory each); use --output-size "
+                    "model, or raise the limit");
   if (options.vfov > 0.0) p.band = resample::plan_panorama_band(image.width, image.height, options.vfov);
-  p.canvas = p.band ? resample::place_on_canvas(image, *p.band) : image;
+  // Without a band the photo is its own canvas: moved, not copied (host memory for large photos).
+  if (p.band) p.canvas = resample::place_on_canvas(image, *p.band);
+  else p.canvas = std::move(image);
 
   const auto ta = Clock::now();
   p.aligned = align_for_infer(options.align, image_path, p.canvas, p.band ? p.band->top : 0,
@@ -66,7 +76,7 @@ PhotoInference infer_photo(Model& model, const std::string& image_path, const Ph
   if (p.aligned) align::rotate_result_maps_to_photo(p.result, p.aligned->alignment.rotation);
 
   const auto tu = Clock::now();
-  place_on_output_grid(p, image);
+  place_on_output_grid(p, p.band ? image : p.canvas);
   p.upsample_ms = ms_since(tu);
 
   Result& r = p.result;

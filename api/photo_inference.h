@@ -9,6 +9,7 @@
 //   pagc::write_inference_files(p, model, {"out", "room"});   // the files `pagc infer` writes
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -25,6 +26,11 @@ struct PhotoOptions {
   bool original_size = true;   // per-pixel results at the photo's size, else the model's
   double vfov = 0.0;           // > 0: a partial panorama covering DEG of latitude
   double camera_height = 0.0;  // > 0: known camera height, metres (metric scale)
+  // Per-pixel results at the photo's size cost host memory per photo pixel (the seven float maps,
+  // the photo, the writers' buffers: about 55 bytes each, docs/PERFORMANCE.md); a larger photo is
+  // refused before any of it is allocated. 0: no limit.
+  int64_t max_output_pixels = kDefaultMaxOutputPixels;
+  static constexpr int64_t kDefaultMaxOutputPixels = int64_t(8192) * 4096;
 };
 
 struct PhotoInference {
@@ -52,8 +58,8 @@ struct PhotoInference {
 };
 
 // Throws Error: BadFile/InvalidArgument for a photo that cannot be used (unreadable, wrong
-// aspect, a --vfov it does not fit, an undefined estimate with --camera-height); device errors as
-// Model::run.
+// aspect, a --vfov it does not fit, more pixels than max_output_pixels at the photo's size, an
+// undefined estimate with --camera-height); device errors as Model::run.
 PhotoInference infer_photo(Model& model, const std::string& image_path, const PhotoOptions& options);
 
 }  // namespace pagc

@@ -127,26 +127,25 @@ RgbImage decode_panorama(const std::vector<uint8_t>& bytes, const std::string& n
     throw Error(ErrorKind::BadFile, "image '" + name + "' is " + std::to_string(raw.cols) + "x" +
                                         std::to_string(raw.rows) +
                                         ", not a 2:1 equirectangular panorama (use --force-resize to stretch it)");
-  cv::Mat m8;
+  // Host memory stays at the decoded image plus the result: 16-bit data is scaled in place of
+  // the raw image, and the colour conversion writes straight into the returned pixels.
   if (raw.depth() == CV_16U)
-    raw.convertTo(m8, CV_8U, 1.0 / 257.0);
-  else if (raw.depth() == CV_8U)
-    m8 = raw;
-  else
-    raw.convertTo(m8, CV_8U);
-  cv::Mat rgb;
-  switch (m8.channels()) {
-    case 1: cv::cvtColor(m8, rgb, cv::COLOR_GRAY2RGB); break;
-    case 3: cv::cvtColor(m8, rgb, cv::COLOR_BGR2RGB); break;
-    case 4: cv::cvtColor(m8, rgb, cv::COLOR_BGRA2RGB); break;
-    default:
-      throw Error(ErrorKind::BadFile, "image '" + name + "' has " + std::to_string(m8.channels()) +
-                                          " channels; expected 1, 3 or 4");
-  }
+    raw.convertTo(raw, CV_8U, 1.0 / 257.0);
+  else if (raw.depth() != CV_8U)
+    raw.convertTo(raw, CV_8U);
+  const int channels = raw.channels();
+  if (channels != 1 && channels != 3 && channels != 4)
+    throw Error(ErrorKind::BadFile, "image '" + name + "' has " + std::to_string(channels) +
+                                        " channels; expected 1, 3 or 4");
   RgbImage out;
-  out.width = rgb.cols;
-  out.height = rgb.rows;
-  out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+  out.width = raw.cols;
+  out.height = raw.rows;
+  out.rgb.resize(static_cast<size_t>(raw.total()) * 3);
+  cv::Mat rgb(raw.rows, raw.cols, CV_8UC3, out.rgb.data());  // a view of out.rgb
+  const int code = channels == 1 ? cv::COLOR_GRAY2RGB : channels == 3 ? cv::COLOR_BGR2RGB : cv::COLOR_BGRA2RGB;
+  cv::cvtColor(raw, rgb, code);
+  if (rgb.data != out.rgb.data())
+    throw Error(ErrorKind::Internal, "image '" + name + "': the colour conversion did not write in place");
   return out;
 }
 

@@ -158,6 +158,31 @@ TEST_F(OutputFiles, AnUnusablePhotoIsAnErrorNamingIt) {
   EXPECT_NE(m.find("170"), std::string::npos) << m;
   EXPECT_EQ(kind_of([&] { infer_photo(model, photos_->file("missing.png"), {}); }, m), ErrorKind::BadFile) << m;
   EXPECT_NE(m.find("missing.png"), std::string::npos) << m;
+  // The host-memory bound: 256×128 = 32768 pixels at the photo's size past a limit of 32767,
+  // refused before anything photo-sized is allocated; at the model's size the limit does not apply.
+  PhotoOptions small;
+  small.max_output_pixels = 32767;
+  EXPECT_EQ(kind_of([&] { infer_photo(model, photos_->file("room.png"), small); }, m), ErrorKind::InvalidArgument) << m;
+  EXPECT_NE(m.find("256x128 (32768 pixels)"), std::string::npos) << m;
+  EXPECT_NE(m.find("--output-size model"), std::string::npos) << m;
+  small.max_output_pixels = 32768;
+  EXPECT_EQ(infer_photo(model, photos_->file("room.png"), small).result.width, 256);
+  small.max_output_pixels = 1;
+  small.original_size = false;
+  EXPECT_EQ(infer_photo(model, photos_->file("room.png"), small).result.width, 128);
+}
+
+// `pagc infer --max-output-pixels`: the image fails with that message (exit 1, the batch goes on),
+// and nothing of it is written.
+TEST_F(OutputFiles, TheCliRefusesAPhotoPastTheOutputLimit) {
+  test::TempDir out("pagc_cli_out_");
+  const test::CliRun r = test::run_pagc("infer " + test::shell_quote(tiny_model()) + " " +
+                                        test::shell_quote(photos_->file("room.png")) + " -o " +
+                                        test::shell_quote(out.path().string()) + " --max-output-pixels 32767");
+  EXPECT_EQ(r.rc, 1) << r.err;
+  ASSERT_EQ(r.err_lines.size(), 2u) << r.err;
+  EXPECT_NE(r.err_lines[0].find("more than the output limit of 32767 pixels"), std::string::npos) << r.err_lines[0];
+  EXPECT_TRUE(out.entries().empty()) << out.entries().size() << " files written";
 }
 
 }  // namespace

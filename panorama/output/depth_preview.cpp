@@ -1,5 +1,6 @@
 #include "panorama/output/depth_preview.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core.hpp>
@@ -32,6 +33,19 @@ void check_options(const std::string& path, const DepthPreviewOptions& o) {
   if (!(0.0 <= o.low_percentile && o.low_percentile < o.high_percentile && o.high_percentile <= 100.0))
     throw Error(ErrorKind::InvalidArgument,
                 label + ": percentiles must satisfy 0 <= low < high <= 100");
+}
+
+// geometry::percentile_linear's value (linear between the two order statistics around the
+// position, in double) by selection instead of a sort; reorders v.
+double percentile_in_place(std::vector<float>& v, double p) {
+  const double pos = (static_cast<double>(v.size()) - 1.0) * p / 100.0;
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+  const double lo = v[i];
+  if (i + 1 >= v.size()) return lo;
+  const double hi = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(i) + 1, v.end());
+  const double a = pos - static_cast<double>(i);
+  return lo + a * (hi - lo);
 }
 
 cv::Mat colourise_bgr(const std::vector<float>& depth_m, int width, int height, const DepthPreviewOptions& o,
@@ -71,7 +85,9 @@ DepthPreviewRange depth_preview_range(const std::vector<float>& depth_m, int wid
   require_grid("depth preview", "", depth_m.size(), width, height);
   check_options("", o);
   DepthPreviewRange r;
-  std::vector<double> valid;
+  // One float copy of the valid depths, selected in place: a photo-size preview needs 4 bytes
+  // per pixel here, not a sorted double copy per percentile.
+  std::vector<float> valid;
   valid.reserve(depth_m.size());
   for (float d : depth_m)
     if (valid_depth(d)) valid.push_back(d);
@@ -80,8 +96,8 @@ DepthPreviewRange depth_preview_range(const std::vector<float>& depth_m, int wid
     r.lo_m = 0.0;
     r.hi_m = o.max_depth_m;
   } else if (!valid.empty()) {
-    r.lo_m = geometry::percentile_linear(valid, o.low_percentile);
-    r.hi_m = geometry::percentile_linear(std::move(valid), o.high_percentile);
+    r.lo_m = percentile_in_place(valid, o.low_percentile);
+    r.hi_m = percentile_in_place(valid, o.high_percentile);
   }
   return r;
 }

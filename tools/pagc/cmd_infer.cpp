@@ -161,6 +161,12 @@ Command add_infer_command(CLI::App& app) {
                   "meshes, room numbers) is rescaled by M / h_c, h_c the estimate; an image whose estimate is "
                   "undefined fails")
       ->check(positive_number());
+  sub->add_option("--max-output-pixels", o->photo.max_output_pixels,
+                  "refuse (this image fails) a photo with more pixels than N when the per-pixel files are at its "
+                  "size (--output-size original): they take about 55 bytes of host memory per pixel, so the default "
+                  "8192x4096 stays under 2 GiB; 0: no limit")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--mesh-stride", o->plan.mesh_stride,
                   "keep every N-th pixel in x and y in the depth mesh (default: max(2, ceil(width/512)), so 2 at "
                   "the model's size and 4 at 2048x1024)")
