@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "base/elapsed.h"
 #include "panorama/geometry/pole_mask.h"
 #include "panorama/output/axis_convention.h"
 #include "panorama/output/depth_mesh.h"
@@ -255,10 +256,6 @@ const char* ceiling_source_name(geometry::CeilingSource s) {
     case geometry::CeilingSource::None: break;
   }
   return "none";
-}
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void fill_estimates(output::InferenceSummary& s, const PhotoInference& p) {

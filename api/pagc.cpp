@@ -4,15 +4,13 @@
 #include <cmath>
 
 #include "api/model_input.h"
+#include "base/elapsed.h"
 #include "network/pagcnet_model.h"
 
 namespace pagc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 std::vector<float> sigmoid(const std::vector<float>& z) {
   std::vector<float> p(z.size());

@@ -3,15 +3,12 @@
 #include "api/metric_scale.h"
 #include "api/result_resample.h"
 #include "api/result_to_photo.h"
+#include "base/elapsed.h"
 
 namespace pagc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 PhotoInference::Estimates estimates_of(const Result& r) {
   PhotoInference::Estimates e;

@@ -7,17 +7,14 @@
 #include <limits>
 #include <sstream>
 
+#include "base/elapsed.h"
 #include "base/error.h"
 #include "engine/recording.h"
 
 namespace pagc {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 std::string sci(double v) {
   char buf[32];

@@ -1,5 +1,6 @@
 #include "tools/pagc/cli_common.h"
 
+#include "base/elapsed.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -183,10 +184,6 @@ int report_validation(int rc) {
 
 bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
 bool stdout_is_tty() { return ::isatty(STDOUT_FILENO) == 1; }
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 std::string format_number(double v, int digits) {
   if (std::isnan(v)) return "nan";

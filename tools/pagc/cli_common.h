@@ -11,6 +11,7 @@
 #include <string>
 
 #include "api/pagc.h"
+#include "base/elapsed.h"
 #include "tools/pagc/exit_codes.h"
 
 namespace pagc::cli {
@@ -72,8 +73,7 @@ int report_validation(int rc);
 bool stderr_is_tty();
 bool stdout_is_tty();
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0);
+using Clock = SteadyClock;  // ms_since: base/elapsed.h
 
 // "%.*g" of a double, "nan" for NaN (CSV and tables).
 std::string format_number(double v, int digits = 9);
