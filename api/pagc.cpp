@@ -5,7 +5,7 @@
 
 #include "api/model_input.h"
 #include "base/elapsed.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 
 namespace pagc {
 namespace {
@@ -33,12 +33,12 @@ const DeviceCaps& Engine::device() const { return ctx_->caps(); }
 std::vector<DeviceSummary> Engine::list_devices() { return Context::list_devices(); }
 
 Model::Model(Engine& engine, const std::string& path, const ModelLoadOptions& options)
-    : options_(options), path_(path), engine_(&engine), model_(PagcnetModel::from_file(engine.context(), path)) {
+    : options_(options), path_(path), engine_(&engine), model_(PagcnetRuntime::from_file(engine.context(), path)) {
   prepare();
 }
 
 Model::Model(Engine& engine, const ModelConfig& config, uint64_t seed, const ModelLoadOptions& options)
-    : options_(options), engine_(&engine), model_(PagcnetModel::seeded(engine.context(), config, seed)) {
+    : options_(options), engine_(&engine), model_(PagcnetRuntime::seeded(engine.context(), config, seed)) {
   prepare();
 }
 

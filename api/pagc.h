@@ -22,11 +22,11 @@
 #include "panorama/image_input.h"
 #include "network/model_calibration.h"
 #include "network/model_config.h"
-#include "network/room_fusion_stage.h"
+#include "network/room_fusion.h"
 
 namespace pagc {
 
-class PagcnetModel;
+class PagcnetRuntime;
 
 struct EngineOptions {
   std::string device;   // index or name substring; empty: $PAGC_DEVICE, else the best device
@@ -144,7 +144,7 @@ class Model {
   std::string corner_threshold_source_;
   double fusion_weight_max_ = 1;
   std::string fusion_weight_max_source_;
-  std::unique_ptr<PagcnetModel> model_;
+  std::unique_ptr<PagcnetRuntime> model_;
   std::mutex mutex_;
 };
 

@@ -1,5 +1,5 @@
 // The public C++ API (api/pagc.h) on the tiny golden model: what a run returns, that it
-// agrees with the lower-level PagcnetModel, and the documented thread rules: one Engine shared by
+// agrees with the lower-level PagcnetRuntime, and the documented thread rules: one Engine shared by
 // Models on several threads (parallel), and one Model called from several threads (serialised).
 // pagc-sanitize: whole pipeline, threads
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 
 #include "api/model_input.h"
 #include "api/pagc.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -76,7 +76,7 @@ TEST(Api, RunReturnsEveryOutputOfTheFullModel) {
   EXPECT_GE(r.timings.total_ms, r.timings.gpu_ms);
 
   // The same numbers as the lower layer, bit for bit.
-  auto low = PagcnetModel::from_file(engine().context(), tiny_dir() + "/weights.safetensors");
+  auto low = PagcnetRuntime::from_file(engine().context(), tiny_dir() + "/weights.safetensors");
   low->prepare();
   const NetworkOutputs o = low->run(normalise_rgb(load_panorama(tiny_dir() + "/image.png"), InputNorm::ImageNet));
   EXPECT_TRUE(same_bits(r.predicted_depth, o.depth));

@@ -13,7 +13,7 @@
 #include "network/check_run.h"
 #include "api/model_input.h"
 #include "panorama/image_input.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -22,15 +22,15 @@ namespace {
 
 std::string tiny_dir() { return test::source_dir() + "/tests/data/golden_tiny"; }
 
-std::unique_ptr<PagcnetModel> tiny_model(bool keep_stages) {
-  auto model = PagcnetModel::from_file(test::context(), tiny_dir() + "/weights.safetensors");
+std::unique_ptr<PagcnetRuntime> tiny_model(bool keep_stages) {
+  auto model = PagcnetRuntime::from_file(test::context(), tiny_dir() + "/weights.safetensors");
   ModelOptions o;  // fusion on (raw): the PA-BDR node is in the graph too
   o.keep_stages = keep_stages;
   model->prepare(0, o);
   return model;
 }
 
-std::vector<float> tiny_input(const PagcnetModel& model) {
+std::vector<float> tiny_input(const PagcnetRuntime& model) {
   return normalise_rgb(load_panorama(tiny_dir() + "/image.png"), model.config().input_norm);
 }
 
@@ -42,7 +42,7 @@ void print_report(const CheckReport& r) {
 // The q_proj of encoder stage 1's first block: a GEMM node of its own, weight used nowhere else.
 const char* kVictim = "encoderlayer_1.blocks.0.dattn.q_proj";
 
-void corrupt_victim(PagcnetModel& model) {
+void corrupt_victim(PagcnetRuntime& model) {
   const std::string name = std::string(kVictim) + ".weight";
   std::vector<float> w = model.host_weights().get(name).data;
   w[5] += 0.25f;  // one element of a [C, C] weight

@@ -16,7 +16,7 @@
 #include "api/model_input.h"
 #include "panorama/image_input.h"
 #include "panorama/output/npy_writer.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "network/weights/safetensors.h"
 #include "test_support.h"
 
@@ -50,7 +50,7 @@ int run(const std::string& cmd) {
 }
 
 NetworkOutputs infer(const std::string& weights, const std::string& png) {
-  auto model = PagcnetModel::from_file(test::context(), weights);
+  auto model = PagcnetRuntime::from_file(test::context(), weights);
   ModelOptions o;
   o.keep_stages = true;
   o.fusion = false;

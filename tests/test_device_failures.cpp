@@ -24,7 +24,7 @@
 #include "base/error.h"
 #include "api/model_input.h"
 #include "panorama/image_input.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "test_support.h"
 
 extern char** environ;
@@ -217,11 +217,11 @@ TEST(DeviceFailures, ModelUnderATinyArenaCapIsOutOfMemoryAndTheProcessStaysUsabl
   Context ctx(o);
   std::vector<float> want;
   {
-    auto m = PagcnetModel::from_file(ctx, tiny_dir() + "/weights.safetensors");
+    auto m = PagcnetRuntime::from_file(ctx, tiny_dir() + "/weights.safetensors");
     want = m->run(input).fused_depth();
   }
   {
-    auto m = PagcnetModel::from_file(ctx, tiny_dir() + "/weights.safetensors");
+    auto m = PagcnetRuntime::from_file(ctx, tiny_dir() + "/weights.safetensors");
     m->prepare();
     ASSERT_GT(m->weight_bytes(), 1u << 20) << "the weights no longer exceed the 1 MiB cap below";
     ASSERT_LT(m->weight_bytes(), 6u << 20) << "the weights no longer fit the 8 MiB cap below";
@@ -229,10 +229,10 @@ TEST(DeviceFailures, ModelUnderATinyArenaCapIsOutOfMemoryAndTheProcessStaysUsabl
   }
 
   {
-    std::unique_ptr<PagcnetModel> m;
+    std::unique_ptr<PagcnetRuntime> m;
     {
       ScopedEnv cap("PAGC_ARENA_CAP_MB", "1");  // read when the model's arenas are made
-      m = PagcnetModel::from_file(ctx, tiny_dir() + "/weights.safetensors");
+      m = PagcnetRuntime::from_file(ctx, tiny_dir() + "/weights.safetensors");
     }
     for (int attempt = 0; attempt < 2; ++attempt) {  // the same failure again, no other error
       try {
@@ -257,17 +257,17 @@ TEST(DeviceFailures, ModelUnderATinyArenaCapIsOutOfMemoryAndTheProcessStaysUsabl
   }
   {
     // A cap the model fits under changes nothing.
-    std::unique_ptr<PagcnetModel> m;
+    std::unique_ptr<PagcnetRuntime> m;
     {
       ScopedEnv cap("PAGC_ARENA_CAP_MB", "8");
-      m = PagcnetModel::from_file(ctx, tiny_dir() + "/weights.safetensors");
+      m = PagcnetRuntime::from_file(ctx, tiny_dir() + "/weights.safetensors");
     }
     const std::vector<float> got = m->run(input).fused_depth();
     ASSERT_EQ(got.size(), want.size());
     EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(float)), 0);
   }
   // The process is still usable: a model without the cap gives the same bits as before.
-  auto m = PagcnetModel::from_file(ctx, tiny_dir() + "/weights.safetensors");
+  auto m = PagcnetRuntime::from_file(ctx, tiny_dir() + "/weights.safetensors");
   const std::vector<float> got = m->run(input).fused_depth();
   ASSERT_EQ(got.size(), want.size());
   EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(float)), 0);

@@ -8,7 +8,7 @@
 
 #include "api/model_input.h"
 #include "panorama/image_input.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "network/weights/safetensors.h"
 #include "test_support.h"
 
@@ -41,11 +41,11 @@ TEST(PagcnetBackboneOnly, DepthEqualsTheFullModelsAndAnySizeRuns) {
   EXPECT_FALSE(cfg.fixed_input_size());
 
   const RgbImage img = load_panorama(dir + "/image.png");
-  auto full = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors");
+  auto full = PagcnetRuntime::from_file(test::context(), dir + "/weights.safetensors");
   full->prepare();
   const NetworkOutputs want = full->run(normalise_rgb(img, cfg.input_norm));
 
-  PagcnetModel model(test::context(), cfg, std::move(backbone));
+  PagcnetRuntime model(test::context(), cfg, std::move(backbone));
   model.prepare(64);
   const NetworkOutputs got = model.run(normalise_rgb(img, cfg.input_norm));
   EXPECT_TRUE(got.seg_bg.empty());

@@ -8,7 +8,7 @@
 
 #include "golden_support.h"
 #include "api/model_input.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "network/weights/safetensors.h"
 #include "network/weights/seeded_weights.h"
 #include "panorama/test_pattern.h"
@@ -41,7 +41,7 @@ TEST(PagcnetFull, DefaultConfigMatchesReferenceFingerprint) {
   ASSERT_EQ(test::fnv1a64(img.rgb), test::parse_hex_u64(st.metadata().at("pagc.image_fnv1a64")))
       << "the C++ synthetic panorama differs from make_goldens.synthetic_panorama";
 
-  PagcnetModel model(test::context(), cfg, std::move(w));
+  PagcnetRuntime model(test::context(), cfg, std::move(w));
   model.prepare();
   const NetworkOutputs out = model.run(normalise_rgb(img, cfg.input_norm));
   ASSERT_EQ(out.H, 512);

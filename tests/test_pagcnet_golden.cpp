@@ -10,7 +10,7 @@
 #include "golden_support.h"
 #include "api/model_input.h"
 #include "panorama/image_input.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "network/weights/safetensors.h"
 #include "network/weights/seeded_weights.h"
 #include "test_support.h"
@@ -30,13 +30,13 @@ void expect_close(const std::string& name, const std::vector<float>& got, const 
   EXPECT_LE(e, kStageTol);
 }
 
-NetworkOutputs run_on_png(PagcnetModel& model, const std::string& png) {
+NetworkOutputs run_on_png(PagcnetRuntime& model, const std::string& png) {
   model.prepare(0, ModelOptions{true, false});
   return model.run(normalise_rgb(load_panorama(png), model.config().input_norm));
 }
 
 // The decoder outputs and the 1-D intermediates both golden sets store in full.
-void expect_decoders(const PagcnetModel& model, const NetworkOutputs& out, const SafeTensors& st) {
+void expect_decoders(const PagcnetRuntime& model, const NetworkOutputs& out, const SafeTensors& st) {
   expect_close("depth", out.depth, st.float32("depth"));
   expect_close("seg_bg", out.seg_bg, st.float32("seg_bg"));
   expect_close("seg_ir", out.seg_ir, st.float32("seg_ir"));
@@ -60,7 +60,7 @@ void expect_decoders(const PagcnetModel& model, const NetworkOutputs& out, const
 TEST(PagcnetGolden, TinyEveryStageAndAllFourDecoders) {
   const std::string dir = test::source_dir() + "/tests/data/golden_tiny";
   auto st = SafeTensors::open(dir + "/stages.safetensors");
-  auto model = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors");
+  auto model = PagcnetRuntime::from_file(test::context(), dir + "/weights.safetensors");
   const NetworkOutputs out = run_on_png(*model, dir + "/image.png");
   ASSERT_EQ(out.H, 64);
   ASSERT_EQ(out.W, 128);
@@ -87,7 +87,7 @@ TEST(PagcnetGolden, SmallSeededTwoBlocksPerStage) {
   HostWeights w = seeded_weights(cfg, seed);
   ASSERT_EQ(weights_digest(w), test::parse_hex_u64(st.metadata().at("pagc.weights_digest")))
       << "the C++ seeded init no longer reproduces the reference's weights";
-  PagcnetModel model(test::context(), cfg, std::move(w));
+  PagcnetRuntime model(test::context(), cfg, std::move(w));
   const NetworkOutputs out = run_on_png(model, dir + "/image.png");
   ASSERT_EQ(out.H, 128);
   ASSERT_EQ(out.W, 256);

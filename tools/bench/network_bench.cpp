@@ -20,7 +20,7 @@
 #include "engine/profile_table.h"
 #include "api/model_input.h"
 #include "engine/roofline.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "panorama/test_pattern.h"
 #include "tools/bench/bench_stats.h"
 
@@ -100,7 +100,7 @@ ReferenceRun run_reference(const NetworkBenchOptions& o) {
 }
 
 // --roofline / --svg / --json: the medians of every timed run against the device's measured peaks.
-void roofline_report(Context& ctx, const NetworkBenchOptions& o, PagcnetModel& model,
+void roofline_report(Context& ctx, const NetworkBenchOptions& o, PagcnetRuntime& model,
                      const std::vector<std::vector<DispatchRecord>>& runs, const std::vector<double>& engine_s) {
   const bool roofline = o.roofline || !o.svg.empty();
   if (!roofline && o.json.empty()) return;
@@ -151,14 +151,14 @@ int cmd_network(const NetworkBenchOptions& o) {
   Context ctx(co);
   const double rss_context = current_rss_gib();
   auto t0 = Clock::now();
-  std::unique_ptr<PagcnetModel> model;
+  std::unique_ptr<PagcnetRuntime> model;
   if (!o.model.empty()) {
-    model = PagcnetModel::from_file(ctx, o.model);
+    model = PagcnetRuntime::from_file(ctx, o.model);
   } else {
     ModelConfig cfg;
     cfg.img_h = o.size;
     cfg.embed_dim = o.embed_dim;
-    model = PagcnetModel::seeded(ctx, cfg, o.seed);
+    model = PagcnetRuntime::seeded(ctx, cfg, o.seed);
   }
   const double load_s = seconds_since(t0);
   const double rss_loaded = current_rss_gib();

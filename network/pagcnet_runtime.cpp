@@ -1,4 +1,4 @@
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 
 #include <chrono>
 
@@ -9,31 +9,31 @@
 
 namespace pagc {
 
-std::unique_ptr<PagcnetModel> PagcnetModel::from_file(Context& ctx, const std::string& path) {
+std::unique_ptr<PagcnetRuntime> PagcnetRuntime::from_file(Context& ctx, const std::string& path) {
   auto st = SafeTensors::open(path);
   std::vector<std::string> warnings;
   ModelConfig cfg = load_model_config(st, &warnings);
   for (const auto& w : warnings) log_warning(path + ": " + w);
   ModelCalibration calibration = load_model_calibration(st);
-  return std::make_unique<PagcnetModel>(ctx, cfg, HostWeights::from_safetensors(st), std::move(calibration));
+  return std::make_unique<PagcnetRuntime>(ctx, cfg, HostWeights::from_safetensors(st), std::move(calibration));
 }
 
-std::unique_ptr<PagcnetModel> PagcnetModel::seeded(Context& ctx, const ModelConfig& config, uint64_t seed) {
+std::unique_ptr<PagcnetRuntime> PagcnetRuntime::seeded(Context& ctx, const ModelConfig& config, uint64_t seed) {
   validate(config);
-  return std::make_unique<PagcnetModel>(ctx, config, seeded_weights(config, seed));
+  return std::make_unique<PagcnetRuntime>(ctx, config, seeded_weights(config, seed));
 }
 
-PagcnetModel::PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration)
+PagcnetRuntime::PagcnetRuntime(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration)
     : ctx_(ctx), config_(std::move(config)), host_(std::move(weights)), calibration_(std::move(calibration)), device_(ctx),
       activations_(ctx, "activations", VkDeviceSize(64) << 20) {}
 
-PagcnetModel::~PagcnetModel() {
+PagcnetRuntime::~PagcnetRuntime() {
   recording_.reset();
   fusion_.reset();
   if (graph_) graph_->graph.release(activations_);
 }
 
-void PagcnetModel::prepare(int H, const ModelOptions& options) {
+void PagcnetRuntime::prepare(int H, const ModelOptions& options) {
   if (H == 0) H = config_.img_h;
   recording_.reset();
   fusion_.reset();
@@ -42,8 +42,8 @@ void PagcnetModel::prepare(int H, const ModelOptions& options) {
   GraphOptions go;
   go.keep_stages = options.keep_stages;
   auto g = build_pagcnet_graph(ctx_, config_, host_, device_, H, go);
-  std::unique_ptr<RoomFusionStage> fusion;
-  if (options.fusion && g->layout >= 0) fusion = std::make_unique<RoomFusionStage>(ctx_, *g, options.fusion_options);
+  std::unique_ptr<RoomFusion> fusion;
+  if (options.fusion && g->layout >= 0) fusion = std::make_unique<RoomFusion>(ctx_, *g, options.fusion_options);
   g->graph.allocate(activations_);
   if (fusion) fusion->record_second_pass(options.profile);
   auto rec = std::make_unique<Recording>(ctx_, RecordingOptions{options.profile});
@@ -54,7 +54,7 @@ void PagcnetModel::prepare(int H, const ModelOptions& options) {
   recording_ = std::move(rec);
 }
 
-NetworkOutputs PagcnetModel::run(const std::vector<float>& input) {
+NetworkOutputs PagcnetRuntime::run(const std::vector<float>& input) {
   if (!graph_) prepare();
   const int H = graph_->H, W = graph_->W;
   if (input.size() != static_cast<size_t>(H) * W * 3)
@@ -89,7 +89,7 @@ NetworkOutputs PagcnetModel::run(const std::vector<float>& input) {
   return out;
 }
 
-std::vector<float> PagcnetModel::stage(const std::string& name) const {
+std::vector<float> PagcnetRuntime::stage(const std::string& name) const {
   if (!graph_) throw Error(ErrorKind::InvalidArgument, "model not prepared");
   auto it = graph_->stages.find(name);
   if (it == graph_->stages.end())
@@ -97,7 +97,7 @@ std::vector<float> PagcnetModel::stage(const std::string& name) const {
   return download(ctx_, graph_->graph.tensor(it->second));
 }
 
-std::vector<std::string> PagcnetModel::stage_names() const {
+std::vector<std::string> PagcnetRuntime::stage_names() const {
   std::vector<std::string> names;
   if (graph_)
     for (const auto& [k, v] : graph_->stages) names.push_back(k);
@@ -106,7 +106,7 @@ std::vector<std::string> PagcnetModel::stage_names() const {
 
 // ---- check mode ----
 
-CheckReport PagcnetModel::run_checked(const std::vector<float>& input, const CheckOptions& options,
+CheckReport PagcnetRuntime::run_checked(const std::vector<float>& input, const CheckOptions& options,
                                       NetworkOutputs* outputs) {
   struct Reset {
     const CheckOptions*& p;
@@ -119,7 +119,7 @@ CheckReport PagcnetModel::run_checked(const std::vector<float>& input, const Che
   return std::move(check_report_);
 }
 
-void PagcnetModel::submit_graph() {
+void PagcnetRuntime::submit_graph() {
   const int level = check_request_ ? 0 : check_level_from_env();
   if (!check_request_ && level <= 0) {
     recording_->submit();

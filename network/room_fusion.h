@@ -41,13 +41,13 @@ struct RoomFusionResult {
   double second_pass_ms = 0;              // manhattan: wall time of the second submission
 };
 
-class RoomFusionStage {
+class RoomFusion {
  public:
   // Adds the tensors and the geometry node to `g` (before it is allocated). Needs the layout
   // decoder (g.layout ≥ 0); the region and pose decoders are optional (docs/spec/GEOMETRY.md fallbacks).
-  RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options);
-  RoomFusionStage(const RoomFusionStage&) = delete;
-  RoomFusionStage& operator=(const RoomFusionStage&) = delete;
+  RoomFusion(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options);
+  RoomFusion(const RoomFusion&) = delete;
+  RoomFusion& operator=(const RoomFusion&) = delete;
 
   // After g.graph.allocate(): records the manhattan pass (manhattan mode only).
   void record_second_pass(bool profile);

@@ -1,4 +1,4 @@
-#include "network/room_fusion_stage.h"
+#include "network/room_fusion.h"
 
 #include <chrono>
 
@@ -56,7 +56,7 @@ NodeCheck pa_bdr_check(const PagcnetGraph& g, const geometry::BackgroundDepthOpt
 
 const char* fusion_mode_name(FusionMode m) { return m == FusionMode::Manhattan ? "manhattan" : "raw"; }
 
-RoomFusionStage::RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options)
+RoomFusion::RoomFusion(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& options)
     : ctx_(ctx), g_(g), options_(options) {
   if (g.layout < 0) throw Error(ErrorKind::InvalidArgument, "PA-BDR needs the layout decoder");
   geo_ = std::make_unique<geometry::BackgroundDepthGpu>(ctx, options.background, g.H, g.W);
@@ -80,7 +80,7 @@ RoomFusionStage::RoomFusionStage(Context& ctx, PagcnetGraph& g, const RoomFusion
                  pa_bdr_check(g, options.background, {db_, w_, df_, valid_}));
 }
 
-geometry::GeometryInputs RoomFusionStage::inputs(bool with_host_wall) const {
+geometry::GeometryInputs RoomFusion::inputs(bool with_host_wall) const {
   const Graph& graph = g_.graph;
   geometry::GeometryInputs in;
   in.layout = graph.tensor(g_.layout);
@@ -92,12 +92,12 @@ geometry::GeometryInputs RoomFusionStage::inputs(bool with_host_wall) const {
   return in;
 }
 
-geometry::GeometryOutputs RoomFusionStage::outputs() const {
+geometry::GeometryOutputs RoomFusion::outputs() const {
   const Graph& graph = g_.graph;
   return {graph.tensor(db_), graph.tensor(w_), graph.tensor(df_), graph.tensor(valid_), graph.tensor(scalars_)};
 }
 
-void RoomFusionStage::record_second_pass(bool profile) {
+void RoomFusion::record_second_pass(bool profile) {
   second_.reset();
   if (options_.mode != FusionMode::Manhattan) return;
   second_ = std::make_unique<Recording>(ctx_, RecordingOptions{profile});
@@ -105,7 +105,7 @@ void RoomFusionStage::record_second_pass(bool profile) {
   second_->finish();
 }
 
-RoomFusionResult RoomFusionStage::finish(const std::vector<float>& layout) {
+RoomFusionResult RoomFusion::finish(const std::vector<float>& layout) {
   RoomFusionResult r;
   const int W = g_.W, H = g_.H;
   std::vector<double> corner(W), ceil(W), floor(W);

@@ -16,7 +16,7 @@
 #include "network/model_calibration.h"
 #include "network/model_config.h"
 #include "network/pagcnet_graph.h"
-#include "network/room_fusion_stage.h"
+#include "network/room_fusion.h"
 #include "network/weights/weight_store.h"
 
 namespace pagc {
@@ -42,15 +42,15 @@ struct ModelOptions {
   RoomFusionOptions fusion_options;
 };
 
-class PagcnetModel {
+class PagcnetRuntime {
  public:
   // Reads and checks a safetensors file (config, names, shapes, dtypes, finite values).
-  static std::unique_ptr<PagcnetModel> from_file(Context& ctx, const std::string& path);
+  static std::unique_ptr<PagcnetRuntime> from_file(Context& ctx, const std::string& path);
   // The project's seeded weights for a config (docs/SEEDED_WEIGHTS.md).
-  static std::unique_ptr<PagcnetModel> seeded(Context& ctx, const ModelConfig& config, uint64_t seed);
+  static std::unique_ptr<PagcnetRuntime> seeded(Context& ctx, const ModelConfig& config, uint64_t seed);
 
-  PagcnetModel(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration = {});
-  ~PagcnetModel();
+  PagcnetRuntime(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration = {});
+  ~PagcnetRuntime();
 
   const ModelConfig& config() const { return config_; }
   const HostWeights& host_weights() const { return host_; }
@@ -69,8 +69,8 @@ class PagcnetModel {
   std::vector<std::string> stage_names() const;
   const PagcnetGraph& graph() const { return *graph_; }
   const Recording& recording() const { return *recording_; }
-  // The fusion stage (null without the layout decoder or with fusion off).
-  const RoomFusionStage* fusion_stage() const { return fusion_.get(); }
+  // PA-BDR / FMG / fusion (null without the layout decoder or with fusion off).
+  const RoomFusion* room_fusion() const { return fusion_.get(); }
 
   uint64_t flops() const { return graph_ ? graph_->flops : 0; }
   uint64_t weight_bytes() const { return device_.bytes(); }
@@ -95,7 +95,7 @@ class PagcnetModel {
   DeviceWeights device_;
   Arena activations_;
   std::unique_ptr<PagcnetGraph> graph_;
-  std::unique_ptr<RoomFusionStage> fusion_;  // refers to *graph_: destroyed before it
+  std::unique_ptr<RoomFusion> fusion_;  // refers to *graph_: destroyed before it
   std::unique_ptr<Recording> recording_;
 
   // Check mode: run()'s submission, the recording or the node-by-node check.

@@ -1,4 +1,4 @@
-// PA-BDR + FMG + fusion wired into the inference (network/room_fusion_stage.h): the tiny golden
+// PA-BDR + FMG + fusion wired into the inference (network/room_fusion.h): the tiny golden
 // model run end to end in raw and manhattan mode, its D_b / w / D_f / h_c / h_u against the CPU
 // double reference (panorama/geometry/background_depth_ref.h) computed from the same run's
 // D_p, logits, layout and pose.
@@ -11,7 +11,7 @@
 #include "panorama/geometry/background_depth_ref.h"
 #include "api/model_input.h"
 #include "panorama/image_input.h"
-#include "network/pagcnet_model.h"
+#include "network/pagcnet_runtime.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -24,7 +24,7 @@ constexpr double kScalarRel = 4e-6, kDepthRel = 1e-5, kWeightAbs = 2e-6;
 
 NetworkOutputs run_tiny(FusionMode mode, const BackgroundDepthOptions& bo = {}) {
   const std::string dir = test::source_dir() + "/tests/data/golden_tiny";
-  auto model = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors");
+  auto model = PagcnetRuntime::from_file(test::context(), dir + "/weights.safetensors");
   ModelOptions o;
   o.fusion_options.mode = mode;
   o.fusion_options.background = bo;
@@ -90,7 +90,7 @@ void expect_scalars(const BackgroundDepthScalars& s, const BackgroundDepthResult
 
 }  // namespace
 
-TEST(RoomFusionStage, RawModeMatchesCpuReferenceOnTheNetworksOwnOutputs) {
+TEST(RoomFusion, RawModeMatchesCpuReferenceOnTheNetworksOwnOutputs) {
   const NetworkOutputs o = run_tiny(FusionMode::Raw);
   ASSERT_TRUE(o.fusion.has_value());
   const RoomFusionResult& g = *o.fusion;
@@ -103,7 +103,7 @@ TEST(RoomFusionStage, RawModeMatchesCpuReferenceOnTheNetworksOwnOutputs) {
   EXPECT_EQ(&o.fused_depth(), &g.fused_depth);
 }
 
-TEST(RoomFusionStage, OptionsReachTheKernels) {
+TEST(RoomFusion, OptionsReachTheKernels) {
   // Fewer columns needed (so h_geo exists and is fused with ĥ_c) and RGCNet's w_max of 0.5.
   BackgroundDepthOptions bo;
   bo.min_valid_columns = 1;
@@ -116,7 +116,7 @@ TEST(RoomFusionStage, OptionsReachTheKernels) {
   for (float w : o.fusion->weight) ASSERT_LE(w, 0.5f);
 }
 
-TEST(RoomFusionStage, ManhattanModeMatchesCpuReference) {
+TEST(RoomFusion, ManhattanModeMatchesCpuReference) {
   const NetworkOutputs o = run_tiny(FusionMode::Manhattan);
   ASSERT_TRUE(o.fusion.has_value());
   const ManhattanBackgroundDepth m = compute_background_depth_manhattan(reference_inputs(o));
@@ -131,9 +131,9 @@ TEST(RoomFusionStage, ManhattanModeMatchesCpuReference) {
   expect_pixels(*o.fusion, m.result, o.depth);
 }
 
-TEST(RoomFusionStage, FusionOffLeavesThePredictedDepth) {
+TEST(RoomFusion, FusionOffLeavesThePredictedDepth) {
   const std::string dir = test::source_dir() + "/tests/data/golden_tiny";
-  auto model = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors");
+  auto model = PagcnetRuntime::from_file(test::context(), dir + "/weights.safetensors");
   ModelOptions opt;
   opt.fusion = false;
   model->prepare(0, opt);
@@ -142,14 +142,14 @@ TEST(RoomFusionStage, FusionOffLeavesThePredictedDepth) {
   EXPECT_EQ(&o.fused_depth(), &o.depth);
 }
 
-TEST(RoomFusionStage, LayoutOnlyModelFallsBackWithoutRegionAndPose) {
+TEST(RoomFusion, LayoutOnlyModelFallsBackWithoutRegionAndPose) {
   // The tiny config with the layout decoder alone (seeded weights): σ(z_bg) = 1, nothing
   // irregular, h_c from the geometry alone (docs/spec/GEOMETRY.md fallbacks), same as the reference.
   const std::string dir = test::source_dir() + "/tests/data/golden_tiny";
-  ModelConfig cfg = PagcnetModel::from_file(test::context(), dir + "/weights.safetensors")->config();
+  ModelConfig cfg = PagcnetRuntime::from_file(test::context(), dir + "/weights.safetensors")->config();
   cfg.decoders.region = false;
   cfg.decoders.pose = false;
-  auto model = PagcnetModel::seeded(test::context(), cfg, 7);
+  auto model = PagcnetRuntime::seeded(test::context(), cfg, 7);
   BackgroundDepthOptions bo;
   bo.min_valid_columns = 1;
   ModelOptions o;
