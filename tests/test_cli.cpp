@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -775,6 +777,83 @@ TEST_F(Cli, EvalWithoutGtDepthPixelsSkipsTheDepthTable) {
   EXPECT_EQ(r.out.find("PanoFormer-compat |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("camera height: mean |h_c - h_gt|"), std::string::npos) << r.out;
   EXPECT_EQ(read_csv(dir.file("eval.csv")).at(0).at("valid_pixels"), "0");
+}
+
+// A ZInD pano as the GT (`zind_data.json#pano_7`, a fixture in ZInD's format made here), no GT
+// depth ('-'), and layouts given as predictions (layout_prediction=): the GT itself scores 1, an
+// offset box the IoU metrics/ computes for it against the converted GT. ZInD's conversion
+// (panorama/geometry/dataset_layouts.h): (x_c, z_c) = (−x, y)·scale·metres_per_coordinate.
+TEST_F(Cli, EvalScoresLayoutPredictionsAgainstAZindPano) {
+  ASSERT_EQ(infer_->rc, 0) << infer_->err;
+  TempDir dir;
+  const double mpc = 2.5, scale = 0.6, m = mpc * scale, cam = 1.0, ceil = 1.8;
+  const std::vector<std::array<double, 2>> local = {{-1.0, -1.2}, {1.4, -1.2}, {1.4, 1.0}, {-1.0, 1.0}};
+  nlohmann::json verts = nlohmann::json::array();
+  for (const auto& v : local) verts.push_back({v[0], v[1]});
+  nlohmann::json pano = {{"image_path", "panos/p7.jpg"},
+                         {"floor_plan_transformation", {{"scale", scale}}},
+                         {"camera_height", cam},
+                         {"ceiling_height", ceil},
+                         {"layout_visible", {{"vertices", verts}}},
+                         {"layout_raw", {{"vertices", verts}}}};
+  nlohmann::json zind = {{"scale_meters_per_coordinate", {{"floor_01", mpc}}},
+                         {"merger", {{"floor_01", {{"complete_room_0", {{"partial_room_0", {{"pano_7", pano}}}}}}}}}};
+  std::ofstream(dir.file("zind_data.json")) << zind.dump();
+  geometry::FloorPlan plan;
+  for (const auto& v : local) plan.emplace_back(-v[0] * m, v[1] * m);
+  if (geometry::signed_area(plan) < 0) std::reverse(plan.begin(), plan.end());
+  const geometry::CornerLayout gt = geometry::corners_from_floor_plan(plan, cam * m, (ceil - cam) * m, kW, kH);
+  const geometry::FloorPlan off = {{-1.0, -2.0}, {2.5, -2.0}, {2.5, 1.0}, {-1.0, 1.0}};
+  const geometry::CornerLayout pred = geometry::corners_from_floor_plan(off, 1.5, 1.0, kW, kH);
+  const auto write_cor = [&](const std::string& name, const geometry::CornerLayout& l) {
+    std::ofstream f(dir.file(name));
+    f.precision(17);
+    for (const auto& p : geometry::to_cor_id(l)) f << p.x() << " " << p.y() << "\n";
+  };
+  write_cor("gt_as_pred.txt", gt);
+  write_cor("off.txt", pred);
+  const std::string img = inputs_->path["rgb8"];
+  std::ofstream(dir.file("list.txt")) << img << " - zind_data.json#pano_7 layout_prediction=gt_as_pred.txt\n"
+                                      << img << " - layout_prediction=off.txt zind_data.json#pano_7/layout_raw "
+                                      << "camera_height=" << cam * m << "\n"
+                                      << img << " - zind_data.json#pano_7\n";
+  const CliRun r = pagc_cli("eval " + shell_quote(tiny_model()) + " " + shell_quote(dir.file("list.txt")) + " --csv " +
+                            shell_quote(dir.file("eval.csv")));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto rows = read_csv(dir.file("eval.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("status"), "ok");
+    EXPECT_EQ(row.at("valid_pixels"), "0");  // '-': no GT depth
+    EXPECT_EQ(row.at("layout_corners_gt"), "4");
+  }
+  EXPECT_NEAR(std::stod(rows[0].at("layout_iou2d")), 1.0, 1e-6);
+  EXPECT_NEAR(std::stod(rows[0].at("layout_iou3d")), 1.0, 1e-6);
+  EXPECT_EQ(rows[0].at("layout_corners"), "4");
+  const auto want = metrics::evaluate_layout(pred, gt);
+  ASSERT_TRUE(want.gt_valid);
+  EXPECT_GT(want.iou3d, 0.2);
+  EXPECT_LT(want.iou3d, 0.9);
+  EXPECT_NEAR(std::stod(rows[1].at("layout_iou2d")), want.iou2d, 1e-5);
+  EXPECT_NEAR(std::stod(rows[1].at("layout_iou3d")), want.iou3d, 1e-5);
+  EXPECT_NEAR(std::stod(rows[1].at("camera_height_gt")), cam * m, 1e-6);
+  // Line 3 scores the network's own layout: its corner count is the decoded one.
+  Model model(engine(), tiny_model());
+  const Result res = model.run(img);
+  ASSERT_TRUE(res.layout.has_value());
+  EXPECT_EQ(std::stoul(rows[2].at("layout_corners")),
+            res.layout->decoded.valid ? res.layout->decoded.corners.corners.size() : 0u);
+
+  // Bad lines name the problem.
+  std::ofstream(dir.file("bad1.txt")) << img << " - layout_prediction=off.txt\n";
+  const CliRun b1 = pagc_cli("eval " + shell_quote(tiny_model()) + " " + shell_quote(dir.file("bad1.txt")));
+  EXPECT_NE(b1.rc, 0);
+  EXPECT_NE(b1.err.find("bad1.txt:1: a layout_prediction needs a GT layout"), std::string::npos) << b1.err;
+  std::ofstream(dir.file("bad2.txt")) << img << " - zind_data.json#pano_9\n";
+  const CliRun b2 = pagc_cli("eval " + shell_quote(tiny_model()) + " " + shell_quote(dir.file("bad2.txt")) + " --csv " +
+                             shell_quote(dir.file("bad2.csv")));
+  EXPECT_NE(b2.rc, 0);
+  EXPECT_NE(b2.err.find("has no pano_9"), std::string::npos) << b2.err;
 }
 
 TEST_F(Cli, EvalOnRealFilesMatchesTheApiAndMetrics) {

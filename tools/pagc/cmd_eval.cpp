@@ -60,7 +60,7 @@ std::string csv_header() {
     for (const char* c : kDepthColumns) h += std::string(",") + map + "_" + c;
   for (const char* map : {"dp", "df"})
     for (const char* c : kCompatColumns) h += std::string(",") + map + "_compat_" + c;
-  h += ",layout_iou2d,layout_iou3d,layout_rmse,layout_delta1,camera_height,camera_height_gt,camera_height_abs_error,error";
+  h += ",layout_iou2d,layout_iou3d,layout_rmse,layout_delta1,layout_corners,layout_corners_gt,camera_height,camera_height_gt,camera_height_abs_error,error";
   return h + "\n";
 }
 
@@ -72,6 +72,7 @@ struct Row {
   metrics::DepthMetrics dp, df;
   metrics::PanoFormerCompatMetrics dp_c, df_c;
   std::optional<metrics::LayoutMetrics> layout;
+  size_t corners_dt = 0, corners_gt = 0;  // corners of the scored layout (0: invalid) and of the GT
   double h_c = NAN;
   std::optional<double> h_gt;
 };
@@ -95,8 +96,9 @@ std::string csv_row(const Row& r) {
       put(r.layout->iou3d);
       put(r.layout->rmse);
       put(r.layout->delta1);
+      s << "," << r.corners_dt << "," << r.corners_gt;
     } else {
-      blank(4);
+      blank(6);
     }
     put(r.h_c);
     if (r.h_gt) {
@@ -107,7 +109,7 @@ std::string csv_row(const Row& r) {
     }
     s << ",";
   } else {
-    blank(9 * 4 + 4 + 3);
+    blank(9 * 4 + 6 + 3);
     s << "," << csv_field(r.error);
   }
   s << "\n";
@@ -124,6 +126,9 @@ Row evaluate_one(Model& model, const EvalEntry& e, const EvalOptions& o) {
   const std::vector<float> gt = read_gt_depth(e, o.depth_scale, W, H);
   geometry::CornerLayout gt_layout;
   if (!e.layout.empty()) gt_layout = read_gt_layout(e.layout, image.width, image.height, W, H);
+  geometry::CornerLayout prediction;
+  if (!e.layout_prediction.empty())
+    prediction = read_gt_layout(e.layout_prediction, image.width, image.height, W, H);
   const Result r = model.run(image);
 
   metrics::DepthMetricOptions dm;
@@ -141,8 +146,13 @@ Row evaluate_one(Model& model, const EvalEntry& e, const EvalOptions& o) {
     geometry::CornerLayout dt;
     dt.width = W;
     dt.height = H;
-    if (r.layout && r.layout->decoded.valid) dt = r.layout->decoded.corners;  // invalid dt scores 0
+    if (!e.layout_prediction.empty())
+      dt = prediction;
+    else if (r.layout && r.layout->decoded.valid)
+      dt = r.layout->decoded.corners;  // invalid dt scores 0
     row.layout = metrics::evaluate_layout(dt, gt_layout);
+    row.corners_dt = dt.corners.size();
+    row.corners_gt = gt_layout.corners.size();
   }
   row.h_c = r.camera_height;
   row.h_gt = e.camera_height;
@@ -256,7 +266,8 @@ Command add_eval_command(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand("eval", "depth, layout and camera-height metrics over a list of GT files");
   sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file")->required();
-  sub->add_option("LIST", o->list, "list file: 'image depth [depth_scale] [layout] [camera_height=M]' per line")
+  sub->add_option("LIST", o->list,
+                  "list file: 'image depth [depth_scale] [layout] [camera_height=M] [layout_prediction=FILE]' per line")
       ->required();
   sub->add_option("--csv", o->csv, "per-entry CSV (written atomically)")->capture_default_str();
   sub->add_option("--root", o->root, "folder relative paths in the list start from (default: the list's folder)");
@@ -274,10 +285,12 @@ Command add_eval_command(CLI::App& app) {
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1");
   sub->add_flag("--progress", o->progress, "show the progress bar also when stderr is not a terminal");
   sub->footer(
-      "List lines: two paths (image, GT depth), then in any order: a number (depth scale, units per metre;\n"
-      "PNG default --depth-scale, .npy default 1 = metres), a layout file (HorizonNet .txt corners in the\n"
-      "image's pixels, HorizonNet/pagc JSON with \"uv\", or MatterportLayout JSON), camera_height=<metres>.\n"
-      "'#' starts a comment line. Relative paths start at --root.\n\n" +
+      "List lines: two paths (image, GT depth or '-' for none), then in any order: a number (depth scale,\n"
+      "units per metre; PNG default --depth-scale, .npy default 1 = metres), a layout file (HorizonNet .txt\n"
+      "corners in the image's pixels, HorizonNet/pagc JSON with \"uv\", MatterportLayout JSON, or a ZInD\n"
+      "pano as zind_data.json#pano_15 or zind_data.json#pano_15/layout_raw), camera_height=<metres>,\n"
+      "layout_prediction=<layout file> (scored instead of the network's layout: a baseline or another\n"
+      "method). '#' starts a comment line. Relative paths start at --root.\n\n" +
       std::string(exit_code_help()));
   return {sub, [o] { return run_eval(*o); }};
 }

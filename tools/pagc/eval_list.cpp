@@ -59,7 +59,7 @@ std::vector<EvalEntry> read_eval_list(const std::string& list_path, const std::s
     EvalEntry e;
     e.line = line_no;
     e.image = resolve(root, tok[0]);
-    e.depth = resolve(root, tok[1]);
+    if (tok[1] != "-") e.depth = resolve(root, tok[1]);
     for (size_t i = 2; i < tok.size(); ++i) {
       const std::string& t = tok[i];
       if (t.rfind("camera_height=", 0) == 0) {
@@ -67,6 +67,10 @@ std::vector<EvalEntry> read_eval_list(const std::string& list_path, const std::s
         if (!v || !(*v > 0) || !std::isfinite(*v))
           throw CliError(kBadInput, where + "'" + t + "': the camera height must be a positive number of metres");
         e.camera_height = *v;
+      } else if (t.rfind("layout_prediction=", 0) == 0) {
+        if (t.size() == 18) throw CliError(kBadInput, where + "'layout_prediction=' names no file");
+        if (!e.layout_prediction.empty()) throw CliError(kBadInput, where + "two layout predictions ('" + t + "')");
+        e.layout_prediction = resolve(root, t.substr(18));
       } else if (const auto v = parse_number(t)) {
         if (e.depth_scale) throw CliError(kBadInput, where + "two depth scales ('" + t + "')");
         if (!(*v > 0) || !std::isfinite(*v))
@@ -77,6 +81,8 @@ std::vector<EvalEntry> read_eval_list(const std::string& list_path, const std::s
         e.layout = resolve(root, t);
       }
     }
+    if (!e.layout_prediction.empty() && e.layout.empty())
+      throw CliError(kBadInput, where + "a layout_prediction needs a GT layout to be scored against");
     out.push_back(std::move(e));
   }
   if (out.empty()) throw CliError(kBadInput, "list '" + list_path + "' has no entries");
@@ -85,6 +91,7 @@ std::vector<EvalEntry> read_eval_list(const std::string& list_path, const std::s
 
 std::vector<float> read_gt_depth(const EvalEntry& e, double default_png_scale, int width, int height) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  if (e.depth.empty()) return std::vector<float>(static_cast<size_t>(width) * height, nan);
   cv::Mat m;  // CV_32F metres
   const std::string ext = fs::path(e.depth).extension().string();
   if (ext == ".npy" || ext == ".NPY") {
@@ -143,8 +150,38 @@ geometry::CornerLayout rescale_corners(const geometry::CornerLayout& l, int widt
   return out;
 }
 
+namespace {
+
+// `zind_data.json#pano_15[/layout_raw]`: the file and the pano's layout, or nullopt for a plain path.
+struct ZindSelector {
+  std::string file, pano, layout = "layout_visible";
+};
+std::optional<ZindSelector> zind_selector(const std::string& path) {
+  const size_t hash = path.rfind('#');
+  if (hash == std::string::npos) return std::nullopt;
+  ZindSelector z;
+  z.file = path.substr(0, hash);
+  z.pano = path.substr(hash + 1);
+  const size_t slash = z.pano.find('/');
+  if (slash != std::string::npos) {
+    z.layout = z.pano.substr(slash + 1);
+    z.pano.resize(slash);
+  }
+  if (z.pano.empty())
+    throw Error(ErrorKind::BadFile, "layout '" + path + "': '#' must be followed by a ZInD pano key (pano_15)");
+  return z;
+}
+
+}  // namespace
+
 geometry::CornerLayout read_gt_layout(const std::string& path, int image_width, int image_height, int width,
                                       int height) {
+  if (const auto z = zind_selector(path)) {
+    std::error_code ec;
+    if (!fs::is_regular_file(z->file, ec)) throw Error(ErrorKind::BadFile, "layout '" + z->file + "' does not exist");
+    const auto d = geometry::read_zind_layout(z->file, z->pano, z->layout);
+    return geometry::corners_from_floor_plan(d.plan, d.camera_height, d.ceiling_distance, width, height);
+  }
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::BadFile, "layout '" + path + "' does not exist");
   const std::string ext = fs::path(path).extension().string();
