@@ -289,6 +289,7 @@ void fill_layout(output::InferenceSummary& s, const PhotoInference& p, const Mod
   s.layout_valid = dec.valid;
   s.layout_corners = static_cast<int>(dec.corners.corners.size());
   s.layout_note = dec.note;
+  s.layout_shape = model.options().decode.mode == geometry::LayoutDecodeMode::Cuboid ? "cuboid" : "general";
   s.layout_corner_threshold = model.corner_threshold();
   s.layout_corner_threshold_source = model.corner_threshold_source();
   s.fusion_weight_max = model.fusion_weight_max();

@@ -430,6 +430,30 @@ TEST_F(Cli, InferWritesEveryFileAndEachOpens) {
   }
 }
 
+// --layout-shape cuboid: the decoding keeps the four strongest peaks (a valid layout has 4
+// corners, decode.cuboid set); general is the default; summary.json names the shape; anything
+// else is a usage error.
+TEST_F(Cli, LayoutShapeChoosesTheDecodedPolygon) {
+  TempDir dir;
+  const std::string m = shell_quote(tiny_model()), img = shell_quote(inputs_->path.at("rgb8"));
+  for (const std::string shape : {"", "general", "cuboid"}) {
+    SCOPED_TRACE(shape);
+    const std::string o = dir.file("s_" + shape);
+    const CliRun r = pagc_cli("infer " + m + " " + img + " -o " + shell_quote(o) + " --output-size model" +
+                              (shape.empty() ? "" : " --layout-shape " + shape));
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto sj = read_json(o + "/rgb8.summary.json");
+    EXPECT_EQ(sj.at("layout").at("shape"), shape == "cuboid" ? "cuboid" : "general");
+    const auto dec = read_json(o + "/rgb8.layout.json").at("decode");
+    if (shape == "cuboid") {
+      EXPECT_TRUE(dec.at("cuboid").get<bool>());
+      if (dec.at("valid").get<bool>()) EXPECT_EQ(dec.at("corners").size(), 4u);
+    }
+  }
+  expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("bad")) + " --layout-shape round"),
+                 2, "layout-shape", "unknown shape");
+}
+
 // --corner-threshold P: every decoded corner peak has a probability above P (unless the decoding
 // fell back to the cuboid, which takes the top 4 peaks whatever their height, as HorizonNet's
 // force_cuboid does), summary.json says which threshold was used; out of [0, 1) is a usage error.

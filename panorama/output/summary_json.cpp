@@ -97,6 +97,7 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
     put(g, "valid", s.layout_valid);
     put(g, "corners", s.layout_corners);
     put(g, "note", s.layout_note);
+    put(g, "shape", s.layout_shape);
     put(g, "corner_threshold", s.layout_corner_threshold);
     put(g, "corner_threshold_source", s.layout_corner_threshold_source);
     put_group(j, "layout", g);

@@ -70,6 +70,7 @@ struct InferenceSummary {
   std::optional<bool> layout_valid;
   std::optional<int> layout_corners;
   std::string layout_note;
+  std::string layout_shape;           // the decoding's polygon: "general" or "cuboid"
   std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
   std::string layout_corner_threshold_source;     // "option" or "default"
   std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon

@@ -34,6 +34,18 @@ void add_corner_threshold_option(CLI::App& sub, double& threshold) {
       ->check(CLI::Range(0.0, 0.999));
 }
 
+void add_layout_shape_option(CLI::App& sub, std::string& shape) {
+  sub.add_option("--layout-shape", shape,
+                 "layout decoding: 'general' (any Manhattan polygon, HorizonNet's default) or 'cuboid' (the four "
+                 "strongest corners)")
+      ->check(CLI::IsMember({"general", "cuboid"}))
+      ->capture_default_str();
+}
+
+geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape) {
+  return shape == "cuboid" ? geometry::LayoutDecodeMode::Cuboid : geometry::LayoutDecodeMode::General;
+}
+
 std::optional<double> given_option(double value) {
   return std::isnan(value) ? std::nullopt : std::optional<double>(value);
 }

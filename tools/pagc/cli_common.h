@@ -35,6 +35,10 @@ void add_device_option(CLI::App& sub, std::string& device);
 // `--corner-threshold P`: the layout decoder's corner-peak threshold (HorizonNet's --min_v). NaN
 // (the default) keeps HorizonNet's 0.05 (ModelLoadOptions::corner_threshold).
 void add_corner_threshold_option(CLI::App& sub, double& threshold);
+// --layout-shape general|cuboid: the Manhattan decoding's polygon (docs/spec/GEOMETRY.md §2.4);
+// cuboid keeps the four strongest corners, general any even number.
+void add_layout_shape_option(CLI::App& sub, std::string& shape);
+geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape);
 // --fusion-weight-max W in (0, 1]; NaN (the default) keeps the model's calibration, else 1
 // (ModelLoadOptions::fusion_weight_max).
 void add_fusion_weight_max_option(CLI::App& sub, double& w_max);

@@ -28,6 +28,7 @@ struct EvalOptions {
   std::string root;
   std::string mode = "raw";
   double corner_threshold = std::numeric_limits<double>::quiet_NaN();
+  std::string layout_shape = "general";
   double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
   std::string device;
   double depth_scale = 1000.0;
@@ -225,6 +226,7 @@ int run_eval(const EvalOptions& o) {
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_option(o.corner_threshold);
+  mo.decode.mode = parse_layout_shape(o.layout_shape);
   mo.fusion_weight_max = given_option(o.fusion_weight_max);
   auto model = open_model(*engine, o.model, mo);
 
@@ -280,6 +282,7 @@ Command add_eval_command(CLI::App& app) {
   sub->add_option("--max-depth", o->max_depth, "GT must be at most this (metres)")->capture_default_str();
   add_mode_option(*sub, o->mode);
   add_corner_threshold_option(*sub, o->corner_threshold);
+  add_layout_shape_option(*sub, o->layout_shape);
   add_fusion_weight_max_option(*sub, o->fusion_weight_max);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1");
