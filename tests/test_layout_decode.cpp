@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 
+#include "base/error.h"
 #include "panorama/geometry/analytic_scenes.h"
 #include "panorama/geometry/background_depth_ref.h"
 #include "panorama/geometry/layout_corners.h"
@@ -187,6 +188,75 @@ TEST(LayoutDecode, LRoomGeneral) {
   for (size_t i = 0; i < truth.depth.size(); ++i)
     e = std::max(e, std::abs(m.result.background_depth[i] - truth.depth[i]));
   EXPECT_LT(e, 1e-6);
+}
+
+// align_yaw: the L room rotated by α about the camera (real photos are not turned to their walls
+// as HorizonNet's pre-processing turns them). Exact boundaries and peaks at the visible corners:
+// estimate_room_yaw finds α, and the decoding in the room's own axes recovers the six corners;
+// without it the axis-aligned voting cannot fit the rotated walls.
+TEST(LayoutDecode, AlignYawDecodesARotatedRoom) {
+  const AnalyticRoom l = l_room();
+  for (double deg : {0.0, 17.0, -31.0, 44.0}) {
+    SCOPED_TRACE(deg);
+    const double a = deg * M_PI / 180.0;
+    FloorPlan plan;  // camera frame (x_c, z_c); the pp frame is (x_c, −z_c): rotate (x_c, z_c) by −α
+    for (const auto& v : l.plan)
+      plan.emplace_back(std::cos(a) * v.x() + std::sin(a) * v.y(), -std::sin(a) * v.x() + std::cos(a) * v.y());
+    const ColumnBoundaries b = render_boundaries(plan, l.h_c, l.h_u, W);
+    const CornerLayout gt = corners_from_floor_plan(plan, l.h_c, l.h_u, W, H);
+    // The peaks: the non-occluded corners (a hidden one has a ceiling row that no column next to
+    // it shows; the occluding one is seen from one side).
+    std::vector<double> visible;
+    for (const auto& c : gt.corners) {
+      const int x = static_cast<int>(std::lround(c.x));
+      double miss = 1e9;
+      for (int o = -1; o <= 1; ++o)
+        miss = std::min(miss, std::abs(H * (b.phi_ceil[((x + o) % W + W) % W] / M_PI + 0.5) - 0.5 - c.y_ceil));
+      if (miss < 1.0) visible.push_back(c.x);
+    }
+    ASSERT_EQ(visible.size(), 5u);
+    const std::vector<double> z = corner_logits(visible);
+
+    std::vector<double> xp(W), yp(W);
+    for (int x = 0; x < W; ++x) {
+      const double c0 = 50.0 / std::tan(-b.phi_ceil[x]);
+      xp[x] = c0 * std::sin(longitude(x, W));
+      yp[x] = -c0 * std::cos(longitude(x, W));
+    }
+    const double est = estimate_room_yaw(xp, yp, W / 128);
+    // α and α ± 90° are the same room axes; the estimate is reported in (−45°, 45°].
+    const double want = std::remainder(a, M_PI / 2);
+    EXPECT_NEAR(std::remainder(est - want, M_PI / 2), 0.0, 0.2 * M_PI / 180.0);
+
+    LayoutDecodeOptions opt;
+    opt.peak_window_fraction = 0.01;
+    opt.align_yaw = true;
+    const LayoutDecodeResult r = decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H, opt);
+    ASSERT_TRUE(r.valid) << r.note;
+    EXPECT_FALSE(r.cuboid);
+    EXPECT_NEAR(r.yaw, est, 1e-12);
+    EXPECT_EQ(r.corners.corners.size(), 6u);
+    EXPECT_LT(max_vertex_error(r.metric_plan(l.h_c), plan), 0.03);
+    if (deg != 0.0) {
+      opt.align_yaw = false;
+      const LayoutDecodeResult n = decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H, opt);
+      EXPECT_EQ(n.yaw, 0.0);
+      EXPECT_GT(n.valid ? max_vertex_error(n.metric_plan(l.h_c), plan) : 1e9, 0.2);
+    }
+  }
+  // An axis-aligned boundary: α ≈ 0 (the chords that straddle a corner leave 0.014°); no usable
+  // column (all NaN): 0.
+  std::vector<double> xp(W), yp(W);
+  const ColumnBoundaries b = render_boundaries(l.plan, l.h_c, l.h_u, W);
+  for (int x = 0; x < W; ++x) {
+    const double c0 = 50.0 / std::tan(-b.phi_ceil[x]);
+    xp[x] = c0 * std::sin(longitude(x, W));
+    yp[x] = -c0 * std::cos(longitude(x, W));
+  }
+  EXPECT_NEAR(estimate_room_yaw(xp, yp, W / 128), 0.0, 0.05 * M_PI / 180.0);
+  const std::vector<double> nan(W, std::nan(""));
+  EXPECT_EQ(estimate_room_yaw(nan, nan, 8), 0.0);
+  EXPECT_THROW(estimate_room_yaw({1, 2}, {1, 2}, 1), pagc::Error);
 }
 
 TEST(LayoutDecode, PeaksWrapAndAsymmetricWindow) {

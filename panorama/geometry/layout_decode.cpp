@@ -12,7 +12,24 @@ namespace {
 
 struct Projected {
   std::vector<double> x_pp, y_pp;
+  double yaw = 0.0;  // the points are the ceiling's rotated by −yaw (walls axis-aligned)
 };
+
+Eigen::Vector2d rotate(const Eigen::Vector2d& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+Projected rotated(const Projected& p, double yaw) {
+  Projected r = p;
+  r.yaw = yaw;
+  for (size_t x = 0; x < p.x_pp.size(); ++x) {
+    const Eigen::Vector2d v = rotate({p.x_pp[x], p.y_pp[x]}, -yaw);
+    r.x_pp[x] = v.x();
+    r.y_pp[x] = v.y();
+  }
+  return r;
+}
 
 Projected project_ceiling(const std::vector<double>& c0, int width) {
   Projected p;
@@ -168,7 +185,7 @@ Built build_general(const Projected& pts, const std::vector<int>& gid,
       const int gap = wrap_column(peaks[(j + 1) % k] - peaks[j], width);
       const int prev_gap = wrap_column(peaks[j] - peaks[(j + k - 1) % k], width);
       const int radius = std::max(1, std::min({window / 2, gap / 2, prev_gap / 2}));
-      const double th = longitude(step_column(pts, walls[j], nxt, peaks[j], radius, width), width);
+      const double th = longitude(step_column(pts, walls[j], nxt, peaks[j], radius, width), width) - pts.yaw;
       Eigen::Vector2d ha, hb;
       const bool oka = ray_wall_hit(walls[j], th, &ha), okb = ray_wall_hit(nxt, th, &hb);
       Eigen::Vector2d h;
@@ -194,7 +211,9 @@ bool polygon_ok(const std::vector<Eigen::Vector2d>& c) {
   return is_simple_polygon(c) && contains_origin(c);
 }
 
-void finish(LayoutDecodeResult& r, const Built& b, int width, int height) {
+void finish(LayoutDecodeResult& r, Built b, double yaw, int width, int height) {
+  for (auto& v : b.corners_pp) v = rotate(v, yaw);  // back to the camera's frame
+  r.yaw = yaw;
   r.walls = b.walls;
   r.plan_pp = b.corners_pp;
   r.plan_unit.clear();
@@ -219,6 +238,44 @@ void finish(LayoutDecodeResult& r, const Built& b, int width, int height) {
 }
 
 }  // namespace
+
+double estimate_room_yaw(const std::vector<double>& x_pp, const std::vector<double>& y_pp, int span) {
+  const int w = static_cast<int>(x_pp.size());
+  if (w < 4 || static_cast<int>(y_pp.size()) != w)
+    throw Error(ErrorKind::InvalidArgument, "estimate_room_yaw: need two equal arrays of at least 4 columns");
+  const int k = std::clamp(span, 1, w / 4);
+  std::vector<double> beta;  // direction of the boundary through each column, mod 90° below
+  for (int x = 0; x < w; ++x) {
+    const Eigen::Vector2d a(x_pp[wrap_column(x - k, w)], y_pp[wrap_column(x - k, w)]);
+    const Eigen::Vector2d b(x_pp[wrap_column(x + k, w)], y_pp[wrap_column(x + k, w)]);
+    if (!a.allFinite() || !b.allFinite()) continue;
+    const double ra = a.norm(), rb = b.norm();
+    if (!(ra > 0 && rb > 0) || std::max(ra, rb) > 1.5 * std::min(ra, rb)) continue;  // an occlusion step
+    const Eigen::Vector2d d = b - a;
+    if (d.norm() <= 0) continue;
+    beta.push_back(std::atan2(d.y(), d.x()));
+  }
+  if (beta.empty()) return 0.0;
+  // The mean of 4β on the circle (walls at α and α + 90° both map to 4α), then reweighted
+  // three times so that corner-straddling and noisy columns (far from the mode) count less.
+  double alpha = 0.0, sigma = 0.0;
+  for (int it = 0; it < 4; ++it) {
+    double sx = 0, sy = 0;
+    for (double b : beta) {
+      double wgt = 1.0;
+      if (it > 0) {
+        const double r = std::remainder(4.0 * (b - alpha), 2.0 * M_PI) / 4.0;
+        wgt = std::exp(-0.5 * (r / sigma) * (r / sigma));
+      }
+      sx += wgt * std::cos(4.0 * b);
+      sy += wgt * std::sin(4.0 * b);
+    }
+    if (sx == 0 && sy == 0) return alpha;
+    alpha = std::atan2(sy, sx) / 4.0;
+    sigma = it == 0 ? 10.0 * M_PI / 180.0 : 5.0 * M_PI / 180.0;
+  }
+  return alpha;
+}
 
 std::vector<int> find_corner_peaks(const std::vector<double>& prob, int window, double min_v,
                                    int keep_top) {
@@ -286,7 +343,9 @@ LayoutDecodeResult decode_manhattan_layout(const double* corner_logit, const dou
     c0[x] = r.ratio.z0 / std::tan(-clamp_ceiling_latitude(phi_ceil[x], height));
     prob[x] = sigmoid(corner_logit[x]);
   }
-  const Projected pts = project_ceiling(c0, width);
+  const Projected ceiling = project_ceiling(c0, width);
+  const double yaw = opt.align_yaw ? estimate_room_yaw(ceiling.x_pp, ceiling.y_pp, std::max(1, width / 128)) : 0.0;
+  const Projected pts = yaw != 0.0 ? rotated(ceiling, yaw) : ceiling;
   const double tol = std::abs(opt.wall_tolerance * r.ratio.z1);
   const int window = static_cast<int>(std::lround(opt.peak_window_fraction * width / 2.0));
 
@@ -299,7 +358,7 @@ LayoutDecodeResult decode_manhattan_layout(const double* corner_logit, const dou
     }
     r.peaks = peaks;
     r.cuboid = true;
-    finish(r, build_cuboid(pts, group_ids(peaks, width), tol, opt.vote_count_quirk), width,
+    finish(r, build_cuboid(pts, group_ids(peaks, width), tol, opt.vote_count_quirk), yaw, width,
            height);
     if (!r.valid) r.note += (r.note.empty() ? "" : "; ") + std::string("cuboid polygon invalid");
   };
@@ -314,7 +373,7 @@ LayoutDecodeResult decode_manhattan_layout(const double* corner_logit, const dou
     r.peaks = peaks;
     finish(r, build_general(pts, group_ids(peaks, width), peaks, width, std::max(window, 2), tol,
                            opt.vote_count_quirk),
-           width, height);
+           yaw, width, height);
     if (r.valid) return r;
     r.note = "general polygon invalid (self-intersecting, degenerate or camera outside)";
   } else {

@@ -22,6 +22,12 @@
 //    can put the step on the wrong side of that column).
 //    Corner between walls j and j+1: (x = v_{j+1}, y = v_j) if wall j is type 1, else
 //    (x = v_j, y = v_{j+1}).
+//    pagc's option (align_yaw; pagc --layout-yaw estimate): HorizonNet expects a panorama whose walls are
+//    at 0°/90° of its columns (its pre-processing rotates the photo to the vanishing points);
+//    real photos are not, and the axis-aligned voting then turns a rotated wall into a
+//    staircase of short walls. So the projected ceiling points are first rotated by −α, α the
+//    room's yaw (estimate_room_yaw), and the corners rotated back by α afterwards; `walls`
+//    stay in the rotated frame.
 // 5. The polygon must be simple and contain the camera; general mode falls back to cuboid.
 // 6. Metric scale s = h_c/|z1|: (x_c, z_c) = s(x_pp, −y_pp), h_u = s·z0 = κ h_c.
 #include <string>
@@ -42,6 +48,7 @@ struct LayoutDecodeOptions {
   double wall_tolerance = 0.1;         // tol = wall_tolerance·|z1| (= 0.16 m at a 1.6 m camera)
   bool vote_count_quirk = true;        // HorizonNet compares the group *count* with tol: keep
   bool fallback_to_cuboid = true;      // general polygon invalid → cuboid from the top-4 peaks
+  bool align_yaw = false;              // vote in the room's own axes (step 4); false: HorizonNet's
 };
 
 struct ManhattanWall {
@@ -57,7 +64,8 @@ struct LayoutDecodeResult {
   std::string note;            // why a fallback happened, empty otherwise
   HeightRatio ratio;           // z0, z1, κ
   std::vector<int> peaks;      // peak columns used, sorted
-  std::vector<ManhattanWall> walls;
+  std::vector<ManhattanWall> walls;  // in the frame rotated by −yaw
+  double yaw = 0.0;            // the room's estimated yaw α, radians in (−π/4, π/4]; 0 without align_yaw
   CornerLayout corners;        // HorizonNet cor_id order, min-x first
   FloorPlan plan_pp;           // corners in (x_pp, y_pp) units, camera at the origin
   FloorPlan plan_unit;         // (x_c, z_c) in units of the camera height h_c
@@ -70,6 +78,12 @@ struct LayoutDecodeResult {
 LayoutDecodeResult decode_manhattan_layout(const double* corner_logit, const double* phi_ceil,
                                            const double* phi_floor, int width, int height,
                                            const LayoutDecodeOptions& options = {});
+
+// The dominant wall direction α (mod 90°, radians in (−π/4, π/4]) of a boundary given as
+// floor-plan points per column: the circular mean of 4β over the directions β of the chords
+// from column x−span to x+span (occlusion steps left out), robustly reweighted. 0 when no
+// column is usable.
+double estimate_room_yaw(const std::vector<double>& x_pp, const std::vector<double>& y_pp, int span);
 
 // Pieces, exposed for tests.
 std::vector<int> find_corner_peaks(const std::vector<double>& prob, int window, double min_v,

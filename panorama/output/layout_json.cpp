@@ -79,6 +79,7 @@ ojson make(const LayoutColumns& c, const geometry::LayoutDecodeResult* d, std::o
     dj["z1"] = std::isfinite(d->ratio.z1) ? ojson(d->ratio.z1) : ojson(nullptr);
     dj["kappa"] = std::isfinite(d->ratio.kappa) ? ojson(d->ratio.kappa) : ojson(nullptr);
     dj["peaks"] = d->peaks;
+    dj["yaw_deg"] = d->yaw * 180.0 / M_PI;  // the room's yaw the walls were voted in (0: not aligned)
     ojson corners = ojson::array();
     for (const auto& k : d->corners.corners)
       corners.push_back({short_float(k.x), short_float(k.y_ceil), short_float(k.y_floor)});

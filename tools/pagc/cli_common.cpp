@@ -46,6 +46,15 @@ geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape) {
   return shape == "cuboid" ? geometry::LayoutDecodeMode::Cuboid : geometry::LayoutDecodeMode::General;
 }
 
+void add_layout_yaw_option(CLI::App& sub, std::string& yaw) {
+  sub.add_option("--layout-yaw", yaw,
+                 "layout decoding: 'none' (walls voted along the panorama's axes: a photo turned to its walls, as "
+                 "HorizonNet expects) or 'estimate' (in the room's own axes, its yaw estimated from the ceiling "
+                 "boundary; layout.json decode.yaw_deg)")
+      ->check(CLI::IsMember({"none", "estimate"}))
+      ->capture_default_str();
+}
+
 std::optional<double> given_option(double value) {
   return std::isnan(value) ? std::nullopt : std::optional<double>(value);
 }

@@ -39,6 +39,9 @@ void add_corner_threshold_option(CLI::App& sub, double& threshold);
 // cuboid keeps the four strongest corners, general any even number.
 void add_layout_shape_option(CLI::App& sub, std::string& shape);
 geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape);
+// --layout-yaw none|estimate: vote the walls in the panorama's axes (HorizonNet) or in the room's
+// own, estimated from the network's ceiling boundary (LayoutDecodeOptions::align_yaw).
+void add_layout_yaw_option(CLI::App& sub, std::string& yaw);
 // --fusion-weight-max W in (0, 1]; NaN (the default) keeps the model's calibration, else 1
 // (ModelLoadOptions::fusion_weight_max).
 void add_fusion_weight_max_option(CLI::App& sub, double& w_max);

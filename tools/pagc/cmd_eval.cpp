@@ -29,6 +29,7 @@ struct EvalOptions {
   std::string mode = "raw";
   double corner_threshold = std::numeric_limits<double>::quiet_NaN();
   std::string layout_shape = "general";
+  std::string layout_yaw = "none";
   double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
   std::string device;
   double depth_scale = 1000.0;
@@ -227,6 +228,7 @@ int run_eval(const EvalOptions& o) {
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_option(o.corner_threshold);
   mo.decode.mode = parse_layout_shape(o.layout_shape);
+  mo.decode.align_yaw = o.layout_yaw == "estimate";
   mo.fusion_weight_max = given_option(o.fusion_weight_max);
   auto model = open_model(*engine, o.model, mo);
 
@@ -283,6 +285,7 @@ Command add_eval_command(CLI::App& app) {
   add_mode_option(*sub, o->mode);
   add_corner_threshold_option(*sub, o->corner_threshold);
   add_layout_shape_option(*sub, o->layout_shape);
+  add_layout_yaw_option(*sub, o->layout_yaw);
   add_fusion_weight_max_option(*sub, o->fusion_weight_max);
   add_device_option(*sub, o->device);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1");
