@@ -120,6 +120,9 @@ ojson synth_meta_json(const SynthSample& s) {
   j["irregular_rule"] = {{"tau", s.gt.irregular_rule.tau},
                          {"mode", s.gt.irregular_rule.mode == geometry::IrregularThreshold::Absolute ? "absolute"
                                                                                                       : "relative"}};
+  // No "camera" key under CameraMode::None, so that meta.json keeps the bytes it had before the
+  // camera existed.
+  if (s.camera_options.mode == CameraMode::Phone) j["camera"] = camera_json(s.camera, s.camera_applied);
   size_t bg = 0, ir = 0;
   for (size_t i = 0; i < s.image.depth.size(); ++i) {
     bg += s.image.background[i];

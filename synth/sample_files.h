@@ -11,7 +11,8 @@
 //   layout.json      per-column boundaries (output/layout_json.h) + HorizonNet z0/z1/uv +
 //                    corners, heights and the metric floor plan
 //   meta.json        seed, generator version, room type, heights, camera position, scene
-//                    elements, materials, light, label statistics
+//                    elements, materials, light, label statistics, and (camera phone) the
+//                    simulated camera's parameters
 // Every file is written atomically; meta.json is written last, so a directory with a meta.json
 // is complete. Nothing time- or machine-dependent is written: one seed gives the same bytes.
 #include <string>

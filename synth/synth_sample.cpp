@@ -1,5 +1,9 @@
 #include "synth/synth_sample.h"
 
+#include <utility>
+
+#include "synth/camera_pipeline.h"
+
 namespace pagc::synth {
 
 SynthGroundTruth make_ground_truth(const SynthScene& scene, const RenderedPanorama& image,
@@ -17,12 +21,21 @@ SynthGroundTruth make_ground_truth(const SynthScene& scene, const RenderedPanora
   return gt;
 }
 
-SynthSample make_synth_sample(uint64_t seed, const RenderOptions& render, const RoomGeneratorOptions& generator) {
+SynthSample make_synth_sample(uint64_t seed, const RenderOptions& render, const RoomGeneratorOptions& generator,
+                              const CameraOptions& camera) {
   SynthSample s;
   s.scene = generate_room(seed, generator);
   s.render = render;
   s.image = render_panorama(s.scene, render);
   s.gt = make_ground_truth(s.scene, s.image);
+  // The one place the final rgb is decided: the camera replaces the renderer's encoding.
+  s.camera_options = camera;
+  if (camera.mode == CameraMode::Phone) {
+    s.camera = draw_camera_model(seed);
+    CameraOutput out = apply_camera(camera_input_linear(s.image), s.camera);
+    s.image.rgb = std::move(out.rgb);
+    s.camera_applied = out.applied;
+  }
   return s;
 }
 

@@ -1,6 +1,7 @@
 // The `pagc-synth` command line ($PAGC_BINARY_DIR/bin/pagc-synth, built before this test): sample
 // directories named by seed with the nine files, bytes identical to the library's
-// write_synth_sample for the same seed and options, exit code 2 with a message on bad command
+// write_synth_sample for the same seed and options (the default camera, phone, and --camera none),
+// exit code 2 with a message on bad command
 // lines, 3 with one line naming the sample when the output cannot be written.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -44,25 +45,33 @@ class SynthCli : public ::testing::Test {
 
 TEST_F(SynthCli, WritesSamplesNamedBySeedWithTheLibrarysBytes) {
   test::TempDir tmp("pagc_synth_cli_");
-  const std::string out = tmp.path().string() + "/out";
-  const test::RunResult r = run("--out " + shell_quote(out) + " --seed 41 --count 2 --height 32 --quiet");
-  ASSERT_EQ(r.exit_code, 0) << r.error;
-  EXPECT_NE(r.output.find("2 samples at 64x32"), std::string::npos) << r.output;
-  EXPECT_TRUE(r.error.empty()) << r.error;
-  synth::RenderOptions o;
-  o.height = 32;
-  o.width = 64;
-  o.rgb_samples = 2;  // the CLI's default
-  for (uint64_t seed : {41ULL, 42ULL}) {
-    const std::string dir = out + "/000000" + std::to_string(seed);
-    const std::string ref = tmp.path().string() + "/ref" + std::to_string(seed);
-    synth::write_synth_sample(ref, synth::make_synth_sample(seed, o));
-    for (const char* f : kFiles) {
-      ASSERT_TRUE(fs::exists(dir + "/" + f)) << dir << "/" << f;
-      EXPECT_EQ(read_file(dir + "/" + f), read_file(ref + "/" + f)) << f;
+  for (const char* mode : {"", "none"}) {
+    SCOPED_TRACE(std::string("--camera ") + (*mode ? mode : "(default)"));
+    const std::string out = tmp.path().string() + "/out" + mode;
+    const std::string camera_arg = *mode ? std::string(" --camera ") + mode : std::string();
+    const test::RunResult r = run("--out " + shell_quote(out) + " --seed 41 --count 2 --height 32 --quiet" + camera_arg);
+    ASSERT_EQ(r.exit_code, 0) << r.error;
+    EXPECT_NE(r.output.find("2 samples at 64x32"), std::string::npos) << r.output;
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    synth::RenderOptions o;
+    o.height = 32;
+    o.width = 64;
+    o.rgb_samples = 2;  // the CLI's default
+    synth::CameraOptions camera;  // the library's default is the CLI's: phone
+    if (*mode) ASSERT_TRUE(synth::parse_camera_mode(mode, &camera.mode));
+    for (uint64_t seed : {41ULL, 42ULL}) {
+      const std::string dir = out + "/000000" + std::to_string(seed);
+      const std::string ref = tmp.path().string() + "/ref" + mode + std::to_string(seed);
+      synth::write_synth_sample(ref, synth::make_synth_sample(seed, o, {}, camera));
+      for (const char* f : kFiles) {
+        ASSERT_TRUE(fs::exists(dir + "/" + f)) << dir << "/" << f;
+        EXPECT_EQ(read_file(dir + "/" + f), read_file(ref + "/" + f)) << f;
+      }
     }
+    EXPECT_FALSE(fs::exists(out + "/00000043"));
   }
-  EXPECT_FALSE(fs::exists(out + "/00000043"));
+  EXPECT_NE(read_file(tmp.path().string() + "/out/00000041/rgb.png"),
+            read_file(tmp.path().string() + "/outnone/00000041/rgb.png"));
 }
 
 TEST_F(SynthCli, BadCommandLinesAndUnwritableOutput) {
@@ -72,6 +81,7 @@ TEST_F(SynthCli, BadCommandLinesAndUnwritableOutput) {
   EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --rgb-samples 9").exit_code, 2);
   EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --count 0").exit_code, 2);
   EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --bogus").exit_code, 2);
+  EXPECT_EQ(run("--out " + shell_quote(tmp.path().string()) + " --camera dslr").exit_code, 2);
   // The output "directory" is a regular file: the sample directory cannot be created.
   std::ofstream(tmp.path().string() + "/file") << "x";
   const test::RunResult r = run("--out " + shell_quote(tmp.path().string() + "/file") + " --height 16 --quiet");

@@ -1,5 +1,6 @@
 // pagc-synth: synthetic indoor panoramas with exact ground truth (docs/SYNTH.md).
-//   pagc-synth --out DIR [--seed S] [--count N] [--height H] [--rgb-samples K] [--quiet]
+//   pagc-synth --out DIR [--seed S] [--count N] [--height H] [--rgb-samples K] [--camera none|phone]
+//              [--quiet]
 // Sample i of a run has seed S + i and goes to DIR/<seed, 8 digits>/, so runs with disjoint seed
 // ranges can share DIR. Exit codes: 0 ok, 2 bad command line, 3 a sample could not be made or
 // written (the message names it).
@@ -32,18 +33,25 @@ int main(int argc, char** argv) {
   int64_t count = 1;
   int height = 512;
   int rgb_samples = 2;
+  std::string camera_mode = "phone";
   bool quiet = false;
   app.add_option("--out", out, "output directory (one subdirectory per sample)")->required();
   app.add_option("--seed", seed, "seed of the first sample; sample i uses seed + i");
   app.add_option("--count", count, "number of samples")->check(CLI::Range(int64_t(1), int64_t(1) << 40));
   app.add_option("--height", height, "panorama height H (width 2H)")->check(CLI::Range(4, 8192));
   app.add_option("--rgb-samples", rgb_samples, "colour rays per pixel and axis (1..8)")->check(CLI::Range(1, 8));
+  app.add_option("--camera", camera_mode,
+                 "simulated camera for rgb.png: phone (exposure, white balance, tone curve, lens stitching, tripod "
+                 "patch, noise, blur, JPEG) or none (the renderer's gamma 1/2.2)")
+      ->check(CLI::IsMember({"none", "phone"}));
   app.add_flag("--quiet", quiet, "print only the summary");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  synth::CameraOptions camera;
+  synth::parse_camera_mode(camera_mode, &camera.mode);  // checked by CLI::IsMember
   synth::RenderOptions render;
   render.height = height;
   render.width = 2 * height;
@@ -54,7 +62,7 @@ int main(int argc, char** argv) {
     const std::string dir = sample_dir(out, s);
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      const synth::SynthSample sample = synth::make_synth_sample(s, render);
+      const synth::SynthSample sample = synth::make_synth_sample(s, render, {}, camera);
       const auto t1 = std::chrono::steady_clock::now();
       synth::write_synth_sample(dir, sample);
       const auto t2 = std::chrono::steady_clock::now();
