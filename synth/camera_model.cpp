@@ -41,7 +41,7 @@ CameraModel draw_camera_model(uint64_t seed) {
   CameraModel m;
   m.seed = seed;
 
-  m.exposure_target = r.uniform(0.14, 0.22);
+  m.exposure_target = r.uniform(0.24, 0.40);
   m.exposure_bias_ev = r.uniform(-1.25, 1.25);
 
   m.wb_cast = r.uniform(-1.0, 1.0);
@@ -75,10 +75,12 @@ CameraModel draw_camera_model(uint64_t seed) {
 
   m.blur_sigma_deg = r.uniform(0.05, 0.35);
 
-  // ISO-like gain, log-uniform over 4 stops: shot and read noise grow with it.
-  const double iso = std::exp2(r.uniform(0.0, 4.0));
-  m.noise_shot = 0.0004 * iso;
-  m.noise_read = 0.001 * std::pow(iso, 0.75);
+  // ISO-like gain, log-uniform over 5 stops: shot and read noise grow with it. Sized to a phone's
+  // output after its own denoising: at mid grey (0.18) σ is 0.4 (base ISO) to 3.9 (×32) 8-bit
+  // levels, in the shadows the read floor adds 0.1 to 1 level.
+  const double iso = std::exp2(r.uniform(0.0, 5.0));
+  m.noise_shot = 3e-5 * iso;
+  m.noise_read = 4e-4 * std::pow(iso, 0.6);
   const bool chroma = r.chance(0.6);
   const double chroma_fraction = r.uniform(0.2, 0.8);
   m.noise_chroma = chroma ? chroma_fraction : 0.0;

@@ -44,7 +44,7 @@ struct CameraModel {
 
   // Auto-exposure: the cos φ-weighted geometric mean luminance is brought to
   // exposure_target · 2^exposure_bias_ev (the bias makes some images dark, some bright).
-  double exposure_target = 0.18, exposure_bias_ev = 0.0;
+  double exposure_target = 0.3, exposure_bias_ev = 0.0;
 
   // White balance error: cast > 0 cool (daylight-blue), < 0 warm (tungsten-orange), tint > 0
   // green, < 0 magenta. Gains normalised to keep the luminance.

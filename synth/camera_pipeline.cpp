@@ -79,7 +79,8 @@ CameraOutput apply_camera(const FloatRgbImage& linear, const CameraModel& m) {
   a.exposure_gain = std::clamp(m.exposure_target * std::exp2(m.exposure_bias_ev) / a.metered_luminance, 1.0 / 16, 16.0);
   const std::array<double, 3> gain = {a.exposure_gain * m.wb_gain[0], a.exposure_gain * m.wb_gain[1],
                                       a.exposure_gain * m.wb_gain[2]};
-  FloatRgbImage img = blur_panorama(stitch_lenses(linear, m, gain, &a), m.blur_sigma_deg, &a.blur_sigma_px);
+  FloatRgbImage img = stitch_lenses(linear, m, gain, &a);
+  blur_panorama(img, m.blur_sigma_deg, &a.blur_sigma_px);
   add_sensor_noise(img, m.noise_shot, m.noise_read, m.noise_chroma, m.seed);
   const ToneCurveTable tone(m.white_point, m.contrast);
   for (float& v : img.rgb) v = tone(v);

@@ -74,6 +74,8 @@ FloatRgbImage stitch_lenses(const FloatRgbImage& in, const CameraModel& m, const
     for (int ch = 0; ch < 3; ++ch)
       gain[k][ch] = static_cast<float>(channel_gain[ch] * m.lens[k].exposure * m.lens[k].colour[ch]);
   }
+  std::vector<int> moved_column(w);  // where the misaligned lens reads column x
+  for (int x = 0; x < w; ++x) moved_column[x] = ((x - shift_x) % w + w) % w;
   FloatRgbImage out(w, h);
   for (int y = 0; y < h; ++y) {
     const float cos_phi = static_cast<float>(std::cos(geometry::latitude(y, h)));
@@ -82,8 +84,7 @@ FloatRgbImage stitch_lenses(const FloatRgbImage& in, const CameraModel& m, const
     // The value lens k records at column x: its gains and vignetting on its (maybe moved) view.
     auto lens_value = [&](int k, int x, float cos_dtheta, float* v) {
       const bool moved = k == m.shifted_lens;
-      const int sx = moved ? ((x - shift_x) % w + w) % w : x;
-      const float* p = in.row(moved ? y_shifted : y) + 3 * sx;
+      const float* p = moved ? in.row(y_shifted) + 3 * moved_column[x] : in.row(y) + 3 * x;
       const float g = 1.0f - vig[k] * (1.0f - cos_phi * cos_dtheta);
       for (int ch = 0; ch < 3; ++ch) v[ch] = gain[k][ch] * g * p[ch];
     };

@@ -10,6 +10,12 @@ namespace {
 
 constexpr double kMinSigmaPx = 0.25;
 
+// dst[i] += k·src[i]: one tap of a 1-D filter over a whole row (the buffers never overlap; saying
+// so lets the compiler vectorise).
+void add_scaled(float* __restrict dst, const float* __restrict src, float k, int n) {
+  for (int i = 0; i < n; ++i) dst[i] += k * src[i];
+}
+
 std::vector<float> gaussian_kernel(double sigma, int radius) {
   std::vector<float> k(2 * radius + 1);
   double sum = 0.0;
@@ -29,58 +35,62 @@ void copy_row_across_pole(const FloatRgbImage& in, int y, float* dst) {
     for (int c = 0; c < 3; ++c) dst[3 * x + c] = s[3 * ((x + w / 2) % w) + c];
 }
 
-FloatRgbImage blur_vertical(const FloatRgbImage& in, double sigma) {
-  const int w = in.width, h = in.height, stride = 3 * w;
+// In place, with scratch for 3r + 1 rows: the rows continued across each pole and a ring of the
+// original values of the rows already overwritten (a fresh image per pass would cost more in
+// first-touch page faults than the filter itself).
+void blur_vertical(FloatRgbImage& img, double sigma) {
+  const int w = img.width, h = img.height, stride = 3 * w;
   const int radius = std::min(static_cast<int>(std::ceil(3.0 * sigma)), h);
   const std::vector<float> k = gaussian_kernel(sigma, radius);
-  // The image with `radius` rows continued across each pole.
-  std::vector<float> ext(static_cast<size_t>(h + 2 * radius) * stride);
+  std::vector<float> top(static_cast<size_t>(radius) * stride), bottom(top.size());
   for (int j = 0; j < radius; ++j) {
-    copy_row_across_pole(in, j - radius, ext.data() + static_cast<size_t>(j) * stride);
-    copy_row_across_pole(in, h + j, ext.data() + static_cast<size_t>(h + radius + j) * stride);
+    copy_row_across_pole(img, j - radius, top.data() + static_cast<size_t>(j) * stride);  // rows −r..−1
+    copy_row_across_pole(img, h + j, bottom.data() + static_cast<size_t>(j) * stride);    // rows H..H+r−1
   }
-  std::copy(in.rgb.begin(), in.rgb.end(), ext.begin() + static_cast<size_t>(radius) * stride);
-  FloatRgbImage out(w, h);
+  std::vector<float> ring(static_cast<size_t>(radius + 1) * stride), acc(stride);
+  auto ring_row = [&](int y) { return ring.data() + static_cast<size_t>(y % (radius + 1)) * stride; };
   for (int y = 0; y < h; ++y) {
-    float* o = out.row(y);
-    for (int t = 0; t <= 2 * radius; ++t) {
-      const float* s = ext.data() + static_cast<size_t>(y + t) * stride;
-      const float kt = k[t];
-      for (int i = 0; i < stride; ++i) o[i] += kt * s[i];
+    std::copy(img.row(y), img.row(y) + stride, ring_row(y));  // row y's original, before it is overwritten
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (int t = -radius; t <= radius; ++t) {
+      const int yy = y + t;
+      const float* src = yy < 0    ? top.data() + static_cast<size_t>(yy + radius) * stride
+                         : yy >= h ? bottom.data() + static_cast<size_t>(yy - h) * stride
+                         : yy <= y ? ring_row(yy)
+                                   : img.row(yy);
+      add_scaled(acc.data(), src, k[t + radius], stride);
     }
+    std::copy(acc.begin(), acc.end(), img.row(y));
   }
-  return out;
 }
 
-FloatRgbImage blur_horizontal(const FloatRgbImage& in, double sigma) {
-  const int w = in.width, h = in.height;
-  FloatRgbImage out(w, h);
-  std::vector<float> padded;
+void blur_horizontal(FloatRgbImage& img, double sigma) {
+  const int w = img.width, h = img.height;
+  std::vector<float> padded, acc(3 * static_cast<size_t>(w));
   for (int y = 0; y < h; ++y) {
     const double sx = sigma / std::max(std::cos(geometry::latitude(y, h)), 0.25);
     const int radius = std::min(static_cast<int>(std::ceil(3.0 * sx)), w / 2);
     const std::vector<float> k = gaussian_kernel(sx, radius);
-    const float* s = in.row(y);
+    float* s = img.row(y);
+    // The row with `radius` pixels of wrap-around on each side.
     padded.resize(3 * static_cast<size_t>(w + 2 * radius));
-    for (int x = -radius; x < w + radius; ++x)
-      for (int c = 0; c < 3; ++c) padded[3 * (x + radius) + c] = s[3 * (((x % w) + w) % w) + c];
-    float* o = out.row(y);
-    for (int t = 0; t <= 2 * radius; ++t) {
-      const float* p = padded.data() + 3 * t;
-      const float kt = k[t];
-      for (int i = 0; i < 3 * w; ++i) o[i] += kt * p[i];
-    }
+    std::copy(s + 3 * (w - radius), s + 3 * w, padded.begin());
+    std::copy(s, s + 3 * w, padded.begin() + 3 * radius);
+    std::copy(s, s + 3 * radius, padded.begin() + 3 * (w + radius));
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (int t = 0; t <= 2 * radius; ++t) add_scaled(acc.data(), padded.data() + 3 * t, k[t], 3 * w);
+    std::copy(acc.begin(), acc.end(), s);
   }
-  return out;
 }
 
 }  // namespace
 
-FloatRgbImage blur_panorama(const FloatRgbImage& in, double sigma_deg, double* sigma_px) {
-  const double sigma = sigma_deg * in.height / 180.0;
+void blur_panorama(FloatRgbImage& img, double sigma_deg, double* sigma_px) {
+  const double sigma = sigma_deg * img.height / 180.0;
   if (sigma_px) *sigma_px = sigma < kMinSigmaPx ? 0.0 : sigma;
-  if (sigma < kMinSigmaPx) return in;
-  return blur_horizontal(blur_vertical(in, sigma), sigma);
+  if (sigma < kMinSigmaPx) return;
+  blur_vertical(img, sigma);
+  blur_horizontal(img, sigma);
 }
 
 }  // namespace pagc::synth

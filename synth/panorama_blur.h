@@ -8,7 +8,7 @@
 
 namespace pagc::synth {
 
-// Returns the blurred image; *sigma_px gets σ_y (0 when skipped).
-FloatRgbImage blur_panorama(const FloatRgbImage& in, double sigma_deg, double* sigma_px = nullptr);
+// In place; *sigma_px gets σ_y (0 when skipped).
+void blur_panorama(FloatRgbImage& img, double sigma_deg, double* sigma_px = nullptr);
 
 }  // namespace pagc::synth

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -372,12 +373,14 @@ TEST(SynthCamera, NoiseStdFollowsTheModel) {
 TEST(SynthCamera, BlurIsAGaussianOnTheSphere) {
   const int w = 1024, h = 512;
   double sigma_px = 0.0;
-  const FloatRgbImage f = blur_panorama(flat(w, h, 0.7f), 0.3, &sigma_px);
+  FloatRgbImage f = flat(w, h, 0.7f);
+  blur_panorama(f, 0.3, &sigma_px);
   EXPECT_NEAR(sigma_px, 0.3 * h / 180.0, 1e-12);
   for (float v : f.rgb) ASSERT_NEAR(v, 0.7f, 1e-5f);  // rows across the poles included
   FloatRgbImage impulse(w, h);
   impulse.row(h / 2)[3 * 300] = 1.0f;
-  const FloatRgbImage b = blur_panorama(impulse, 0.6, &sigma_px);
+  FloatRgbImage b = impulse;
+  blur_panorama(b, 0.6, &sigma_px);
   double m0 = 0, my = 0, myy = 0, mxx = 0;
   for (int y = h / 2 - 20; y < h / 2 + 20; ++y)
     for (int x = 280; x < 320; ++x) {
@@ -392,8 +395,53 @@ TEST(SynthCamera, BlurIsAGaussianOnTheSphere) {
   EXPECT_NEAR(std::sqrt(myy / m0), sigma_px, 0.03 * sigma_px);
   EXPECT_NEAR(std::sqrt(mxx / m0), sigma_px / std::cos(geometry::latitude(h / 2, h)), 0.03 * sigma_px);
   double skipped = -1.0;
-  EXPECT_EQ(blur_panorama(impulse, 0.05, &skipped).rgb, impulse.rgb);  // 0.14 px: skipped
+  FloatRgbImage c = impulse;
+  blur_panorama(c, 0.05, &skipped);
+  EXPECT_EQ(c.rgb, impulse.rgb);  // 0.14 px: skipped
   EXPECT_EQ(skipped, 0.0);
+}
+
+TEST(SynthCamera, BlurMatchesTheDirectSumAcrossThePoles) {
+  // The in-place passes against the separable sum written out: rows beyond a pole are the rows
+  // mirrored across it on the opposite column (x + W/2), columns wrap.
+  const int w = 64, h = 32;
+  FloatRgbImage img(w, h);
+  for (size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = static_cast<float>(mix64(i) >> 40) * 0x1.0p-24f;
+  const double sigma_deg = 9.0;  // 1.6 px: radius 5, so the first rows reach across the pole
+  FloatRgbImage out = img;
+  double sigma = 0.0;
+  blur_panorama(out, sigma_deg, &sigma);
+  auto at = [&](int x, int y, int c) {  // the sphere's value of row y (any), column x (any)
+    if (y < 0) return img.row(-y - 1)[3 * (((x + w / 2) % w + w) % w) + c];
+    if (y >= h) return img.row(2 * h - 1 - y)[3 * (((x + w / 2) % w + w) % w) + c];
+    return img.row(y)[3 * ((x % w + w) % w) + c];
+  };
+  auto gauss = [](double s, int r) {
+    std::vector<double> k;
+    double sum = 0;
+    for (int t = -r; t <= r; ++t) sum += std::exp(-0.5 * t * t / (s * s));
+    for (int t = -r; t <= r; ++t) k.push_back(std::exp(-0.5 * t * t / (s * s)) / sum);
+    return k;
+  };
+  const int rv = static_cast<int>(std::ceil(3 * sigma));
+  const std::vector<double> kv = gauss(sigma, rv);
+  double max_err = 0.0;
+  for (int y : {0, 1, 2, 15, 30, 31}) {
+    const double sx = sigma / std::max(std::cos(geometry::latitude(y, h)), 0.25);
+    const int rh = std::min(static_cast<int>(std::ceil(3 * sx)), w / 2);
+    const std::vector<double> kh = gauss(sx, rh);
+    for (int x : {0, 5, 40, 63})
+      for (int c = 0; c < 3; ++c) {
+        double v = 0;
+        for (int i = -rh; i <= rh; ++i) {
+          double col = 0;
+          for (int j = -rv; j <= rv; ++j) col += kv[j + rv] * at(x + i, y + j, c);
+          v += kh[i + rh] * col;
+        }
+        max_err = std::max(max_err, std::abs(v - out.row(y)[3 * x + c]));
+      }
+  }
+  EXPECT_LT(max_err, 1e-5);
 }
 
 TEST(SynthCamera, JpegQualityChangesTheImageWithinTheExpectedPsnr) {
@@ -409,19 +457,31 @@ TEST(SynthCamera, JpegQualityChangesTheImageWithinTheExpectedPsnr) {
 }
 
 TEST(SynthCamera, TimePerImage) {
-  // The pipeline alone (input adapter to the decoded JPEG), one core, median of 7 runs.
+  // The pipeline alone (input adapter to the decoded JPEG), one thread, median of 7 runs: wall
+  // clock and this thread's CPU time (the second is what a loaded machine does not inflate much).
+  auto cpu_ms = [] {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+  };
   for (int h : {128, 512}) {
     const SynthSample s = make_synth_sample(11, size(h, 1), {}, camera(CameraMode::None));
-    const CameraModel m = draw_camera_model(11);
-    std::vector<double> ms;
-    for (int i = 0; i < 7; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const CameraOutput out = apply_camera(camera_input_linear(s.image), m);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      ASSERT_EQ(out.rgb.width, 2 * h);
+    for (uint64_t seed : {11ULL, 2ULL}) {
+      CameraModel m = draw_camera_model(seed);
+      m.blur_sigma_deg = 0.35;  // the widest blur drawn: the slowest case
+      std::vector<double> wall, cpu;
+      for (int i = 0; i < 7; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_ms();
+        const CameraOutput out = apply_camera(camera_input_linear(s.image), m);
+        cpu.push_back(cpu_ms() - c0);
+        wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        ASSERT_EQ(out.rgb.width, 2 * h);
+      }
+      std::sort(wall.begin(), wall.end());
+      std::sort(cpu.begin(), cpu.end());
+      std::printf("camera pipeline at %dx%d (%d lenses, blur %.2f px): median %.1f ms wall (%.1f..%.1f), %.1f ms CPU\n",
+                  2 * h, h, m.lenses, m.blur_sigma_deg * h / 180.0, wall[3], wall[0], wall[6], cpu[3]);
     }
-    std::sort(ms.begin(), ms.end());
-    std::printf("camera pipeline at %dx%d: median %.1f ms (min %.1f, max %.1f) over 7 runs\n", 2 * h, h, ms[3], ms[0],
-                ms[6]);
   }
 }
