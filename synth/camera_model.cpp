@@ -76,8 +76,8 @@ CameraModel draw_camera_model(uint64_t seed) {
   m.blur_sigma_deg = r.uniform(0.05, 0.35);
 
   // ISO-like gain, log-uniform over 5 stops: shot and read noise grow with it. Sized to a phone's
-  // output after its own denoising: at mid grey (0.18) σ is 0.4 (base ISO) to 3.9 (×32) 8-bit
-  // levels, in the shadows the read floor adds 0.1 to 1 level.
+  // output after its own denoising: at mid grey (0.18) σ is 0.0023 (base ISO) to 0.013 (×32) in
+  // linear light, about 0.5 to 4 8-bit levels after the tone curve.
   const double iso = std::exp2(r.uniform(0.0, 5.0));
   m.noise_shot = 3e-5 * iso;
   m.noise_read = 4e-4 * std::pow(iso, 0.6);
