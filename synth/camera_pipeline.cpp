@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -42,44 +43,34 @@ double metered_luminance(const FloatRgbImage& linear) {
   return std::exp(log_sum / weight);
 }
 
-RgbImage jpeg_roundtrip(const RgbImage& rgb, int quality) {
-  cv::Mat bgr(rgb.height, rgb.width, CV_8UC3);
-  for (int y = 0; y < rgb.height; ++y) {
-    uint8_t* row = bgr.ptr<uint8_t>(y);
-    const uint8_t* src = rgb.rgb.data() + 3 * static_cast<size_t>(y) * rgb.width;
-    for (int x = 0; x < rgb.width; ++x) {
-      row[3 * x] = src[3 * x + 2];
-      row[3 * x + 1] = src[3 * x + 1];
-      row[3 * x + 2] = src[3 * x];
-    }
-  }
+RgbImage jpeg_roundtrip(RgbImage rgb, int quality) {
+  // OpenCV codes BGR: swap R and B in place, wrap without a copy, code, swap back on the way out.
+  auto swap_rb = [](uint8_t* p, size_t pixels) {
+    for (size_t i = 0; i < pixels; ++i) std::swap(p[3 * i], p[3 * i + 2]);
+  };
+  const size_t pixels = static_cast<size_t>(rgb.width) * rgb.height;
+  swap_rb(rgb.rgb.data(), pixels);
+  const cv::Mat bgr(rgb.height, rgb.width, CV_8UC3, rgb.rgb.data());
   std::vector<uint8_t> bytes;
   if (!cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality}))
     throw Error(ErrorKind::Internal, "synthetic camera: JPEG encoding at quality " + std::to_string(quality) + " failed");
-  const cv::Mat back = cv::imdecode(bytes, cv::IMREAD_COLOR);
-  if (back.empty() || back.cols != rgb.width || back.rows != rgb.height || back.type() != CV_8UC3)
+  cv::Mat back(rgb.height, rgb.width, CV_8UC3, rgb.rgb.data());  // decoded into rgb's own buffer
+  cv::imdecode(bytes, cv::IMREAD_COLOR, &back);
+  if (back.cols != rgb.width || back.rows != rgb.height || back.type() != CV_8UC3 || !back.isContinuous())
     throw Error(ErrorKind::Internal, "synthetic camera: JPEG decoding failed");
-  RgbImage out = rgb;
-  for (int y = 0; y < rgb.height; ++y) {
-    const uint8_t* row = back.ptr<uint8_t>(y);
-    uint8_t* dst = out.rgb.data() + 3 * static_cast<size_t>(y) * rgb.width;
-    for (int x = 0; x < rgb.width; ++x) {
-      dst[3 * x] = row[3 * x + 2];
-      dst[3 * x + 1] = row[3 * x + 1];
-      dst[3 * x + 2] = row[3 * x];
-    }
-  }
-  return out;
+  if (back.data != rgb.rgb.data()) std::copy(back.data, back.data + 3 * pixels, rgb.rgb.begin());  // OpenCV reallocated
+  swap_rb(rgb.rgb.data(), pixels);
+  return rgb;
 }
 
-CameraOutput apply_camera(const FloatRgbImage& linear, const CameraModel& m) {
+CameraOutput apply_camera(FloatRgbImage img, const CameraModel& m) {
   CameraOutput out;
   CameraApplied& a = out.applied;
-  a.metered_luminance = metered_luminance(linear);
+  a.metered_luminance = metered_luminance(img);
   a.exposure_gain = std::clamp(m.exposure_target * std::exp2(m.exposure_bias_ev) / a.metered_luminance, 1.0 / 16, 16.0);
   const std::array<double, 3> gain = {a.exposure_gain * m.wb_gain[0], a.exposure_gain * m.wb_gain[1],
                                       a.exposure_gain * m.wb_gain[2]};
-  FloatRgbImage img = stitch_lenses(linear, m, gain, &a);
+  stitch_lenses(img, m, gain, &a);
   blur_panorama(img, m.blur_sigma_deg, &a.blur_sigma_px);
   add_sensor_noise(img, m.noise_shot, m.noise_read, m.noise_chroma, m.seed);
   const ToneCurveTable tone(m.white_point, m.contrast);
@@ -91,7 +82,7 @@ CameraOutput apply_camera(const FloatRgbImage& linear, const CameraModel& m) {
   rgb.rgb.resize(img.rgb.size());
   for (size_t i = 0; i < img.rgb.size(); ++i)
     rgb.rgb[i] = static_cast<uint8_t>(std::clamp(255.0f * img.rgb[i] + 0.5f, 0.0f, 255.0f));
-  out.rgb = jpeg_roundtrip(rgb, m.jpeg_quality);
+  out.rgb = jpeg_roundtrip(std::move(rgb), m.jpeg_quality);
   return out;
 }
 

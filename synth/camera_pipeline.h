@@ -30,13 +30,15 @@ double metered_luminance(const FloatRgbImage& linear);
 
 // JPEG encode at `quality` (1..100) and decode back (step 9). Throws pagc::Error(Internal) if
 // OpenCV fails.
-RgbImage jpeg_roundtrip(const RgbImage& rgb, int quality);
+RgbImage jpeg_roundtrip(RgbImage rgb, int quality);
 
 struct CameraOutput {
   RgbImage rgb;
   CameraApplied applied;
 };
 
-CameraOutput apply_camera(const FloatRgbImage& linear, const CameraModel& model);
+// Takes the linear image by value and works in it (pass an rvalue: a fresh W×H×3 float image
+// costs first-touch page faults comparable to a stage).
+CameraOutput apply_camera(FloatRgbImage linear, const CameraModel& model);
 
 }  // namespace pagc::synth

@@ -23,8 +23,8 @@ double from_first_seam(const CameraModel& m, double theta) {
 // Which lenses a column takes, with what weights, and its cos(θ − axis) for each.
 struct ColumnLenses {
   int own = 0, other = 0;
-  float w_own = 1.0f;
-  float cos_own = 1.0f, cos_other = 1.0f;
+  double w_own = 1.0;
+  double cos_own = 1.0, cos_other = 1.0;
 };
 
 }  // namespace
@@ -39,9 +39,9 @@ double lens_vignetting_gain(const CameraModel& m, int k, double theta, double ph
   return 1.0 - m.lens[k].vignetting * (1.0 - std::cos(phi) * std::cos(theta - lens_axis_longitude(m, k)));
 }
 
-FloatRgbImage stitch_lenses(const FloatRgbImage& in, const CameraModel& m, const std::array<double, 3>& channel_gain,
-                            CameraApplied* applied) {
-  const int w = in.width, h = in.height, n = m.lenses;
+void stitch_lenses(FloatRgbImage& img, const CameraModel& m, const std::array<double, 3>& channel_gain,
+                   CameraApplied* applied) {
+  const int w = img.width, h = img.height, n = m.lenses;
   const double blend = m.seam_blend_deg * kPi / 180.0;
   const int shift_x = static_cast<int>(std::lround(m.shift_x_deg * w / 360.0));
   const int shift_y = static_cast<int>(std::lround(m.shift_y_deg * h / 180.0));
@@ -50,57 +50,60 @@ FloatRgbImage stitch_lenses(const FloatRgbImage& in, const CameraModel& m, const
     applied->shift_y_px = m.shifted_lens >= 0 ? shift_y : 0;
     applied->seam_blend_px = m.seam_blend_deg * w / 360.0;
   }
-  std::vector<ColumnLenses> cols(w);
+  // A lens's contribution to a column is weight · gain[c] · (1 − v + v·cos Δθ·cos φ) · input:
+  // (A + B·cos φ)·input with A, B per column and channel. Lenses that see the pixel itself add into
+  // (A, B); the misaligned lens, which sees another pixel, into (C, D) and is summed separately
+  // over the few columns it touches, so the common loop stays a plain multiply-add.
+  std::vector<float> a(3 * static_cast<size_t>(w), 0.0f), b(a.size(), 0.0f), c(a.size(), 0.0f), d(a.size(), 0.0f);
+  std::vector<int> moved_columns;
   for (int x = 0; x < w; ++x) {
     const double theta = geometry::longitude(x, w);
     const double s = from_first_seam(m, theta);
-    ColumnLenses& c = cols[x];
-    c.own = c.other = std::min(n - 1, static_cast<int>(s / sector(m)));
-    const double into = s - c.own * sector(m);  // distance past the sector's left seam
+    ColumnLenses col;
+    col.own = col.other = std::min(n - 1, static_cast<int>(s / sector(m)));
+    const double into = s - col.own * sector(m);  // distance past the sector's left seam
     if (into < blend) {
-      c.other = (c.own + n - 1) % n;
-      c.w_own = static_cast<float>(0.5 + 0.5 * into / blend);
+      col.other = (col.own + n - 1) % n;
+      col.w_own = 0.5 + 0.5 * into / blend;
     } else if (sector(m) - into < blend) {
-      c.other = (c.own + 1) % n;
-      c.w_own = static_cast<float>(0.5 + 0.5 * (sector(m) - into) / blend);
+      col.other = (col.own + 1) % n;
+      col.w_own = 0.5 + 0.5 * (sector(m) - into) / blend;
     }
-    c.cos_own = static_cast<float>(std::cos(theta - lens_axis_longitude(m, c.own)));
-    c.cos_other = static_cast<float>(std::cos(theta - lens_axis_longitude(m, c.other)));
+    bool moved = false;
+    auto add = [&](int k, double weight) {
+      const double v = m.lens[k].vignetting, cos_dtheta = std::cos(theta - lens_axis_longitude(m, k));
+      const bool is_moved = k == m.shifted_lens;
+      moved |= is_moved;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double g = weight * channel_gain[ch] * m.lens[k].exposure * m.lens[k].colour[ch];
+        (is_moved ? c : a)[3 * x + ch] += static_cast<float>(g * (1.0 - v));
+        (is_moved ? d : b)[3 * x + ch] += static_cast<float>(g * v * cos_dtheta);
+      }
+    };
+    add(col.own, col.other == col.own ? 1.0 : col.w_own);
+    if (col.other != col.own) add(col.other, 1.0 - col.w_own);
+    if (moved) moved_columns.push_back(x);
   }
-  std::vector<std::array<float, 3>> gain(n);
-  std::vector<float> vig(n);
-  for (int k = 0; k < n; ++k) {
-    vig[k] = static_cast<float>(m.lens[k].vignetting);
-    for (int ch = 0; ch < 3; ++ch)
-      gain[k][ch] = static_cast<float>(channel_gain[ch] * m.lens[k].exposure * m.lens[k].colour[ch]);
-  }
-  std::vector<int> moved_column(w);  // where the misaligned lens reads column x
-  for (int x = 0; x < w; ++x) moved_column[x] = ((x - shift_x) % w + w) % w;
-  FloatRgbImage out(w, h);
+  std::vector<int> moved_source(w);  // where the misaligned lens reads column x
+  for (int x = 0; x < w; ++x) moved_source[x] = ((x - shift_x) % w + w) % w;
+  // In place, rows top to bottom. The misaligned lens reads row y − shift_y: rows above y are
+  // already overwritten, so the originals of the last |shift_y| + 1 rows (row y's included, which
+  // is overwritten while it is read) are kept in a ring; rows below y are still original.
+  const int ring_rows = std::abs(shift_y) + 1;
+  std::vector<float> ring(static_cast<size_t>(ring_rows) * 3 * w);
+  auto original = [&](int y) { return ring.data() + static_cast<size_t>(y % ring_rows) * 3 * w; };
   for (int y = 0; y < h; ++y) {
     const float cos_phi = static_cast<float>(std::cos(geometry::latitude(y, h)));
-    const int y_shifted = std::clamp(y - shift_y, 0, h - 1);
-    float* o = out.row(y);
-    // The value lens k records at column x: its gains and vignetting on its (maybe moved) view.
-    auto lens_value = [&](int k, int x, float cos_dtheta, float* v) {
-      const bool moved = k == m.shifted_lens;
-      const float* p = moved ? in.row(y_shifted) + 3 * moved_column[x] : in.row(y) + 3 * x;
-      const float g = 1.0f - vig[k] * (1.0f - cos_phi * cos_dtheta);
-      for (int ch = 0; ch < 3; ++ch) v[ch] = gain[k][ch] * g * p[ch];
-    };
-    for (int x = 0; x < w; ++x) {
-      const ColumnLenses& c = cols[x];
-      float a[3];
-      lens_value(c.own, x, c.cos_own, a);
-      if (c.other != c.own) {
-        float b[3];
-        lens_value(c.other, x, c.cos_other, b);
-        for (int ch = 0; ch < 3; ++ch) a[ch] = c.w_own * a[ch] + (1.0f - c.w_own) * b[ch];
-      }
-      for (int ch = 0; ch < 3; ++ch) o[3 * x + ch] = a[ch];
-    }
+    float* o = img.row(y);
+    std::copy(o, o + 3 * w, original(y));
+    const float* src = original(y);
+    for (int i = 0; i < 3 * w; ++i) o[i] = (a[i] + b[i] * cos_phi) * src[i];
+    const int moved_y = std::clamp(y - shift_y, 0, h - 1);
+    const float* moved_row = moved_y <= y ? original(moved_y) : img.row(moved_y);
+    for (int x : moved_columns)
+      for (int ch = 0; ch < 3; ++ch)
+        o[3 * x + ch] += (c[3 * x + ch] + d[3 * x + ch] * cos_phi) * moved_row[3 * moved_source[x] + ch];
   }
-  return out;
 }
 
 }  // namespace pagc::synth

@@ -23,9 +23,9 @@ double lens_vignetting_gain(const CameraModel& m, int k, double theta, double ph
 
 // Each pixel's output = Σ over the one or two lenses that see it of
 // blend weight · channel_gain[c] · lens exposure · lens colour[c] · vignetting · input(shifted).
-// channel_gain carries the rig-wide exposure and white balance. Records the shift and blend in
-// pixels in *applied.
-FloatRgbImage stitch_lenses(const FloatRgbImage& in, const CameraModel& m, const std::array<double, 3>& channel_gain,
-                            CameraApplied* applied);
+// channel_gain carries the rig-wide exposure and white balance. In place; records the shift and
+// blend in pixels in *applied.
+void stitch_lenses(FloatRgbImage& img, const CameraModel& m, const std::array<double, 3>& channel_gain,
+                   CameraApplied* applied);
 
 }  // namespace pagc::synth

@@ -218,7 +218,8 @@ TEST(SynthCamera, VignettingDarkensLensEdgesByTheDrawnAmount) {
     for (int k = 0; k < lenses; ++k) m.lens[k].vignetting = 0.2 + 0.05 * k;
     m.seam_blend_deg = 0.5;
     const int w = 1024, h = 512;
-    const FloatRgbImage out = stitch_lenses(flat(w, h, 0.5f), m, {1, 1, 1}, nullptr);
+    FloatRgbImage out = flat(w, h, 0.5f);
+    stitch_lenses(out, m, {1, 1, 1}, nullptr);
     const int y = h / 2;  // φ = π/(2H), next to the horizon
     const double phi = geometry::latitude(y, h);
     for (int k = 0; k < lenses; ++k) {
@@ -248,7 +249,8 @@ TEST(SynthCamera, SeamsStepByTheLensExposureRatio) {
   m.lens[3].exposure = 0.95;
   m.seam_blend_deg = 1.5;
   const int w = 1024, h = 512;
-  const FloatRgbImage out = stitch_lenses(flat(w, h, 0.4f), m, {1, 1, 1}, nullptr);
+  FloatRgbImage out = flat(w, h, 0.4f);
+  stitch_lenses(out, m, {1, 1, 1}, nullptr);
   const double seam = (m.first_seam_deg + 90.0) * kPi / 180.0;  // between lens 0 and lens 1
   const int left = column_of_longitude(seam - 2.0 * kPi / 180, w), right = column_of_longitude(seam + 2.0 * kPi / 180, w);
   const int at = column_of_longitude(seam, w);
@@ -266,25 +268,32 @@ TEST(SynthCamera, SeamsStepByTheLensExposureRatio) {
 }
 
 TEST(SynthCamera, MisalignedLensIsMovedByTheRecordedPixels) {
-  CameraModel m = plain_rig(3, 40.0);
-  m.shifted_lens = 1;
-  m.shift_x_deg = 0.9;   // 2.56 px at W = 1024 → 3
-  m.shift_y_deg = -0.4;  // −1.14 px at H = 512 → −1
+  // Up and down (the in-place pass keeps the rows it has overwritten in a ring), 1 and 2 rows.
   const int w = 1024, h = 512;
   FloatRgbImage in(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c) in.row(y)[3 * x + c] = static_cast<float>((x * 7 + y * 13 + c) % 97);
-  CameraApplied a;
-  const FloatRgbImage out = stitch_lenses(in, m, {1, 1, 1}, &a);
-  EXPECT_EQ(a.shift_x_px, 3);
-  EXPECT_EQ(a.shift_y_px, -1);
-  const int xc = column_of_longitude(lens_axis_longitude(m, 1), w);
-  const int x0 = column_of_longitude(lens_axis_longitude(m, 0), w);
-  for (int y = 10; y < h - 10; y += 50) {
-    for (int x = xc - 50; x < xc + 50; ++x)
-      ASSERT_EQ(out.row(y)[3 * x], in.row(y + 1)[3 * (x - 3)]) << x << "," << y;
-    for (int x = x0 - 50; x < x0 + 50; ++x) ASSERT_EQ(out.row(y)[3 * x], in.row(y)[3 * x]) << x << "," << y;
+  for (double shift_y_deg : {-0.4, 0.4, 0.75}) {
+    SCOPED_TRACE(shift_y_deg);
+    CameraModel m = plain_rig(3, 40.0);
+    m.shifted_lens = 1;
+    m.shift_x_deg = 0.9;  // 2.56 px at W = 1024 → 3
+    m.shift_y_deg = shift_y_deg;  // ∓1.14 px at H = 512 → ∓1, 2.13 → 2
+    CameraApplied a;
+    FloatRgbImage out = in;
+    stitch_lenses(out, m, {1, 1, 1}, &a);
+    const int dy = shift_y_deg > 0.5 ? 2 : shift_y_deg > 0 ? 1 : -1;
+    EXPECT_EQ(a.shift_x_px, 3);
+    EXPECT_EQ(a.shift_y_px, dy);
+    const int xc = column_of_longitude(lens_axis_longitude(m, 1), w);
+    const int x0 = column_of_longitude(lens_axis_longitude(m, 0), w);
+    for (int y = 0; y < h; y += y < 4 || y > h - 5 ? 1 : 50) {
+      const int ys = std::clamp(y - dy, 0, h - 1);
+      for (int x = xc - 50; x < xc + 50; ++x)
+        ASSERT_EQ(out.row(y)[3 * x], in.row(ys)[3 * (x - 3)]) << x << "," << y;
+      for (int x = x0 - 50; x < x0 + 50; ++x) ASSERT_EQ(out.row(y)[3 * x], in.row(y)[3 * x]) << x << "," << y;
+    }
   }
 }
 
