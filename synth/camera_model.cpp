@@ -41,10 +41,10 @@ CameraModel draw_camera_model(uint64_t seed) {
   CameraModel m;
   m.seed = seed;
 
-  m.exposure_target = r.uniform(0.24, 0.40);
+  m.exposure_target = r.uniform(0.20, 0.34);
   m.exposure_bias_ev = r.uniform(-1.25, 1.25);
 
-  m.wb_cast = r.uniform(-1.0, 1.0);
+  m.wb_cast = r.uniform(-1.0, 0.6);  // indoor photos lean warm (tungsten, warm LEDs)
   m.wb_tint = r.uniform(-0.3, 0.3);
   const double gr = std::exp(-0.25 * m.wb_cast), gg = std::exp(0.06 * m.wb_tint), gb = std::exp(0.30 * m.wb_cast);
   const double luminance = 0.2126 * gr + 0.7152 * gg + 0.0722 * gb;
@@ -85,8 +85,8 @@ CameraModel draw_camera_model(uint64_t seed) {
   const double chroma_fraction = r.uniform(0.2, 0.8);
   m.noise_chroma = chroma ? chroma_fraction : 0.0;
 
-  m.white_point = r.uniform(1.2, 3.0);
-  m.contrast = r.uniform(0.0, 0.45);
+  m.white_point = r.uniform(1.0, 2.2);
+  m.contrast = r.uniform(0.1, 0.6);
 
   static const TripodPatchKind kPatches[] = {TripodPatchKind::None, TripodPatchKind::Smear, TripodPatchKind::Disc,
                                              TripodPatchKind::Logo};
