@@ -174,8 +174,8 @@ TEST(SynthCamera, AutoExposureMetersToTheDrawnTarget) {
 }
 
 TEST(SynthCamera, ToneCurveClipsAtTheWhitePoint) {
-  for (double white : {1.2, 2.0, 3.0})
-    for (double contrast : {0.0, 0.25, 0.45}) {
+  for (double white : {1.0, 1.6, 2.2, 3.0})
+    for (double contrast : {0.0, 0.25, 0.6}) {
       const ToneCurveTable table(white, contrast);
       EXPECT_EQ(tone_curve(0.0, white, contrast), 0.0);
       EXPECT_EQ(tone_curve(white, white, contrast), 1.0);
