@@ -20,11 +20,10 @@ double from_first_seam(const CameraModel& m, double theta) {
   return u;
 }
 
-// Which lenses a column takes, with what weights, and its cos(θ − axis) for each.
+// Which lenses a column takes (other = own away from the seams) and own's blend weight.
 struct ColumnLenses {
   int own = 0, other = 0;
   double w_own = 1.0;
-  double cos_own = 1.0, cos_other = 1.0;
 };
 
 }  // namespace
