@@ -12,7 +12,8 @@
 //                     from_uv_json; cor_2_1d boundaries of the read corners = render_boundaries
 //   boundaries:       in columns that see only the enclosed room, the label switches
 //                     ceiling → wall → floor exactly at y_c(x), y_f(x) (within 1 px)
-//   bytes:            one seed writes identical files twice; another seed differs
+//   bytes:            one seed writes identical files twice; another seed differs (camera none
+//                     and phone)
 // and prints the time per sample at 256×512 and 512×1024.
 #include <gtest/gtest.h>
 
@@ -242,23 +243,29 @@ TEST(SynthRender, GroundTruthIsSelfConsistent) {
 }
 
 TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
-  test::TempDir tmp("pagc_synth_");
-  const RenderOptions o = size(64, 2);
-  write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o));
-  write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o));
-  write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o));
-  for (const char* f : kFiles) {
-    const std::string a = test::read_file(tmp.path().string() + "/a/" + f),
-                      b = test::read_file(tmp.path().string() + "/b/" + f);
-    EXPECT_FALSE(a.empty()) << f;
-    EXPECT_EQ(a, b) << f;
+  // With the renderer's own encoding (--camera none) and with the simulated camera (the default).
+  for (CameraMode mode : {CameraMode::None, CameraMode::Phone}) {
+    SCOPED_TRACE(to_string(mode));
+    CameraOptions camera;
+    camera.mode = mode;
+    test::TempDir tmp("pagc_synth_");
+    const RenderOptions o = size(64, 2);
+    write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o, {}, camera));
+    write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o, {}, camera));
+    write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o, {}, camera));
+    for (const char* f : kFiles) {
+      const std::string a = test::read_file(tmp.path().string() + "/a/" + f),
+                        b = test::read_file(tmp.path().string() + "/b/" + f);
+      EXPECT_FALSE(a.empty()) << f;
+      EXPECT_EQ(a, b) << f;
+    }
+    for (const char* f : {"rgb.png", "depth.npy", "layout.txt", "meta.json"})
+      EXPECT_NE(test::read_file(tmp.path().string() + "/a/" + f), test::read_file(tmp.path().string() + "/c/" + f))
+          << f;
+    // No temporaries left behind by the atomic writes.
+    for (const auto& e : fs::directory_iterator(tmp.path().string() + "/a"))
+      EXPECT_NE(e.path().filename().string()[0], '.');
   }
-  for (const char* f : {"rgb.png", "depth.npy", "layout.txt", "meta.json"})
-    EXPECT_NE(test::read_file(tmp.path().string() + "/a/" + f), test::read_file(tmp.path().string() + "/c/" + f))
-        << f;
-  // No temporaries left behind by the atomic writes.
-  for (const auto& e : fs::directory_iterator(tmp.path().string() + "/a"))
-    EXPECT_NE(e.path().filename().string()[0], '.');
 }
 
 TEST(SynthRender, SameRoomAtEveryResolution) {
