@@ -48,7 +48,8 @@ TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
   for (int k = 0; k < rooms; ++k) {
     const uint64_t seed = 990000 + k;
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const synth::SynthSample s = synth::make_synth_sample(seed, ro);
+    // The renderer's own encoding (--camera none): what the committed model was trained and measured on.
+    const synth::SynthSample s = synth::make_synth_sample(seed, ro, {}, synth::CameraOptions{synth::CameraMode::None});
     const Result r = model.run(s.image.rgb);
     ASSERT_EQ(r.predicted_depth.size(), s.image.depth.size());
     const std::vector<float> gt(s.image.depth.begin(), s.image.depth.end());

@@ -243,8 +243,10 @@ TEST(EdgeAwareUpsample, BeatsBilinearAtDepthJumpsOnRenderedRooms) {
     lo.height = 128;
     hi.width = 512;
     hi.height = 256;
-    const synth::SynthSample a = synth::make_synth_sample(seed, lo);
-    const synth::SynthSample b = synth::make_synth_sample(seed, hi);
+    // No simulated camera: its noise and JPEG would differ between the two sizes.
+    const synth::CameraOptions none{synth::CameraMode::None};
+    const synth::SynthSample a = synth::make_synth_sample(seed, lo, {}, none);
+    const synth::SynthSample b = synth::make_synth_sample(seed, hi, {}, none);
     const std::vector<float> depth_lo(a.image.depth.begin(), a.image.depth.end());
     const SampleGrid g = scaled_grid(256, 128, 512, 256);
     const std::vector<float> up =
@@ -298,7 +300,7 @@ TEST(EdgeAwareUpsample, DefaultModelSizeTo2048StaysInRange) {
   synth::RenderOptions lo;
   lo.width = 256;
   lo.height = 128;
-  const synth::SynthSample a = synth::make_synth_sample(5, lo);
+  const synth::SynthSample a = synth::make_synth_sample(5, lo, {}, synth::CameraOptions{synth::CameraMode::None});
   const std::vector<float> depth(a.image.depth.begin(), a.image.depth.end());
   const RgbImage guide = resize_rgb(a.image.rgb, 2048, 1024);  // a 2048×1024 photo of the room
   const SampleGrid g = scaled_grid(256, 128, 2048, 1024);

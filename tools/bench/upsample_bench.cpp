@@ -73,8 +73,10 @@ int cmd_upsample(const UpsampleBenchOptions& o) {
   hi.height = dst.height;
   hi.rgb_samples = 1;
   const auto r0 = Clock::now();
-  const synth::SynthSample small = synth::make_synth_sample(o.seed, lo);
-  const synth::SynthSample photo = synth::make_synth_sample(o.seed, hi);
+  // No simulated camera: its noise and JPEG would differ between the two sizes.
+  const synth::CameraOptions none{synth::CameraMode::None};
+  const synth::SynthSample small = synth::make_synth_sample(o.seed, lo, {}, none);
+  const synth::SynthSample photo = synth::make_synth_sample(o.seed, hi, {}, none);
   const double render_s = std::chrono::duration<double>(Clock::now() - r0).count();
   const std::vector<float> depth(small.image.depth.begin(), small.image.depth.end());
   const RgbImage& guide = photo.image.rgb;
