@@ -5,12 +5,13 @@
 //   phone:        same seed → same bytes; only rgb.png and meta.json differ from `none`
 //   exposure:     the metered luminance times the gain is the drawn target (unclamped cases)
 //   tone curve:   0 → 0, ≥ white point → exactly 1 (255), monotone, the table within 1e-4
-//   vignetting:   on a flat image, seam / axis = the drawn 1 − v(1 − cos α) ratio to 1e-4
+//   vignetting:   on a flat image, seam / axis = the drawn 1 − v(1 − cos α) ratio to 1e-5
 //   seams:        the value steps by the two lenses' exposure ratio across a drawn seam
 //   misalignment: the moved lens's sector is the input moved by the recorded pixels
 //   tripod:       the patch replaces exactly the rows ≥ H − round(f·H), nothing above its edge
 //   noise:        std on a flat patch = √(shot·x + read²) within 2 %; chroma share as drawn
-//   blur:         a flat image stays flat; an impulse's vertical spread is σ within 3 %
+//   blur:         a flat image stays flat; an impulse spreads σ (y) and σ/cos φ (x) within 3 %;
+//                 equal to the direct separable sum across the poles to 1e-5
 //   JPEG:         q 55 / 95 change the image with PSNR in the stated ranges
 // and prints the pipeline's time per image at 256×128 and 1024×512.
 #include <gtest/gtest.h>
