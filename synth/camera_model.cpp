@@ -54,7 +54,7 @@ CameraModel draw_camera_model(uint64_t seed) {
   m.lenses = kLensCounts[r.pick({0.45, 0.1, 0.2, 0.05, 0.2})];
   m.first_seam_deg = r.uniform(-180.0, 180.0);
   m.seam_blend_deg = r.uniform(0.3, 2.0);
-  const double vignetting = r.uniform(0.1, 0.5);
+  const double vignetting = r.uniform(0.05, 0.35);  // what is left after in-camera lens-shading correction
   const double exposure_spread = r.uniform(0.01, 0.08), colour_spread = r.uniform(0.003, 0.025);
   for (int k = 0; k < kMaxLenses; ++k) {  // all six drawn: the lens count does not move later draws
     LensParams p;
