@@ -9,7 +9,8 @@ Targets, per docs/spec/GEOMETRY.md:
 - cor: per-column corner target 0.96^d (W,), d the wrap-aware distance to the nearest
   non-occluded corner column in pixels of a 1024-wide panorama (HorizonNet's unit, §2.1), so
   the target keeps its angular width at any W;
-- pose: [h_c, h_u] in metres (camera to floor, camera to ceiling).
+- pose: [h_c, h_u] in metres (camera to floor, camera to ceiling);
+- has: which targets exist (datasets/sample.py TARGETS); a pagc-synth sample has them all.
 Augmentation (HorizonNet/PanoFormer): a random horizontal rotation (circular roll of every map
 and per-column target) and a random left-right flip. Both keep the room upright, so every
 target transforms exactly.
@@ -20,6 +21,12 @@ import os
 import numpy as np
 import torch
 from PIL import Image
+
+from datasets.sample import TARGETS
+
+# Per-pixel maps (H, W, ...) and per-column targets (.., W): the axes a roll or flip moves.
+IMAGE_MAPS = ("rgb", "depth", "bg", "ir", "bon")
+COLUMN_TARGETS = ("cor",)
 
 
 def visible_corner_columns(corners):
@@ -67,7 +74,7 @@ def load_sample(path):
     cor = corner_target(visible_corner_columns(lay["corners"]), W)
     pose = np.asarray([lay["camera_height_m"], lay["ceiling_distance_m"]], np.float32)
     return {"rgb": rgb, "depth": depth, "bg": bg, "ir": ir, "bon": bon, "cor": cor,
-            "pose": pose}
+            "pose": pose, "has": np.ones(len(TARGETS), np.float32)}
 
 
 def augment(sample, rng):
@@ -77,13 +84,13 @@ def augment(sample, rng):
     flip = bool(rng.integers(2))
     out = {}
     for k, v in sample.items():
-        if k == "pose":
+        if k not in IMAGE_MAPS and k not in COLUMN_TARGETS:  # pose, has: no columns
             out[k] = v
             continue
-        v = np.roll(v, shift, axis=1 if k in ("rgb", "depth", "bg", "ir", "bon") else 0)
+        v = np.roll(v, shift, axis=1 if k in IMAGE_MAPS else 0)
         if flip:
             # Column x maps to W-1-x: theta(x) = 2pi(x+0.5)/W - pi is odd about the centre.
-            v = v[:, ::-1] if k in ("rgb", "depth", "bg", "ir", "bon") else v[::-1]
+            v = v[:, ::-1] if k in IMAGE_MAPS else v[::-1]
         out[k] = np.ascontiguousarray(v)
     return out
 
@@ -123,11 +130,12 @@ class SynthDataset(torch.utils.data.Dataset):
 
 def to_tensors(s):
     return {
-        "rgb": torch.from_numpy(s["rgb"]).permute(2, 0, 1).float() / 255.0,
+        "rgb": torch.from_numpy(np.array(s["rgb"])).permute(2, 0, 1).float() / 255.0,
         "depth": torch.from_numpy(s["depth"]),
         "bg": torch.from_numpy(s["bg"]),
         "ir": torch.from_numpy(s["ir"]),
         "bon": torch.from_numpy(s["bon"]),
         "cor": torch.from_numpy(s["cor"]),
         "pose": torch.from_numpy(s["pose"]),
+        "has": torch.from_numpy(s["has"]),
     }

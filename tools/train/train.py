@@ -7,7 +7,11 @@
 The model is the project's PyTorch reference (tools/reference/pagcnet.py, matched to the
 official modules stage by stage), so the exported safetensors load in the engine unchanged.
 Data: pagc-synth samples, rendered on first use into the config's data folders (seed ranges in
-the config; the held-out evaluation seeds of docs/RESULTS.md are never used here).
+the config; the held-out evaluation seeds of docs/RESULTS.md are never used here), alone or mixed
+by weight with real datasets (`data.sources`, training_data.py; docs/TRAINING.md). Samples carry
+which targets they have and the losses skip the missing ones (losses.py). Augmentation
+(`augment`): roll + flip, and the photometric ops of photometric_augment.py; validation is never
+augmented.
 
 Schedule: the paper pre-trains the layout decoder first, then trains everything. Phase 1
 (layout_pretrain_frac of the budget) optimises the backbone + layout decoder on the layout loss
@@ -24,7 +28,10 @@ layout_pretrain_frac 0 (the layout decoder was pre-trained in the base run).
 
 Writes to --out: train_log.jsonl (one JSON object per logged step), checkpoint.pt (resumable
 with --resume), model.safetensors (F16, `pagc.config` + `pagc.training` metadata) at every
-checkpoint and at the end.
+checkpoint and at the end. --resume continues from checkpoint.pt: weights, Adam, step, time
+and the data stream's position (epoch, place in its shuffled order), so the batches and their
+augmentation are those the uninterrupted run would have drawn. --stop-at-step N ends a run
+early with a checkpoint (as an interruption would; the schedule still assumes the full budget).
 """
 import argparse
 import json
@@ -46,10 +53,12 @@ import hashlib  # noqa: E402
 
 import pagcnet  # noqa: E402
 import safetensors_io  # noqa: E402
+from batch_stream import BatchStream  # noqa: E402
+from checkpoint_validation import validate_exported  # noqa: E402
 from export_weights import export_safetensors  # noqa: E402
-from losses import total_loss  # noqa: E402
+from losses import target_masks, total_loss  # noqa: E402
 from model_init import build_model  # noqa: E402
-from synth_dataset import SynthDataset  # noqa: E402
+from training_data import MixedDataset, make_source  # noqa: E402
 
 
 def one_cycle(p, lr_max, warm=0.1, final_div=1e3, start_div=25.0):
@@ -78,15 +87,38 @@ def render_if_missing(synth, folder, seed, count, height):
                     "--height", str(height), "--quiet"], check=True)
 
 
-def batches(ds, batch, seed, device):
-    """Endless shuffled batches; a new augmentation draw every epoch."""
-    rng = np.random.default_rng(seed)
-    while True:
-        order = rng.permutation(len(ds))
-        for s in range(0, len(order) - batch + 1, batch):
-            items = [ds[int(i)] for i in order[s:s + batch]]
-            yield {k: torch.stack([it[k] for it in items]).to(device) for k in items[0]}
-        ds.epoch += 1
+# The batch count (losses.total_loss's n_<target>) each logged loss term depends on.
+TERM_TARGET = {"layout": "n_layout", "bon": "n_layout", "cor": "n_layout", "depth": "n_depth",
+               "seg": "n_bg", "pose": "n_pose"}
+
+
+def source_entries(data, key, synth_dir_key):
+    """The config's source list for training (key "sources") or validation ("val_sources");
+    without one, pagc-synth alone from the classic train_dir / val_dir."""
+    if data.get(key):
+        return data[key]
+    return [{"type": "pagc-synth", "dir": data[synth_dir_key], "weight": 1.0}]
+
+
+def build_dataset(entries, data, H, args, data_path, seed, train):
+    """Renders missing pagc-synth samples, opens every source, mixes them."""
+    sources, weights = [], []
+    for e in entries:
+        if e["type"] == "pagc-synth":
+            d = data_path(e["dir"])
+            # The classic folders keep their seed ranges in data; other pagc-synth entries
+            # name theirs (or must exist already).
+            seed_key = "train" if train else "val"
+            if "seed" in e or e["dir"] == data.get(f"{seed_key}_dir"):
+                render_if_missing(args.synth, d, e.get("seed", data.get(f"{seed_key}_seed")),
+                                  e.get("count", data.get(f"{seed_key}_count")), H)
+        sources.append(make_source(e, H, data_path))
+        weights.append(float(e.get("weight", 1.0)))
+    aug = args.augment if train else {}
+    return MixedDataset(sources, weights, seed=seed,
+                        epoch_size=data.get("epoch_size") if train else None,
+                        geometric=bool(aug.get("geometric", True)) if train else False,
+                        photometric=aug.get("photometric") if train else None)
 
 
 def init_weights(model, opt, path, device):
@@ -127,19 +159,33 @@ def init_weights(model, opt, path, device):
 @torch.no_grad()
 def validate(model, ds, device, batch=8):
     model.eval()
-    sums, n = {}, 0
+    sums, n_of = {}, {}
     for s in range(0, len(ds), batch):
         items = [ds[i] for i in range(s, min(s + batch, len(ds)))]
         b = {k: torch.stack([it[k] for it in items]).to(device) for k in items[0]}
         pred = model.predict(b["rgb"])
         _, parts = total_loss(pred, b)
-        err = (pred["pose"] - b["pose"]).abs().mean(0)
-        parts["hc_mae"], parts["hu_mae"] = float(err[0]), float(err[1])
+        has_pose = target_masks(b)["pose"]
+        counts = {k: parts.pop(k) for k in list(parts) if k.startswith("n_")}
+        if has_pose.any():
+            err = (pred["pose"] - b["pose"]).abs()[has_pose].sum(0)
+            for j, name in enumerate(("hc_mae", "hu_mae")):
+                sums[name] = sums.get(name, 0.0) + float(err[j])
+        # Each loss is a mean over the batch's samples with that target: weight it by them.
+        weight = {"layout": counts["n_layout"], "bon": counts["n_layout"],
+                  "cor": counts["n_layout"], "depth": counts["n_depth"],
+                  "seg": counts["n_bg"], "pose": counts["n_pose"]}
         for k, v in parts.items():
-            sums[k] = sums.get(k, 0.0) + v * len(items)
-        n += len(items)
+            w = weight.get(k, len(items))
+            sums[k] = sums.get(k, 0.0) + v * w
+            n_of[k] = n_of.get(k, 0) + w
+        for k, c in counts.items():
+            n_of[k] = n_of.get(k, 0) + c
+        n_of["hc_mae"] = n_of["hu_mae"] = n_of.get("hc_mae", 0) + int(has_pose.sum())
     model.train()
-    return {k: v / n for k, v in sums.items()}
+    out = {k: v / n_of[k] for k, v in sums.items() if n_of.get(k, 0) > 0}
+    out.update({k: n_of[k] for k in n_of if k.startswith("n_")})
+    return out
 
 
 def main():
@@ -154,6 +200,8 @@ def main():
     ap.add_argument("--synth", default=os.path.join(ROOT, "build", "bin", "pagc-synth"))
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--init-from", help="start from these weights (.safetensors or checkpoint.pt)")
+    ap.add_argument("--stop-at-step", type=int,
+                    help="end (with a checkpoint) at this step, the schedule unchanged")
     args = ap.parse_args()
     with open(args.config) as f:
         cfg = json.load(f)
@@ -166,12 +214,11 @@ def main():
     H = cfg["model"]["img_h"]
     def data_path(p):
         return p if os.path.isabs(p) else os.path.normpath(os.path.join(ROOT, p))
-    render_if_missing(args.synth, data_path(data["train_dir"]), data["train_seed"],
-                      data["train_count"], H)
-    render_if_missing(args.synth, data_path(data["val_dir"]), data["val_seed"],
-                      data["val_count"], H)
-    train_ds = SynthDataset(data_path(data["train_dir"]), augment_data=True, seed=tr["seed"])
-    val_ds = SynthDataset(data_path(data["val_dir"]), augment_data=False)
+    args.augment = cfg.get("augment", {})
+    train_ds = build_dataset(source_entries(data, "sources", "train_dir"), data, H, args,
+                             data_path, tr["seed"], train=True)
+    val_ds = build_dataset(source_entries(data, "val_sources", "val_dir"), data, H, args,
+                           data_path, 0, train=False)
 
     torch.manual_seed(tr["seed"])
     model = build_model(cfg["model"]).to(device)
@@ -179,6 +226,7 @@ def main():
     nparam = sum(p.numel() for p in model.parameters())
     opt = torch.optim.Adam(model.parameters(), lr=tr["lr"], weight_decay=tr.get("weight_decay", 0))
     step, elapsed0 = 0, 0.0
+    stream_state = {"epoch": 0, "pos": 0}
     ckpt_path = os.path.join(args.out, "checkpoint.pt")
     base = None
     init_from = args.init_from or (tr.get("init_from") and data_path(tr["init_from"]))
@@ -191,12 +239,17 @@ def main():
         model.load_state_dict(ck["model"])
         opt.load_state_dict(ck["opt"])
         step, elapsed0 = ck["step"], ck["elapsed"]
-        train_ds.epoch = ck.get("epoch", 0)
+        stream_state = ck.get("data", {"epoch": ck.get("epoch", 0), "pos": 0})
+        if "torch_rng" in ck:
+            torch.set_rng_state(ck["torch_rng"])
         base = ck.get("base")
         print(f"resumed at step {step}, {elapsed0 / 60:.1f} min", flush=True)
     log = open(os.path.join(args.out, "train_log.jsonl"), "a")
     header = {"event": "start", "device": device, "threads": args.threads, "params": nparam,
               "train_samples": len(train_ds), "val_samples": len(val_ds), "config": cfg,
+              "sources": [{"name": s.name, "samples": len(s), "weight": float(w)}
+                          for s, w in zip(train_ds.sources, train_ds.p)],
+              "resumed_at": step if args.resume else None,
               "budget": {"hours": args.hours, "steps": args.steps}, "torch": torch.__version__,
               "init_from": base}
     log.write(json.dumps(header) + "\n")
@@ -209,7 +262,7 @@ def main():
     last_ckpt = time.time()
     smooth = {}
     skipped = 0
-    it = batches(train_ds, tr["batch"], tr["seed"] + step, device)
+    it = BatchStream(train_ds, tr["batch"], tr["seed"], device, **stream_state)
 
     def progress():
         if args.steps is not None:  # --steps 0: evaluate and export the initial weights
@@ -218,7 +271,8 @@ def main():
 
     def save(final=False):
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "step": step,
-                    "elapsed": time.time() - t0, "epoch": train_ds.epoch, "base": base},
+                    "elapsed": time.time() - t0, "epoch": it.epoch, "data": it.state(),
+                    "torch_rng": torch.get_rng_state(), "base": base},
                    ckpt_path + ".tmp")
         os.replace(ckpt_path + ".tmp", ckpt_path)
         v = validate(model, val_ds, device)
@@ -229,16 +283,16 @@ def main():
             info["init_from"] = base
             info["total_steps"] = base["steps"] + step
             info["total_minutes"] = round(base["minutes"] + (time.time() - t0) / 60, 1)
-        export_safetensors(model, os.path.join(args.out, "model.safetensors"), info,
-                           dtype=cfg["export"]["dtype"])
+        model_path = os.path.join(args.out, "model.safetensors")
+        export_safetensors(model, model_path, info, dtype=cfg["export"]["dtype"])
         rec = {"event": "checkpoint", "step": step, "elapsed_s": round(time.time() - t0, 1),
-               "val": v}
+               "val": v, "exported_val": validate_exported(model_path, step, cfg, device)}
         log.write(json.dumps(rec) + "\n")
         log.flush()
         print(f"checkpoint step {step}: val " + " ".join(f"{k} {x:.4f}" for k, x in v.items()),
               flush=True)
 
-    while progress() < 1.0:
+    while progress() < 1.0 and (args.stop_at_step is None or step < args.stop_at_step):
         p = progress()
         layout_only = p < frac1
         phase_p = p / frac1 if layout_only else (p - frac1) / (1 - frac1)
@@ -266,14 +320,18 @@ def main():
             continue
         opt.step()
         step += 1
+        counts = {k: parts.pop(k) for k in list(parts) if k.startswith("n_")}
         for k, v in parts.items():
+            if counts.get(TERM_TARGET.get(k, ""), 1) == 0:
+                continue  # no sample of this batch had the target: 0 is not a measurement
             smooth[k] = v if k not in smooth else 0.95 * smooth[k] + 0.05 * v
         if step % tr["log_every"] == 0 or step == 1:
             rec = {"event": "step", "step": step, "elapsed_s": round(time.time() - t0, 1),
                    "phase": "layout" if layout_only else "joint", "lr": lr,
                    "step_s": round(time.time() - ts, 3),
                    "loss": {k: round(v, 5) for k, v in parts.items()},
-                   "loss_ema": {k: round(v, 5) for k, v in smooth.items()}}
+                   "loss_ema": {k: round(v, 5) for k, v in smooth.items()},
+                   "targets": counts}
             log.write(json.dumps(rec) + "\n")
             log.flush()
             print(f"step {step} {rec['phase']} {rec['elapsed_s'] / 60:.1f} min lr {lr:.2e} "
@@ -281,7 +339,7 @@ def main():
         if time.time() - last_ckpt > tr["checkpoint_minutes"] * 60:
             save()
             last_ckpt = time.time()
-    save(final=True)
+    save(final=progress() >= 1.0)
     log.write(json.dumps({"event": "end", "step": step,
                           "elapsed_s": round(time.time() - t0, 1)}) + "\n")
     log.close()
