@@ -63,6 +63,21 @@ foreach(SRC ${TEST_SOURCES})
   endif()
 endforeach()
 
+# The training code's Python tests (tools/train/tests/test_*.py), one CTest entry each
+# (train_<file>), run by /usr/bin/python3, the interpreter with torch (docs/TRAINING.md).
+# run_tests.py prints every skip's reason and exits 77 (reported as skipped) when every test of
+# the file skipped, e.g. without torch. Tests that render with pagc-synth find it through
+# PAGC_BINARY_DIR (built by the default target).
+file(GLOB TRAIN_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/train/tests/test_*.py)
+foreach(PY ${TRAIN_PY_TESTS})
+  get_filename_component(NAME ${PY} NAME_WE)
+  add_test(NAME train_${NAME}
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/train/tests/run_tests.py ${NAME}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(train_${NAME} PROPERTIES ENVIRONMENT "${PAGC_TEST_ENV}" TIMEOUT 600
+    SKIP_RETURN_CODE 77 LABELS train)
+endforeach()
+
 # test_install_consumer installs this build (so the binaries it installs must be built first) and
 # builds tests/consumer against the install with this build's cmake, generator and compiler.
 if(TARGET test_install_consumer)
