@@ -181,5 +181,25 @@ class Chain(unittest.TestCase):
             pa.photometric_augment(self.rgb, np.random.default_rng(0), {"sharpen": {"p": 1}})
 
 
+class ShippedConfigs(unittest.TestCase):
+    def test_every_config_augment_section_runs(self):
+        import glob
+        import json
+        import os
+        paths = sorted(glob.glob(os.path.join(fixtures.TRAIN_DIR, "config_*.json")))
+        self.assertGreaterEqual(len(paths), 3)
+        with_photometric = 0
+        rgb = np.random.default_rng(0).integers(0, 256, (H, W, 3), dtype=np.uint8)
+        for p in paths:
+            with open(p) as f:
+                ph = json.load(f).get("augment", {}).get("photometric")
+            if ph:
+                with_photometric += 1
+                on = {k: dict(v, p=1.0) for k, v in ph.items()}
+                out = pa.photometric_augment(rgb, np.random.default_rng(1), on)
+                self.assertEqual(out.shape, rgb.shape, p)
+        self.assertGreaterEqual(with_photometric, 2)  # config_transfer, config_mixed_example
+
+
 if __name__ == "__main__":
     unittest.main()

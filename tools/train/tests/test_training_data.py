@@ -92,6 +92,21 @@ class Mixing(unittest.TestCase):
 
 
 @require_torch
+class Configs(unittest.TestCase):
+    def test_example_config_names_known_source_types(self):
+        import json
+        import os
+        from training_data import make_source
+        with open(os.path.join(fx.TRAIN_DIR, "config_mixed_example.json")) as f:
+            data = json.load(f)["data"]
+        types = {e["type"] for e in data["sources"] + data["val_sources"]}
+        self.assertEqual(types, {"pagc-synth", "structured3d", "stanford2d3d", "matterport3d",
+                                 "zind", "matterport_layout"})
+        with self.assertRaisesRegex(ValueError, "unknown data source type"):
+            make_source({"type": "suncg"}, H, lambda p: p)
+
+
+@require_torch
 class Stream(unittest.TestCase):
     def test_restored_state_continues_exactly(self):
         from batch_stream import BatchStream
