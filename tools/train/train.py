@@ -209,6 +209,9 @@ def main():
         args.hours = cfg["train"]["hours"]
     torch.set_num_threads(args.threads)
     device = ("cuda" if torch.cuda.is_available() else "cpu") if args.device == "auto" else args.device
+    if device == "cuda" and not torch.cuda.is_available():
+        raise SystemExit("train: --device cuda, but this PyTorch sees no CUDA device "
+                         "(--device auto or cpu)")
     os.makedirs(args.out, exist_ok=True)
     tr, data = cfg["train"], cfg["data"]
     H = cfg["model"]["img_h"]
@@ -241,7 +244,7 @@ def main():
         step, elapsed0 = ck["step"], ck["elapsed"]
         stream_state = ck.get("data", {"epoch": ck.get("epoch", 0), "pos": 0})
         if "torch_rng" in ck:
-            torch.set_rng_state(ck["torch_rng"])
+            torch.set_rng_state(ck["torch_rng"].cpu())  # map_location moved it to the device
         base = ck.get("base")
         print(f"resumed at step {step}, {elapsed0 / 60:.1f} min", flush=True)
     log = open(os.path.join(args.out, "train_log.jsonl"), "a")
