@@ -50,6 +50,20 @@ def synth_binary():
     return None
 
 
+def require_synth(test):
+    """pagc-synth's path. Under ctest (PAGC_BINARY_DIR set) a missing binary fails the test
+    (the build should have made it); run by hand, the test skips and says why."""
+    synth = synth_binary()
+    if synth is not None:
+        return synth
+    why = ("no pagc-synth binary ($PAGC_SYNTH, $PAGC_BINARY_DIR/bin, build/bin): "
+           "cmake --build build --target pagc_synth")
+    if os.environ.get("PAGC_BINARY_DIR"):
+        test.fail(why)
+    print(f"{test.id()}: SKIPPED, {why}")
+    test.skipTest(why)
+
+
 def write_rgb(path, H, seed=0):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     rng = np.random.default_rng(seed)

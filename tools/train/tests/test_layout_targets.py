@@ -9,7 +9,7 @@ import unittest
 
 import numpy as np
 
-from fixtures import require_torch, synth_binary
+from fixtures import require_synth, require_torch
 
 
 @require_torch
@@ -17,10 +17,7 @@ class AgainstPagcSynth(unittest.TestCase):
     def test_layout_json_columns_and_corners(self):
         from layout_targets import corner_columns, layout_targets
         from synth_dataset import load_sample
-        synth = synth_binary()
-        if synth is None:
-            self.skipTest("no pagc-synth binary ($PAGC_SYNTH, $PAGC_BINARY_DIR/bin, build/bin): "
-                          "cmake --build build --target pagc_synth")
+        synth = require_synth(self)
         with tempfile.TemporaryDirectory() as tmp:
             for seed in (5, 11, 23):  # an L room (seed 5) and two others
                 out = os.path.join(tmp, str(seed))

@@ -74,10 +74,7 @@ class Mixing(unittest.TestCase):
         import subprocess
         from synth_dataset import SynthDataset
         from training_data import MixedDataset, SynthSource
-        synth = fx.synth_binary()
-        if synth is None:
-            print("test_pagc_synth_alone_matches_the_classic_dataset: SKIPPED, no pagc-synth")
-            self.skipTest("no pagc-synth binary")
+        synth = fx.require_synth(self)
         with tempfile.TemporaryDirectory() as d:
             subprocess.run([synth, "--out", d, "--seed", "5", "--count", "3", "--height", "32",
                             "--quiet"], check=True)
