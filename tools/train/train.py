@@ -118,7 +118,8 @@ def build_dataset(entries, data, H, args, data_path, seed, train):
     return MixedDataset(sources, weights, seed=seed,
                         epoch_size=data.get("epoch_size") if train else None,
                         geometric=bool(aug.get("geometric", True)) if train else False,
-                        photometric=aug.get("photometric") if train else None)
+                        photometric=aug.get("photometric") if train else None,
+                        in_order=not train)
 
 
 def init_weights(model, opt, path, device):

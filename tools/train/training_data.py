@@ -5,8 +5,9 @@ pagc-synth folders (SynthSource) and the real-dataset readers of datasets/. `mak
 one from a config entry (docs/TRAINING.md lists the types and their keys).
 
 MixedDataset item i of epoch e draws everything from numpy's Generator seeded with
-(seed, e, i): which source (by weight; a single source is walked in order instead, one pass per
-epoch), which sample of it, the roll and flip (synth_dataset.augment), then the photometric ops
+(seed, e, i): which source (by weight; a single source, or any set of sources with
+in_order=True as validation uses, is walked in order instead, every sample once per epoch),
+which sample of it, the roll and flip (synth_dataset.augment), then the photometric ops
 (photometric_augment.py). So the data of a run is fixed by its seed, and a resumed run that
 restores the epoch and its position in it sees exactly the batches the uninterrupted run would.
 """
@@ -69,10 +70,12 @@ def make_source(entry, height, resolve):
 class MixedDataset(torch.utils.data.Dataset):
     """sources, weights: as above. epoch_size: items per epoch (default: the sources' total).
     geometric: roll + flip; photometric: the photometric_augment config, or None (off; what
-    validation uses). cache: keep loaded samples in memory (decoding dominates otherwise)."""
+    validation uses). cache: keep loaded samples in memory (decoding dominates otherwise).
+    in_order: item i is the i-th sample of the sources one after the other (no weights, no
+    draw): what validation needs, every sample exactly once."""
 
     def __init__(self, sources, weights=None, seed=0, epoch_size=None, geometric=True,
-                 photometric=None, cache=True):
+                 photometric=None, cache=True, in_order=False):
         if not sources:
             raise ValueError("no data sources")
         self.sources = sources
@@ -81,7 +84,9 @@ class MixedDataset(torch.utils.data.Dataset):
             raise ValueError(f"source weights {list(w)} must be >= 0, one per source, not all 0")
         self.p = w / w.sum()
         self.seed = seed
-        self.size = int(epoch_size or sum(len(s) for s in sources))
+        self.in_order = in_order or len(sources) == 1
+        self.offsets = np.cumsum([0] + [len(s) for s in sources])
+        self.size = int(self.offsets[-1]) if in_order else int(epoch_size or self.offsets[-1])
         self.geometric, self.photometric = geometric, photometric
         self.cache = {} if cache else None
         self.epoch = 0
@@ -97,9 +102,11 @@ class MixedDataset(torch.utils.data.Dataset):
         return self.cache[(k, j)]
 
     def pick(self, i, rng):
-        """(source, sample) of item i: in order for one source, else drawn by weight."""
-        if len(self.sources) == 1:
-            return 0, i % len(self.sources[0])
+        """(source, sample) of item i: in order (one source, or in_order), else by weight."""
+        if self.in_order:
+            i %= int(self.offsets[-1])
+            k = int(np.searchsorted(self.offsets, i, side="right")) - 1
+            return k, i - int(self.offsets[k])
         k = int(rng.choice(len(self.sources), p=self.p))
         return k, int(rng.integers(len(self.sources[k])))
 

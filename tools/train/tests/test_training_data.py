@@ -61,6 +61,14 @@ class Mixing(unittest.TestCase):
         a.epoch = 1  # a new epoch draws anew
         self.assertFalse(all(bool((a[i]["rgb"] == b[i]["rgb"]).all()) for i in range(10)))
 
+    def test_in_order_visits_every_sample_once(self):
+        from training_data import MixedDataset
+        val = MixedDataset([FakeSource(1, 3), FakeSource(2, 2)], [5.0, 1.0], geometric=False,
+                           in_order=True, epoch_size=99)
+        self.assertEqual(len(val), 5)
+        self.assertEqual([int(val.sample(i)["depth"][0, 0]) for i in range(5)],
+                         [101, 102, 103, 201, 202])
+
     def test_validation_is_not_augmented(self):
         from training_data import MixedDataset
         src = FakeSource(1, 3)
