@@ -63,7 +63,6 @@ class MaskedLosses(unittest.TestCase):
         self.assertEqual(parts["n_depth"], B)
 
     def test_missing_targets_have_no_influence_and_normalise_by_present(self):
-        import torch
         from losses import total_loss
         # TARGETS order: depth, bg, ir, layout, pose. Samples 0, 1 depth-only; 2, 3 layout+pose.
         has = [[1, 0, 0, 0, 0], [1, 0, 0, 0, 0], [0, 0, 0, 1, 1], [0, 0, 0, 1, 1]]
