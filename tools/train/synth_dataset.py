@@ -47,8 +47,11 @@ def visible_corner_columns(corners):
 
 
 def corner_target(corner_x, width):
-    """0.96^d per column, d in 1024-wide pixels, wrap-aware."""
-    cols = np.arange(width, dtype=np.float64) + 0.5
+    """0.96^d per column, d in 1024-wide pixels, wrap-aware. Corner x and column x share one grid:
+    pixel x's centre is at x (docs/SYNTH.md: corners' x in [-1/2, W-1/2)). The first two default
+    models were trained with the columns at x + 1/2 (a half-pixel shift: the target peaked at
+    0.92 at 256 wide); fixed for the transfer training."""
+    cols = np.arange(width, dtype=np.float64)
     if corner_x.size == 0:
         return np.zeros(width, np.float32)
     d = np.abs(cols[:, None] - corner_x[None, :])
