@@ -123,6 +123,81 @@ def draw_top_view(path, plans, title):
     im.save(path)
 
 
+def validation_entries(data):
+    """(name, image, GT layout spec, h_GT or None, GT plan or None) of the validation set."""
+    tour = os.path.join(data, "zind_sample_tour_000")
+    if not os.path.isfile(os.path.join(tour, "zind_data.json")):
+        raise FileNotFoundError(f"no {tour}/zind_data.json (the validation set lives in ../shared/data)")
+    entries = []
+    for key, image, h_gt, plan in zind_panos(tour):
+        entries.append((f"zind {key}", image, f"{tour}/zind_data.json#{key}", h_gt, plan))
+    for room in MP3D_ROOMS:
+        d = os.path.join(data, room)
+        if os.path.isfile(os.path.join(d, "rgb.png")):
+            entries.append((room[:9], os.path.join(d, "rgb.png"), os.path.join(d, "layout_gt_mp3dlayout.json"), None, None))
+    return entries
+
+
+def evaluate(model, data, pagc, out, extra=(), baseline=True):
+    """Scores `model` with `pagc eval` (and the box baseline unless baseline=False). Returns the
+    per-image dicts, the summary and the entries."""
+    entries = validation_entries(data)
+    extra = list(extra)
+    os.makedirs(out, exist_ok=True)
+    model_list, box_list = [], []
+    for i, (name, image, layout, h_gt, _) in enumerate(entries):
+        w, h = image_size(image)
+        box = os.path.join(out, f"box_{i:02d}_{w}x{h}.txt")
+        with open(box, "w") as f:
+            f.write(box_corner_text(w, h))
+        cam = f" camera_height={h_gt:.6f}" if h_gt else ""
+        model_list.append(f"{image} - {layout}{cam}")
+        box_list.append(f"{image} - {layout} layout_prediction={box}")
+    for path, lines in (("model.list", model_list), ("box.list", box_list)):
+        with open(os.path.join(out, path), "w") as f:
+            f.write("\n".join(lines) + "\n")
+    model_rows = run_eval(pagc, model, os.path.join(out, "model.list"), os.path.join(out, "model.csv"), extra)
+    box_rows = (run_eval(pagc, model, os.path.join(out, "box.list"), os.path.join(out, "box.csv"), extra)
+                if baseline else [None] * len(model_rows))
+    per = []
+    for (name, image, _, h_gt, plan), m, b in zip(entries, model_rows, box_rows):
+        h_c = fnum(m["camera_height"])
+        per.append({
+            "name": name, "image": os.path.basename(image),
+            "corners_gt": int(m["layout_corners_gt"]), "corners": int(m["layout_corners"]),
+            "iou2d": fnum(m["layout_iou2d"]), "iou3d": fnum(m["layout_iou3d"]),
+            "box_iou2d": fnum(b["layout_iou2d"]) if b else float("nan"),
+            "box_iou3d": fnum(b["layout_iou3d"]) if b else float("nan"),
+            "h_c": h_c, "h_gt": h_gt,
+            "h_err": fnum(m["camera_height_abs_error"]) if h_gt else None,  # pagc eval's, as listed
+            "h_err_const": abs(CONSTANT_HEIGHT_M - h_gt) if h_gt else None,
+            "gt_plan": plan,
+        })
+    zind = [p for p in per if p["name"].startswith("zind")]
+    mp3d = [p for p in per if not p["name"].startswith("zind")]
+    mean = lambda xs: sum(xs) / len(xs) if xs else float("nan")
+    summary = {
+        "zind_iou3d": mean([p["iou3d"] for p in zind]), "zind_box_iou3d": mean([p["box_iou3d"] for p in zind]),
+        "zind_iou2d": mean([p["iou2d"] for p in zind]), "zind_box_iou2d": mean([p["box_iou2d"] for p in zind]),
+        "all_iou3d": mean([p["iou3d"] for p in per]), "all_box_iou3d": mean([p["box_iou3d"] for p in per]),
+        "zind_above_box": sum(p["iou3d"] > p["box_iou3d"] for p in zind) if baseline else None,
+        "zind_h_mae": mean([p["h_err"] for p in zind]), "zind_h_mae_const": mean([p["h_err_const"] for p in zind]),
+        "mp3d_iou3d": {p["name"]: p["iou3d"] for p in mp3d},
+        "corners_found_mean": mean([p["corners"] for p in per]), "corners_gt_mean": mean([p["corners_gt"] for p in per]),
+    }
+    return per, summary, entries
+
+
+def summary_line(per, s):
+    zind = sum(p["name"].startswith("zind") for p in per)
+    return (f"ZInD ({zind}): 3D IoU {s['zind_iou3d']:.4f} (box {s['zind_box_iou3d']:.4f}), "
+            f"above the box on {s['zind_above_box']}/{zind}; h_c MAE {s['zind_h_mae']:.4f} m "
+            f"(constant 1.5 m: {s['zind_h_mae_const']:.4f}); Matterport 3D IoU "
+            + ", ".join(f"{k} {v:.4f}" for k, v in s["mp3d_iou3d"].items())
+            + f"; all {len(per)}: 3D IoU {s['all_iou3d']:.4f}; corners found {s['corners_found_mean']:.1f} "
+            f"(GT {s['corners_gt_mean']:.1f})")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--model", default=os.path.join(ROOT, "models", "pagc-synth128.safetensors"))
@@ -134,63 +209,11 @@ def main():
     ap.add_argument("--json", help="also write the per-image numbers and means as JSON")
     ap.add_argument("extra", nargs="*", help="options passed to pagc eval (after --)")
     a = ap.parse_args()
-    tour = os.path.join(a.data, "zind_sample_tour_000")
-    if not os.path.isfile(os.path.join(tour, "zind_data.json")):
-        raise SystemExit(f"real_panoramas: no {tour}/zind_data.json (the validation set lives in ../shared/data)")
-    os.makedirs(a.out, exist_ok=True)
-    entries = []  # name, image, layout spec, h_gt or None, gt plan or None
-    for key, image, h_gt, plan in zind_panos(tour):
-        entries.append((f"zind {key}", image, f"{tour}/zind_data.json#{key}", h_gt, plan))
-    for room in MP3D_ROOMS:
-        d = os.path.join(a.data, room)
-        if os.path.isfile(os.path.join(d, "rgb.png")):
-            entries.append((room[:9], os.path.join(d, "rgb.png"), os.path.join(d, "layout_gt_mp3dlayout.json"), None, None))
-    model_list, box_list = [], []
-    for i, (name, image, layout, h_gt, _) in enumerate(entries):
-        w, h = image_size(image)
-        box = os.path.join(a.out, f"box_{i:02d}_{w}x{h}.txt")
-        with open(box, "w") as f:
-            f.write(box_corner_text(w, h))
-        cam = f" camera_height={h_gt:.6f}" if h_gt else ""
-        model_list.append(f"{image} - {layout}{cam}")
-        box_list.append(f"{image} - {layout} layout_prediction={box}")
-    for path, lines in (("model.list", model_list), ("box.list", box_list)):
-        with open(os.path.join(a.out, path), "w") as f:
-            f.write("\n".join(lines) + "\n")
-    model_rows = run_eval(a.pagc, a.model, os.path.join(a.out, "model.list"), os.path.join(a.out, "model.csv"), a.extra)
-    box_rows = run_eval(a.pagc, a.model, os.path.join(a.out, "box.list"), os.path.join(a.out, "box.csv"), a.extra)
-
-    per = []
-    for (name, image, _, h_gt, plan), m, b in zip(entries, model_rows, box_rows):
-        h_c = fnum(m["camera_height"])
-        per.append({
-            "name": name, "image": os.path.basename(image),
-            "corners_gt": int(m["layout_corners_gt"]), "corners": int(m["layout_corners"]),
-            "iou2d": fnum(m["layout_iou2d"]), "iou3d": fnum(m["layout_iou3d"]),
-            "box_iou2d": fnum(b["layout_iou2d"]), "box_iou3d": fnum(b["layout_iou3d"]),
-            "h_c": h_c, "h_gt": h_gt,
-            "h_err": abs(h_c - h_gt) if h_gt else None,
-            "h_err_const": abs(CONSTANT_HEIGHT_M - h_gt) if h_gt else None,
-            "gt_plan": plan,
-        })
-    zind = [p for p in per if p["name"].startswith("zind")]
-    mp3d = [p for p in per if not p["name"].startswith("zind")]
-    mean = lambda xs: sum(xs) / len(xs) if xs else float("nan")
-    summary = {
-        "zind_iou3d": mean([p["iou3d"] for p in zind]), "zind_box_iou3d": mean([p["box_iou3d"] for p in zind]),
-        "zind_iou2d": mean([p["iou2d"] for p in zind]), "zind_box_iou2d": mean([p["box_iou2d"] for p in zind]),
-        "all_iou3d": mean([p["iou3d"] for p in per]), "all_box_iou3d": mean([p["box_iou3d"] for p in per]),
-        "zind_above_box": sum(p["iou3d"] > p["box_iou3d"] for p in zind),
-        "zind_h_mae": mean([p["h_err"] for p in zind]), "zind_h_mae_const": mean([p["h_err_const"] for p in zind]),
-        "mp3d_iou3d": {p["name"]: p["iou3d"] for p in mp3d},
-        "corners_found_mean": mean([p["corners"] for p in per]), "corners_gt_mean": mean([p["corners_gt"] for p in per]),
-    }
-    print(f"ZInD ({len(zind)}): 3D IoU {summary['zind_iou3d']:.4f} (box {summary['zind_box_iou3d']:.4f}), "
-          f"above the box on {summary['zind_above_box']}/{len(zind)}; h_c MAE {summary['zind_h_mae']:.4f} m "
-          f"(constant 1.5 m: {summary['zind_h_mae_const']:.4f}); Matterport 3D IoU "
-          + ", ".join(f"{k} {v:.4f}" for k, v in summary["mp3d_iou3d"].items())
-          + f"; all {len(per)}: 3D IoU {summary['all_iou3d']:.4f}; corners found {summary['corners_found_mean']:.1f} "
-          f"(GT {summary['corners_gt_mean']:.1f})")
+    try:
+        per, summary, entries = evaluate(a.model, a.data, a.pagc, a.out, a.extra)
+    except FileNotFoundError as e:
+        raise SystemExit(f"real_panoramas: {e}")
+    print(summary_line(per, summary))
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"per_image": [{k: v for k, v in p.items() if k != "gt_plan"} for p in per],
