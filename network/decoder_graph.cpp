@@ -26,14 +26,14 @@ Id ehc(GraphBuilder& b, const ModelConfig& cfg, const std::string& p, const std:
     const int64_t h = H / 4 >> i, w = L >> i, s = int64_t(1) << i;
     const std::string br = p + ".decoder.ghc_lst." + std::to_string(i);
     const Id a = g.add_tensor(br + ".a", {h, w, q});
-    b.conv2d_bn(br + ".0.1", br + ".1", pools[i], a, h, w, c, q, 3, 1, 1, true, Activation::Relu);
+    b.conv2d_bn(br + ".0.1", br + ".1", pools[i], a, {h, w, c, q, 3, 1, 1}, ConvOptions::circular(Activation::Relu));
     Id u = a;
     if (s > 1) {
       u = g.add_tensor(br + ".up", {h, L, q});
       b.pano_upsample_w(br + ".up", a, u, h, w, q, s);
     }
     const Id c2 = g.add_tensor(br + ".b", {h, L, q});
-    b.conv2d_bn(br + ".4.1", br + ".5", u, c2, h, L, q, q, 3, 1, 1, true, Activation::Relu);
+    b.conv2d_bn(br + ".4.1", br + ".5", u, c2, {h, L, q, q, 3, 1, 1}, ConvOptions::circular(Activation::Relu));
     b.height_collapse(br + ".7", c2, cat, h, L, q, total, offset);
     b.stage_slice(p + "_ehc_branch" + std::to_string(i), cat, offset, q);
     offset += q;
@@ -79,8 +79,10 @@ Id build_layout_decoder(GraphBuilder& b, const ModelConfig& cfg, const std::vect
   const Id up = g.add_tensor("layout.up4", {1, W, D});
   b.pano_upsample_w("layout.emb_shared_latent.0", x, up, 1, L, D, 4);
   const Id lat = g.add_tensor("layout.latent", {1, W, kLayoutLatent});
-  b.conv2d_bn("layout.emb_shared_latent.1.1", "layout.emb_shared_latent.2", up, lat, 1, W, D, kLayoutLatent, 3, 1,
-              1, true, Activation::Relu, /*kh=*/1);
+  ConvOptions row = ConvOptions::circular(Activation::Relu);
+  row.kernel_h = 1;  // a Conv1d along the width
+  b.conv2d_bn("layout.emb_shared_latent.1.1", "layout.emb_shared_latent.2", up, lat, {1, W, D, kLayoutLatent, 3, 1, 1},
+              row);
   b.stage("layout_upsample1d", lat);
   // pred_cor and pred_bon (Conv1d k1) as one GEMM: rows [corner, φ_c, φ_f].
   const Id out = g.add_tensor("layout", {W, 3});
@@ -101,9 +103,9 @@ Id build_pose_decoder(GraphBuilder& b, const ModelConfig& cfg, const std::vector
   b.mean_rows("pose.mean", x, pooled, L, D);
   b.stage("pose_pooled", pooled);
   const Id hid = g.add_tensor("pose.hidden", {1, cfg.pose_hidden});
-  b.linear("pose.head.0", pooled, hid, 1, D, cfg.pose_hidden, Activation::Relu);
+  b.linear("pose.head.0", pooled, hid, {1, D, cfg.pose_hidden}, {Activation::Relu});
   const Id out = g.add_tensor("pose", {1, 2});
-  b.linear("pose.head.2", hid, out, 1, cfg.pose_hidden, 2, Activation::None);
+  b.linear("pose.head.2", hid, out, {1, cfg.pose_hidden, 2});
   g.keep(out);
   return out;
 }

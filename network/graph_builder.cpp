@@ -57,42 +57,42 @@ void GraphBuilder::stage(const std::string& name, Id t, int64_t offset, int64_t 
   stages_[name] = snap;
 }
 
-void GraphBuilder::gemm(const std::string& name, const Tensor& w, const Tensor* bias, Id x, Id y, int64_t rows,
-                        int64_t K, int64_t Nout, ops::Activation act, Id residual, int64_t out_ldc,
-                        int64_t out_offset, int64_t in_ld, int64_t in_offset, const Tensor* residual_tensor,
-                        HostFn host_w, HostFn host_b, HostFn host_residual) {
+void GraphBuilder::gemm(const std::string& name, Id x, Id y, const GemmShape& shape, const GemmTensors& t,
+                        const GemmOptions& o) {
+  const int64_t rows = shape.rows, Nout = shape.Nout;
+  const Id residual = o.residual;
   ops::Gemm::Params p;
   p.M = rows;
   p.N = Nout;
-  p.K = K;
-  p.lda = in_ld;
-  p.a_offset = in_offset;
-  p.ldc = out_ldc;
-  p.c_offset = out_offset;
-  p.act = act;
-  p.bias = bias != nullptr;
-  p.residual = residual >= 0 || residual_tensor;
+  p.K = shape.K;
+  p.lda = o.in.ld;
+  p.a_offset = o.in.offset;
+  p.ldc = o.out.ld;
+  p.c_offset = o.out.offset;
+  p.act = o.act;
+  p.bias = t.bias != nullptr;
+  p.residual = residual >= 0 || t.residual;
   if (residual >= 0) p.ldr = graph_.tensor(residual).shape.back();
-  if (residual_tensor) p.ldr = Nout;
+  if (t.residual) p.ldr = Nout;
   ops::Gemm op(ctx_, p);
   flops_ += op.flops();
-  const Tensor wt = w;
-  const bool has_bias = bias != nullptr;
-  const Tensor bt = has_bias ? *bias : Tensor{};
-  const Tensor rt = residual_tensor ? *residual_tensor : Tensor{};
+  const Tensor wt = *t.weight;
+  const bool has_bias = t.bias != nullptr;
+  const Tensor bt = has_bias ? *t.bias : Tensor{};
+  const Tensor rt = t.residual ? *t.residual : Tensor{};
   std::vector<Id> uses = {x, y};
   if (residual >= 0) uses.push_back(residual);
   NodeCheck check;
-  if (host_w && (!has_bias || host_b) && (!residual_tensor || host_residual)) {
+  if (t.host_weight && (!has_bias || t.host_bias) && (!t.residual || t.host_residual)) {
     check.op = "gemm";
     check.inputs = {x};
     if (residual >= 0) check.inputs.push_back(residual);
-    check.outputs = {{y, out_ldc ? out_ldc : Nout, out_offset, Nout, rows}};
-    check.expected = [p, residual, host_w, host_b, host_residual](const NodeCheck::Buffers& in,
-                                                                   NodeCheck::Buffers& out) {
+    check.outputs = {{y, o.out.ld ? o.out.ld : Nout, o.out.offset, Nout, rows}};
+    check.expected = [p, residual, host_w = t.host_weight, host_b = t.host_bias, host_r = t.host_residual](
+                         const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
       const std::vector<float> w = host_w(), b = host_b ? host_b() : std::vector<float>{};
-      const std::vector<float> r = host_residual ? host_residual() : std::vector<float>{};
-      const std::vector<float>* res = residual >= 0 ? &in[1] : (host_residual ? &r : nullptr);
+      const std::vector<float> r = host_r ? host_r() : std::vector<float>{};
+      const std::vector<float>* res = residual >= 0 ? &in[1] : (host_r ? &r : nullptr);
       ops::Gemm::reference(p, in[0], w, p.bias ? &b : nullptr, res, out[0]);
     };
   }
@@ -103,17 +103,19 @@ void GraphBuilder::gemm(const std::string& name, const Tensor& w, const Tensor* 
   }, std::move(check));
 }
 
-void GraphBuilder::linear(const std::string& prefix, Id x, Id y, int64_t rows, int64_t K, int64_t Nout,
-                          ops::Activation act, Id residual, int64_t out_ldc, int64_t out_offset, int64_t in_ld,
-                          int64_t in_offset) {
+void GraphBuilder::linear(const std::string& prefix, Id x, Id y, const GemmShape& shape, const GemmOptions& o) {
   const Tensor& w = weight(prefix + ".weight");
-  if (w.numel() != Nout * K)
+  if (w.numel() != shape.Nout * shape.K)
     throw Error(ErrorKind::Internal, prefix + ".weight has " + w.shape_str() + ", graph expects [" +
-                                         std::to_string(Nout) + "," + std::to_string(K) + "]");
-  const bool has_bias = host_.has(prefix + ".bias");
-  const Tensor* b = has_bias ? &weight(prefix + ".bias") : nullptr;
-  gemm(prefix, w, b, x, y, rows, K, Nout, act, residual, out_ldc, out_offset, in_ld, in_offset, nullptr,
-       host_fn(prefix + ".weight"), has_bias ? host_fn(prefix + ".bias") : HostFn{});
+                                         std::to_string(shape.Nout) + "," + std::to_string(shape.K) + "]");
+  GemmTensors t;
+  t.weight = &w;
+  t.host_weight = host_fn(prefix + ".weight");
+  if (host_.has(prefix + ".bias")) {
+    t.bias = &weight(prefix + ".bias");
+    t.host_bias = host_fn(prefix + ".bias");
+  }
+  gemm(prefix, x, y, shape, t, o);
 }
 
 void GraphBuilder::linear_concat(const std::string& name, const std::vector<std::string>& prefixes, Id x, Id y,
@@ -123,7 +125,12 @@ void GraphBuilder::linear_concat(const std::string& name, const std::vector<std:
   const HostFn host_w = stacked(host_, prefixes, ".weight"), host_b = stacked(host_, prefixes, ".bias");
   const Tensor& w = derived(name + ".weight", {n, K}, host_w);
   const Tensor& b = derived(name + ".bias", {n}, host_b);
-  gemm(name, w, &b, x, y, rows, K, n, ops::Activation::None, -1, 0, 0, 0, 0, nullptr, host_w, host_b);
+  GemmTensors t;
+  t.weight = &w;
+  t.bias = &b;
+  t.host_weight = host_w;
+  t.host_bias = host_b;
+  gemm(name, x, y, {rows, K, n}, t);
 }
 
 void GraphBuilder::layer_norm(const std::string& prefix, Id x, Id y, int64_t rows, int64_t C) {

@@ -14,6 +14,7 @@
 #include "engine/context.h"
 #include "ops/op_util.h"
 #include "network/graph.h"
+#include "network/graph_node_specs.h"
 #include "network/weights/weight_store.h"
 
 namespace pagc {
@@ -47,20 +48,13 @@ class GraphBuilder {
   }
 
   // y = act(x·Wᵀ + b) (+ residual), weights `<prefix>.weight` [Nout, K] and `<prefix>.bias`.
-  // out_ldc/out_offset write into a channel slice of a wider output.
-  void linear(const std::string& prefix, Id x, Id y, int64_t rows, int64_t K, int64_t Nout,
-              ops::Activation act = ops::Activation::None, Id residual = -1, int64_t out_ldc = 0,
-              int64_t out_offset = 0, int64_t in_ld = 0, int64_t in_offset = 0);
+  void linear(const std::string& prefix, Id x, Id y, const GemmShape& shape, const GemmOptions& options = {});
   // One GEMM over the row-concatenation of several linears' weights and biases.
   void linear_concat(const std::string& name, const std::vector<std::string>& prefixes, Id x, Id y, int64_t rows,
                      int64_t K);
-  // A linear whose weight/bias are given tensors (already derived). host_*: their host copies
-  // ([Nout, K], [Nout], and the residual tensor's) for the check; without host_w the node is
-  // unchecked.
-  void gemm(const std::string& name, const Tensor& w, const Tensor* bias, Id x, Id y, int64_t rows, int64_t K,
-            int64_t Nout, ops::Activation act, Id residual = -1, int64_t out_ldc = 0, int64_t out_offset = 0,
-            int64_t in_ld = 0, int64_t in_offset = 0, const Tensor* residual_tensor = nullptr, HostFn host_w = {},
-            HostFn host_b = {}, HostFn host_residual = {});
+  // A GEMM whose weight/bias are derived tensors (GemmTensors: with their host copies for the check).
+  void gemm(const std::string& name, Id x, Id y, const GemmShape& shape, const GemmTensors& tensors,
+            const GemmOptions& options = {});
   void layer_norm(const std::string& prefix, Id x, Id y, int64_t rows, int64_t C);
   void sampling_attention(const std::string& prefix, Id v, Id offsets_logits, Id out, int64_t H, int64_t W,
                           int64_t C, int64_t heads);
@@ -69,18 +63,11 @@ class GraphBuilder {
   void copy_channels(const std::string& name, Id src, Id dst, int64_t rows, int64_t channels, int64_t src_ld,
                      int64_t src_offset, int64_t dst_ld, int64_t dst_offset);
 
-  // Conv2d on token-major maps. pad: same padding on both axes; circular_w: W wraps (H zero).
-  void conv2d(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin, int64_t Cout, int64_t k,
-              int64_t stride, int64_t pad, bool circular_w, ops::Activation act);
-  // Same, reading a channel slice of a wider input.
-  void conv2d_strided_input(const std::string& prefix, Id x, int64_t in_ld, int64_t in_offset, Id y, int64_t H,
-                            int64_t W, int64_t Cin, int64_t Cout, int64_t k, int64_t stride, int64_t pad,
-                            bool circular_w, ops::Activation act);
+  // Conv2d on token-major maps, weights `<prefix>.weight` (and `.bias`).
+  void conv2d(const std::string& prefix, Id x, Id y, const ConvShape& shape, const ConvOptions& options = {});
   // Conv (no bias or with bias) followed by an eval BatchNorm `<bn_prefix>`, folded at load.
-  void conv2d_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y, int64_t H, int64_t W,
-                 int64_t Cin, int64_t Cout, int64_t k, int64_t stride, int64_t pad, bool circular_w,
-                 ops::Activation act, int64_t kh_override = 0, int64_t groups = 1, int64_t out_ldc = 0,
-                 int64_t out_offset = 0);
+  void conv2d_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y, const ConvShape& shape,
+                 const ConvOptions& options = {});
   // 3×3 zero-padded conv of the nearest ×upsample of x (never materialised); optional BN fold.
   void conv2d_upsampled(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin, int64_t Cout,
                         int64_t upsample, ops::Activation act, const std::string& bn_prefix = "");

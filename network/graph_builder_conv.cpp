@@ -102,36 +102,34 @@ static void add_conv_node(GraphBuilder& b, const std::string& name, const std::s
   }, std::move(check));
 }
 
-void GraphBuilder::conv2d(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin, int64_t Cout,
-                          int64_t k, int64_t stride, int64_t pad, bool circular_w, ops::Activation act) {
-  add_conv_node(*this, prefix, prefix, "", x, y, {H, W, Cin, Cout, k, k, stride, pad, pad, circular_w, act});
+namespace {
+
+ConvSpec spec_of(const ConvShape& s, const ConvOptions& o) {
+  const int64_t kh = o.kernel_h ? o.kernel_h : s.kernel;
+  ConvSpec c{s.H, s.W, s.Cin, s.Cout, kh, s.kernel, s.stride, o.kernel_h == 1 ? 0 : s.pad, s.pad, o.circular_w, o.act};
+  c.groups = o.groups;
+  c.ldi = o.in.ld;
+  c.in_offset = o.in.offset;
+  c.ldc = o.out.ld;
+  c.c_offset = o.out.offset;
+  return c;
+}
+
+}  // namespace
+
+void GraphBuilder::conv2d(const std::string& prefix, Id x, Id y, const ConvShape& shape, const ConvOptions& options) {
+  add_conv_node(*this, prefix, prefix, "", x, y, spec_of(shape, options));
+}
+
+void GraphBuilder::conv2d_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y,
+                             const ConvShape& shape, const ConvOptions& options) {
+  add_conv_node(*this, prefix, prefix, bn_prefix, x, y, spec_of(shape, options));
 }
 
 void GraphBuilder::conv2d_upsampled(const std::string& prefix, Id x, Id y, int64_t H, int64_t W, int64_t Cin,
                                     int64_t Cout, int64_t upsample, ops::Activation act, const std::string& bn_prefix) {
   ConvSpec s{H, W, Cin, Cout, 3, 3, 1, 1, 1, false, act};
   s.upsample = upsample;
-  add_conv_node(*this, prefix, prefix, bn_prefix, x, y, s);
-}
-
-void GraphBuilder::conv2d_strided_input(const std::string& prefix, Id x, int64_t in_ld, int64_t in_offset, Id y,
-                                        int64_t H, int64_t W, int64_t Cin, int64_t Cout, int64_t k, int64_t stride,
-                                        int64_t pad, bool circular_w, ops::Activation act) {
-  ConvSpec s{H, W, Cin, Cout, k, k, stride, pad, pad, circular_w, act};
-  s.ldi = in_ld;
-  s.in_offset = in_offset;
-  add_conv_node(*this, prefix, prefix, "", x, y, s);
-}
-
-void GraphBuilder::conv2d_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y, int64_t H,
-                             int64_t W, int64_t Cin, int64_t Cout, int64_t k, int64_t stride, int64_t pad,
-                             bool circular_w, ops::Activation act, int64_t kh_override, int64_t groups,
-                             int64_t out_ldc, int64_t out_offset) {
-  const int64_t kh = kh_override ? kh_override : k;
-  ConvSpec s{H, W, Cin, Cout, kh, k, stride, kh_override == 1 ? 0 : pad, pad, circular_w, act};
-  s.groups = groups;
-  s.ldc = out_ldc;
-  s.c_offset = out_offset;
   add_conv_node(*this, prefix, prefix, bn_prefix, x, y, s);
 }
 

@@ -116,8 +116,16 @@ void GraphBuilder::linear_bn(const std::string& prefix, const std::string& bn_pr
   };
   const Tensor& w = derived(prefix + ".folded_weight", {Nout, K}, [&] { return fold().weight; });
   const Tensor& b = derived(prefix + ".folded_bias", {Nout}, [&] { return fold().bias; });
-  gemm(prefix, w, &b, x, y, rows, K, Nout, act, -1, 0, 0, 0, 0, residual, [fold] { return fold().weight; },
-       [fold] { return fold().bias; }, std::move(residual_host));
+  GemmTensors t;
+  t.weight = &w;
+  t.bias = &b;
+  t.residual = residual;
+  t.host_weight = [fold] { return fold().weight; };
+  t.host_bias = [fold] { return fold().bias; };
+  t.host_residual = std::move(residual_host);
+  GemmOptions o;
+  o.act = act;
+  gemm(prefix, x, y, {rows, K, Nout}, t, o);
 }
 
 void GraphBuilder::conv1x1_concat(const std::string& name, const std::vector<std::string>& prefixes, Id x, Id y,
@@ -153,8 +161,12 @@ void GraphBuilder::conv1x1_concat(const std::string& name, const std::vector<std
   const Tensor& w = derived(name + ".weight", {n, K}, host_w);
   const Tensor* b = nullptr;
   if (any_bias) b = &derived(name + ".bias", {n}, host_b);
-  gemm(name, w, b, x, y, rows, K, n, ops::Activation::None, -1, 0, 0, 0, 0, nullptr, host_w,
-       any_bias ? HostFn(host_b) : HostFn{});
+  GemmTensors t;
+  t.weight = &w;
+  t.bias = b;
+  t.host_weight = host_w;
+  if (any_bias) t.host_bias = host_b;
+  gemm(name, x, y, {rows, K, n}, t);
 }
 
 }  // namespace pagc

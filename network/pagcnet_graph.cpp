@@ -32,38 +32,43 @@ void panoformer_block(GraphBuilder& b, const std::string& p, Id in, Id x, int64_
   const Id n1 = g.add_tensor(p + ".norm1", {H, W, C});
   b.layer_norm(p + ".norm1", in, n1, N, C);
   const Id q = g.add_tensor(p + ".q", {N, C});
-  b.linear(p + ".dattn.q_proj", n1, q, N, C, C);
+  b.linear(p + ".dattn.q_proj", n1, q, {N, C, C});
   // offset_proj and A_proj read the same q: one GEMM over their concatenated weights.
   const Id oa = g.add_tensor(p + ".offA", {N, 27 * M});
   b.linear_concat(p + ".dattn.offA", {p + ".dattn.offset_proj", p + ".dattn.A_proj"}, q, oa, N, C);
   const Id v = g.add_tensor(p + ".v", {H, W, C});
-  b.linear(p + ".dattn.k_proj", n1, v, N, C, C);
+  b.linear(p + ".dattn.k_proj", n1, v, {N, C, C});
   const Id s = g.add_tensor(p + ".sampled", {H, W, C});
   b.sampling_attention(p + ".dattn", v, oa, s, H, W, C, M);
   if (taps) {
     // The golden tests compare the PSA output itself: keep it separate from the residual add.
     const Id a = g.add_tensor(p + ".psa", {H, W, C});
-    b.linear(p + ".dattn.wm_proj", s, a, N, C, C);
+    b.linear(p + ".dattn.wm_proj", s, a, {N, C, C});
     b.add(p + ".residual1", in, a, x);
     b.stage("enc0_blk0_norm1", n1);
     b.stage("enc0_blk0_psa", a);
   } else {
-    b.linear(p + ".dattn.wm_proj", s, x, N, C, C, Activation::None, in);  // x = in + wm_proj(s)
+    GemmOptions plus_in;
+    plus_in.residual = in;
+    b.linear(p + ".dattn.wm_proj", s, x, {N, C, C}, plus_in);  // x = in + wm_proj(s)
   }
   const Id n2 = g.add_tensor(p + ".norm2", {H, W, C});
   b.layer_norm(p + ".norm2", x, n2, N, C);
   const Id h1 = g.add_tensor(p + ".mlp.h1", {H, W, hidden});
-  b.linear(p + ".mlp.linear1.0", n2, h1, N, C, hidden, Activation::Gelu);
+  b.linear(p + ".mlp.linear1.0", n2, h1, {N, C, hidden}, {Activation::Gelu});
   const Id h2 = g.add_tensor(p + ".mlp.h2", {H, W, hidden});
   b.depthwise3x3(p + ".mlp.dwconv.0", h1, h2, H, W, hidden, Activation::Gelu);
   if (taps) {
     const Id f = g.add_tensor(p + ".leff", {H, W, C});
-    b.linear(p + ".mlp.linear2.0", h2, f, N, hidden, C);
+    b.linear(p + ".mlp.linear2.0", h2, f, {N, hidden, C});
     b.add(p + ".residual2", x, f, out == x ? x : out, out_ldc, out_offset);
     b.stage("enc0_blk0_norm2", n2);
     b.stage("enc0_blk0_leff", f);
   } else {
-    b.linear(p + ".mlp.linear2.0", h2, out, N, hidden, C, Activation::None, x, out_ldc, out_offset);
+    GemmOptions into;
+    into.residual = x;
+    into.out = {out_ldc, out_offset};
+    b.linear(p + ".mlp.linear2.0", h2, out, {N, hidden, C}, into);
   }
   if (taps) b.stage("enc0_blk0_out", out, out_offset, C);
 }
@@ -84,7 +89,7 @@ std::unique_ptr<PagcnetGraph> build_pagcnet_graph(Context& ctx, const ModelConfi
   g.mark_input(out->input);
   int64_t h = H / 2, w = H;
   Id x = g.add_tensor("input_proj", {h, w, C});
-  b.conv2d("input_proj.proj.0", out->input, x, H, 2 * H, 3, C, 3, 2, 1, /*circular_w=*/true, Activation::Gelu);
+  b.conv2d("input_proj.proj.0", out->input, x, {H, 2 * H, 3, C, 3, 2, 1}, ConvOptions::circular(Activation::Gelu));
   b.stage("input_proj", x);
 
   // Encoder: stage i works at C·2^i channels; its output is both the skip (second half of the
@@ -107,8 +112,9 @@ std::unique_ptr<PagcnetGraph> build_pagcnet_graph(Context& ctx, const ModelConfi
     if (cfg.depths[i] == 0) b.copy_channels(name + ".skip", x, concat[i], h * w, c, c, 0, 2 * c, c);
     b.stage_slice(name, concat[i], c, c);  // the skip half is the stage output
     const Id pool = g.add_tensor("dowsample_" + std::to_string(i), {h / 2, w / 2, 2 * c});
-    b.conv2d_strided_input("dowsample_" + std::to_string(i) + ".conv.0", concat[i], 2 * c, c, pool, h, w, c, 2 * c,
-                           4, 2, 1, true, Activation::None);
+    ConvOptions down = ConvOptions::circular(Activation::None);
+    down.in = {2 * c, c};  // the second half of the concatenated [skip, stage] map
+    b.conv2d("dowsample_" + std::to_string(i) + ".conv.0", concat[i], pool, {h, w, c, 2 * c, 4, 2, 1}, down);
     b.stage("dowsample_" + std::to_string(i), pool);
     pools[i] = pool;
     x = pool;
@@ -157,7 +163,7 @@ std::unique_ptr<PagcnetGraph> build_pagcnet_graph(Context& ctx, const ModelConfi
       const Id t = g.add_tensor(p + ".hidden", {H, 2 * H, c2});
       b.conv2d_upsampled(p + ".proj.0", x, t, h, w, c2, c2, 2, Activation::Relu, p + ".proj.1");
       const Id logit = g.add_tensor(p, {H, 2 * H, 1});
-      b.conv2d(p + ".proj.3", t, logit, H, 2 * H, c2, 1, 3, 1, 1, false, Activation::None);
+      b.conv2d(p + ".proj.3", t, logit, {H, 2 * H, c2, 1, 3, 1, 1});
       g.keep(logit);
       (p == "seg_bg" ? out->seg_bg : out->seg_ir) = logit;
     }
