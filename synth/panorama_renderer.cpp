@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "panorama/geometry/conventions.h"
 #include "synth/procedural_noise.h"
+#include "synth/realistic_shading.h"
 #include "synth/surface_shading.h"
 
 namespace pagc::synth {
@@ -30,6 +31,9 @@ RenderedPanorama render_panorama(const SynthScene& scene, const RenderOptions& o
   r.label.resize(count);
   r.source.resize(count);
   r.background.resize(count);
+  r.linear.resize(3 * count);
+  const bool realistic = scene.style == SynthStyle::Realistic;
+  const RealisticExposure exposure = realistic ? realistic_exposure(scene) : RealisticExposure{};
   const uint64_t dither_seed = scene.seed * 0x2545F4914F6CDD1DULL + 0x5851F42D4C957F2DULL;
   std::vector<double> theta(w), phi(h);
   for (int x = 0; x < w; ++x) theta[x] = geometry::longitude(x, w);
@@ -43,17 +47,24 @@ RenderedPanorama render_panorama(const SynthScene& scene, const RenderOptions& o
       r.source[i] = centre.source;
       r.background[i] = centre.background() ? 1 : 0;
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      PixelSample ps{dither_seed ^ (static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ULL), 0, n * n};
+      auto shade = [&](const SceneHit& hit, double th, double ph) {
+        const Eigen::Vector3d d = geometry::ray_direction(th, ph);
+        return realistic ? shade_realistic(scene, exposure, hit, d, ps) : shade_hit(scene, hit, d);
+      };
       if (n == 1) {
-        c = shade_hit(scene, centre, geometry::ray_direction(theta[x], phi[y]));
+        c = shade(centre, theta[x], phi[y]);
       } else {
         for (int sy = 0; sy < n; ++sy)
           for (int sx = 0; sx < n; ++sx) {
             const double th = geometry::longitude(x + (sx + 0.5) / n - 0.5, w);
             const double ph = geometry::latitude(y + (sy + 0.5) / n - 0.5, h);
-            c += shade_hit(scene, cast_scene_ray(scene, th, ph), geometry::ray_direction(th, ph));
+            ps.index = sy * n + sx;
+            c += shade(cast_scene_ray(scene, th, ph), th, ph);
           }
         c /= static_cast<double>(n * n);
       }
+      for (int k = 0; k < 3; ++k) r.linear[3 * i + k] = static_cast<float>(c[k]);
       const double dither = 3.0 * (lattice_hash(x, y, 0, dither_seed) - 0.5);
       for (int k = 0; k < 3; ++k) {
         const double v = 255.0 * std::pow(std::clamp(c[k], 0.0, 1.0), 1.0 / 2.2) + dither;

@@ -5,6 +5,9 @@
 // φ(y) = π(y+½)/H − π/2, so they are exact at the pixel the GT refers to. The colour averages
 // rgb_samples² rays on a stratified grid inside the pixel (offsets (i+½)/n − ½) in linear RGB,
 // then applies the sRGB-like gamma 1/2.2 and a ±1.5-level dither hashed from (seed, x, y).
+// The scene's style picks the shading: plain (surface_shading.h) or realistic (realistic_shading.h:
+// area lights, soft shadows, occlusion). The linear average is kept too (`linear`), unclipped, for
+// a camera model applied later.
 #include <cstdint>
 #include <vector>
 
@@ -21,7 +24,8 @@ struct RenderOptions {
 
 struct RenderedPanorama {
   int width = 0, height = 0;
-  RgbImage rgb;
+  RgbImage rgb;                       // 8-bit: gamma 1/2.2 of the clipped linear colour, dithered
+  std::vector<float> linear;          // H×W×3 linear RGB before the gamma, about [0, 1], highlights above
   std::vector<double> depth;          // H×W, Euclidean range at the pixel centre, metres
   std::vector<SurfaceClass> label;    // H×W
   std::vector<HitSource> source;      // H×W

@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "synth/manhattan_plan.h"
+#include "synth/room_dressing.h"
 #include "synth/synth_rng.h"
 
 namespace pagc::synth {
@@ -437,9 +438,15 @@ void check_options(const RoomGeneratorOptions& o) {
 
 }  // namespace
 
+const char* generator_version(SynthStyle style) {
+  return style == SynthStyle::Plain ? kSynthGeneratorVersion : kSynthRealisticGeneratorVersion;
+}
+
 SynthScene generate_room(uint64_t seed, const RoomGeneratorOptions& options) {
   check_options(options);
-  return Generator(seed, options).run();
+  SynthScene s = Generator(seed, options).run();
+  if (options.style == SynthStyle::Realistic) dress_room(s, seed);
+  return s;
 }
 
 }  // namespace pagc::synth

@@ -14,7 +14,11 @@
 
 namespace pagc::synth {
 
+// The plain style's version (its rooms are those of pagc-synth/1 bit for bit); the realistic
+// style adds stages of its own and is pagc-synth/2. meta.json names the version of its style.
 inline constexpr const char* kSynthGeneratorVersion = "pagc-synth/1";
+inline constexpr const char* kSynthRealisticGeneratorVersion = "pagc-synth/2";
+const char* generator_version(SynthStyle style);
 
 struct RoomGeneratorOptions {
   double room_height_min = 2.3, room_height_max = 3.2;      // floor to ceiling, metres
@@ -25,6 +29,8 @@ struct RoomGeneratorOptions {
   std::array<double, 6> shape_weights = {0.30, 0.22, 0.12, 0.12, 0.09, 0.15};
   bool openings = true, structures = true, furniture = true;
   int max_furniture = 7;  // pieces drawn uniformly from 0..max_furniture (placement may drop some)
+  // realistic: the plain room plus windows, doors, lamps, props and the look (room_dressing.h)
+  SynthStyle style = SynthStyle::Realistic;
 };
 
 // Throws pagc::Error(InvalidArgument) on inconsistent options (a range with min > max, heights

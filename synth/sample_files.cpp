@@ -14,6 +14,7 @@
 #include "panorama/output/layout_json.h"
 #include "panorama/output/npy_writer.h"
 #include "panorama/output/png_file.h"
+#include "synth/scene_dressing_json.h"
 
 namespace pagc::synth {
 namespace {
@@ -73,7 +74,7 @@ ojson synth_meta_json(const SynthSample& s) {
   const SynthScene& sc = s.scene;
   ojson j;
   j["format"] = "pagc-synth-meta/1";
-  j["generator"] = kSynthGeneratorVersion;
+  j["generator"] = generator_version(sc.style);
   j["seed"] = sc.seed;
   j["width"] = s.image.width;
   j["height"] = s.image.height;
@@ -105,6 +106,7 @@ ojson synth_meta_json(const SynthSample& s) {
   ojson furniture = ojson::array();
   for (const auto& f : sc.furniture) furniture.push_back({{"kind", to_string(f.kind)}, {"box", box_json(f.box)}});
   j["furniture"] = furniture;
+  if (sc.style == SynthStyle::Realistic) j["realistic"] = scene_dressing_json(sc);
   const Materials& m = sc.materials;
   j["materials"] = {{"floor", to_string(m.floor_style)},
                     {"floor_albedo", vec(m.floor_albedo)},

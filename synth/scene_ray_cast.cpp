@@ -5,6 +5,7 @@
 
 #include "panorama/geometry/conventions.h"
 #include "panorama/geometry/room_polygon.h"
+#include "synth/prop_intersection.h"
 
 namespace pagc::synth {
 namespace {
@@ -114,6 +115,17 @@ SceneHit cast_scene_ray(const SynthScene& s, double theta, double phi) {
       hit.index = static_cast<int>(i);
       hit.cls = SurfaceClass::Object;
       hit.normal = facing_normal(axis, d);
+    }
+  }
+  for (size_t i = 0; i < s.props.size(); ++i) {
+    Eigen::Vector3d n;
+    const double t = prop_entry(s.props[i], Eigen::Vector3d::Zero(), d, 0.0, &n);
+    if (t < hit.t) {
+      hit.t = t;
+      hit.source = HitSource::Prop;
+      hit.index = static_cast<int>(i);
+      hit.cls = SurfaceClass::Object;
+      hit.normal = n;
     }
   }
   return hit;

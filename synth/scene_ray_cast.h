@@ -7,7 +7,8 @@
 // nearest wins, ties go to the wall. A wall hit that falls inside an opening of that wall
 // (s0 ≤ s ≤ s1 along the edge, y_top ≤ y ≤ y_bottom) continues into the opening's volume and
 // ends where the ray leaves that box. Structures and furniture are boxes inside the room (slab
-// test, entry t > 0); the nearest one in front of the room surface wins.
+// test, entry t > 0); so are the props (synth/prop_intersection.h); the nearest one in front of
+// the room surface wins.
 #include <Eigen/Core>
 #include <cstdint>
 
@@ -15,7 +16,8 @@
 
 namespace pagc::synth {
 
-enum class HitSource : uint8_t { Room = 0, Opening = 1, Structure = 2, Furniture = 3 };
+// Prop: the realistic style's objects (synth_scene.h), boxes, cylinders and ellipsoids.
+enum class HitSource : uint8_t { Room = 0, Opening = 1, Structure = 2, Furniture = 3, Prop = 4 };
 
 struct SceneHit {
   double t = 0.0;                  // range along the unit ray, metres (docs/spec/GEOMETRY.md §1.4)
@@ -24,7 +26,7 @@ struct SceneHit {
   SurfaceClass cls = SurfaceClass::Wall;
   Eigen::Vector3d normal{0, 0, 0};  // unit, on the camera's side of the surface
   // Wall, floor and ceiling of the room, of an opening's volume and of structures; not furniture.
-  bool background() const { return source != HitSource::Furniture; }
+  bool background() const { return source != HitSource::Furniture && source != HitSource::Prop; }
 };
 
 // Ray d(θ, φ) from the camera (docs/spec/GEOMETRY.md §1.2). Pass θ(x), φ(y) of a pixel centre for the

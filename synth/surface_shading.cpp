@@ -6,7 +6,6 @@
 #include "synth/procedural_noise.h"
 
 namespace pagc::synth {
-namespace {
 
 using Vec3 = Eigen::Vector3d;
 
@@ -39,9 +38,7 @@ Vec3 floor_albedo(const Materials& m, double x, double z, uint64_t seed) {
   return m.floor_albedo;
 }
 
-}  // namespace
-
-Vec3 shade_hit(const SynthScene& s, const SceneHit& hit, const Vec3& dir) {
+Vec3 surface_albedo(const SynthScene& s, const SceneHit& hit, const Vec3& dir) {
   const Materials& m = s.materials;
   const uint64_t seed = m.texture_seed;
   const Vec3 p = hit.t * dir;
@@ -75,6 +72,11 @@ Vec3 shade_hit(const SynthScene& s, const SceneHit& hit, const Vec3& dir) {
       break;
     }
   }
+  return albedo;
+}
+
+Vec3 shade_hit(const SynthScene& s, const SceneHit& hit, const Vec3& dir) {
+  const Vec3 albedo = surface_albedo(s, hit, dir);
   const Lighting& l = s.light;
   const double nl = hit.normal.dot(l.to_light);
   double light = l.ambient + l.diffuse * std::max(0.0, nl) + l.fill * std::max(0.0, -nl);

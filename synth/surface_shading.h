@@ -18,6 +18,11 @@
 
 namespace pagc::synth {
 
+// The plain style's albedo of the surface a camera ray hit (furniture only among the objects:
+// props have their own in realistic_materials.h), and of the floor at world (X, Z).
+Eigen::Vector3d surface_albedo(const SynthScene& scene, const SceneHit& hit, const Eigen::Vector3d& dir);
+Eigen::Vector3d floor_albedo(const Materials& m, double x, double z, uint64_t seed);
+
 Eigen::Vector3d shade_hit(const SynthScene& scene, const SceneHit& hit, const Eigen::Vector3d& dir);
 
 }  // namespace pagc::synth

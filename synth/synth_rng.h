@@ -56,4 +56,10 @@ inline uint64_t mix64(uint64_t z) {
   return z ^ (z >> 31);
 }
 
+// The stream of one generator stage: the realistic style's stages (room_dressing.cpp) seed theirs
+// the way room_generator.cpp seeds the plain stages (tags 1..8), with tags of their own.
+inline SplitMix64 stage_stream(uint64_t seed, uint64_t tag) {
+  return SplitMix64(mix64(seed ^ (0xA0761D6478BD642FULL * tag)));
+}
+
 }  // namespace pagc::synth

@@ -56,4 +56,34 @@ const char* to_string(FloorStyle s) {
   return "?";
 }
 
+const char* to_string(SynthStyle s) { return s == SynthStyle::Plain ? "plain" : "realistic"; }
+
+const char* to_string(PropKind k) {
+  switch (k) {
+    case PropKind::BaseCabinet: return "base_cabinet";
+    case PropKind::WallCabinet: return "wall_cabinet";
+    case PropKind::Worktop: return "worktop";
+    case PropKind::WallShelf: return "wall_shelf";
+    case PropKind::ShelfItem: return "shelf_item";
+    case PropKind::Television: return "television";
+    case PropKind::Curtain: return "curtain";
+    case PropKind::DoorLeaf: return "door_leaf";
+    case PropKind::PlantPot: return "plant_pot";
+    case PropKind::Foliage: return "foliage";
+    case PropKind::LampStand: return "lamp_stand";
+    case PropKind::LampShade: return "lamp_shade";
+  }
+  return "?";
+}
+
+const char* to_string(WallFinish f) {
+  switch (f) {
+    case WallFinish::Paint: return "paint";
+    case WallFinish::Wallpaper: return "wallpaper";
+    case WallFinish::Brick: return "brick";
+    case WallFinish::Concrete: return "concrete";
+  }
+  return "?";
+}
+
 }  // namespace pagc::synth

@@ -25,6 +25,12 @@ namespace pagc::synth {
 // Semantic class of a surface (labels.png values).
 enum class SurfaceClass : uint8_t { Object = 0, Wall = 1, Floor = 2, Ceiling = 3 };
 
+// plain: the pagc-synth/1 rooms (one directional light, no shadows); realistic: pagc-synth/2 adds
+// area lights with soft shadows and occlusion, windows, doors, wall dressing, props and richer
+// materials (docs/SYNTH.md).
+enum class SynthStyle { Plain, Realistic };
+const char* to_string(SynthStyle s);
+
 enum class RoomShape { Box, L, T, U, S, Complex };
 const char* to_string(RoomShape s);
 
@@ -95,6 +101,97 @@ struct Lighting {
   double exposure = 1.0;
 };
 
+// ---- pagc-synth/2 (realistic style) elements; all empty in the plain style ----
+
+// A rectangle drawn in the plane of a wall of the plan: [s0, s1] metres along edge `edge` from
+// plan[edge], between camera-frame heights y_top < y_bottom. Windows, closed doors and wall art are
+// such rectangles: they change the wall's colour, never its geometry, so the GT stays the wall's.
+struct WallRect {
+  int edge = 0;
+  double s0 = 0.0, s1 = 0.0, y_top = 0.0, y_bottom = 0.0;
+};
+
+struct Window {
+  WallRect rect;                 // the outer edge of the frame
+  double frame_width = 0.06;     // metres of frame around the glass
+  int mullions = 0;              // vertical glazing bars
+  bool transom = false;          // one horizontal bar
+  Eigen::Vector3d frame_albedo{0.9, 0.9, 0.9};
+  double blind_drop = 0.0;       // fraction of the glass covered by blinds from the top (0: none)
+  Eigen::Vector3d blind_albedo{0.85, 0.85, 0.8};
+  uint32_t view_seed = 0;        // the outdoor scene seen through the glass
+};
+
+struct ClosedDoor {
+  WallRect rect;                 // the leaf and its frame, floor level
+  double frame_width = 0.07;
+  Eigen::Vector3d leaf_albedo{0.8, 0.8, 0.78}, frame_albedo{0.9, 0.9, 0.9};
+  bool wood = false;
+  bool handle_at_s0 = false;
+};
+
+struct WallArt {
+  WallRect rect;                 // outer edge of the frame
+  double frame_width = 0.03;
+  Eigen::Vector3d frame_albedo{0.2, 0.15, 0.1};
+  uint32_t pattern_seed = 0;     // the picture
+};
+
+// Emissive area light; flush ceiling lamps (in the plane y = −h_u, facing down) and windows (in
+// their wall, facing into the room) both are one.
+enum class LightShape { Rectangle, Disc };
+struct AreaLight {
+  LightShape shape = LightShape::Rectangle;
+  Eigen::Vector3d centre{0, 0, 0};
+  Eigen::Vector3d half_u{0.1, 0, 0}, half_v{0, 0, 0.1};  // half extents; disc: the two radii
+  Eigen::Vector3d normal{0, 1, 0};                       // emitting side, unit
+  Eigen::Vector3d radiance{1, 1, 1};                     // linear RGB, before the exposure
+  int window = -1;                                       // index into windows, −1: a lamp
+};
+
+// Free-standing and wall-mounted objects that are not furniture boxes on the floor: label object,
+// not background.
+enum class PropShape { Box, Cylinder, Ellipsoid };  // cylinder: vertical axis
+enum class PropKind {
+  BaseCabinet, WallCabinet, Worktop, WallShelf, ShelfItem, Television, Curtain, DoorLeaf,
+  PlantPot, Foliage, LampStand, LampShade
+};
+const char* to_string(PropKind k);
+struct Prop {
+  PropKind kind = PropKind::BaseCabinet;
+  PropShape shape = PropShape::Box;
+  AxisBox box;  // box; cylinder and ellipsoid: the bounding box (cylinder: circular, x and z equal)
+  Eigen::Vector3d albedo{0.5, 0.5, 0.5};
+  bool wood_grain = false;
+  double gloss = 0.0;  // 0 matte .. 1 glossy (a specular highlight of the lights)
+  double emission = 0.0;  // lamp shades glow with this fraction of the lamps' radiance
+  uint32_t pattern_seed = 0;
+};
+
+// A floor region painted with a rug's pattern (zero thickness: the floor stays the floor).
+struct Rug {
+  Eigen::Vector2d lo{0, 0}, hi{0, 0};  // camera frame (x_c, z_c)
+  Eigen::Vector3d albedo{0.5, 0.2, 0.2}, accent{0.8, 0.7, 0.5};
+  int pattern = 0;                     // 0 border, 1 stripes, 2 checks
+  uint32_t pattern_seed = 0;
+};
+
+enum class WallFinish { Paint, Wallpaper, Brick, Concrete };
+const char* to_string(WallFinish f);
+
+struct RealisticLook {
+  WallFinish wall_finish = WallFinish::Paint;
+  Eigen::Vector3d wallpaper_accent{0.6, 0.6, 0.6};
+  double wallpaper_scale = 0.2;
+  double dirt = 0.0;            // darkening of the walls' lowest 0.5 m
+  double floor_gloss = 0.0;     // 0 matte .. 1 polished
+  double ambient = 0.4;         // indirect light as a fraction of the mean direct irradiance
+  double exposure_bias = 1.0;   // × the automatic exposure
+  Eigen::Vector3d sky_radiance{3.0, 3.2, 3.6};  // windows' outdoor light (relative)
+  Eigen::Vector3d lamp_radiance{20, 18, 15};
+  bool lamps_on = true;         // off: the lamps are drawn but do not glow (daylight rooms)
+};
+
 struct SynthScene {
   uint64_t seed = 0;
   RoomShape shape = RoomShape::Box;
@@ -109,6 +206,14 @@ struct SynthScene {
   std::vector<Furniture> furniture;
   Materials materials;
   Lighting light;
+  SynthStyle style = SynthStyle::Plain;
+  std::vector<Window> windows;
+  std::vector<ClosedDoor> doors;
+  std::vector<WallArt> art;
+  std::vector<AreaLight> lights;
+  std::vector<Prop> props;
+  std::vector<Rug> rugs;
+  RealisticLook look;
 };
 
 }  // namespace pagc::synth

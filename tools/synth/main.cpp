@@ -1,5 +1,5 @@
 // pagc-synth: synthetic indoor panoramas with exact ground truth (docs/SYNTH.md).
-//   pagc-synth --out DIR [--seed S] [--count N] [--height H] [--rgb-samples K] [--quiet]
+//   pagc-synth --out DIR [--seed S] [--count N] [--height H] [--rgb-samples K] [--style plain|realistic] [--quiet]
 // Sample i of a run has seed S + i and goes to DIR/<seed, 8 digits>/, so runs with disjoint seed
 // ranges can share DIR. Exit codes: 0 ok, 2 bad command line, 3 a sample could not be made or
 // written (the message names it).
@@ -33,11 +33,14 @@ int main(int argc, char** argv) {
   int height = 512;
   int rgb_samples = 2;
   bool quiet = false;
+  std::string style = "realistic";
   app.add_option("--out", out, "output directory (one subdirectory per sample)")->required();
   app.add_option("--seed", seed, "seed of the first sample; sample i uses seed + i");
   app.add_option("--count", count, "number of samples")->check(CLI::Range(int64_t(1), int64_t(1) << 40));
   app.add_option("--height", height, "panorama height H (width 2H)")->check(CLI::Range(4, 8192));
   app.add_option("--rgb-samples", rgb_samples, "colour rays per pixel and axis (1..8)")->check(CLI::Range(1, 8));
+  app.add_option("--style", style, "plain: the pagc-synth/1 rooms; realistic: pagc-synth/2 (lights, windows, props)")
+      ->check(CLI::IsMember({"plain", "realistic"}));
   app.add_flag("--quiet", quiet, "print only the summary");
   try {
     app.parse(argc, argv);
@@ -48,13 +51,15 @@ int main(int argc, char** argv) {
   render.height = height;
   render.width = 2 * height;
   render.rgb_samples = rgb_samples;
+  synth::RoomGeneratorOptions generator;
+  generator.style = style == "plain" ? synth::SynthStyle::Plain : synth::SynthStyle::Realistic;
   double total_ms = 0.0;
   for (int64_t i = 0; i < count; ++i) {
     const uint64_t s = seed + static_cast<uint64_t>(i);
     const std::string dir = sample_dir(out, s);
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      const synth::SynthSample sample = synth::make_synth_sample(s, render);
+      const synth::SynthSample sample = synth::make_synth_sample(s, render, generator);
       const auto t1 = std::chrono::steady_clock::now();
       synth::write_synth_sample(dir, sample);
       const auto t2 = std::chrono::steady_clock::now();

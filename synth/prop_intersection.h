@@ -1,0 +1,23 @@
+#pragma once
+// Exact ray–primitive intersections for the props of the realistic rooms (synth_scene.h): axis
+// boxes (slab test), vertical cylinders with flat caps and axis-aligned ellipsoids (quadratics).
+// The ray is o + t·d with d a unit vector; only entries from outside with t > t_min count.
+#include <Eigen/Core>
+
+#include "synth/synth_scene.h"
+
+namespace pagc::synth {
+
+struct PrimitiveHit {
+  double t = 0.0;
+  Eigen::Vector3d normal{0, 0, 0};  // unit, facing the ray's origin
+};
+
+// Entry distance into a box, +∞ when the ray misses it, starts inside it or the box is behind.
+double box_entry_from(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                      Eigen::Vector3d* normal);
+// Entry distance into a prop's primitive (+∞ if none) and the outward normal there.
+double prop_entry(const Prop& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                  Eigen::Vector3d* normal);
+
+}  // namespace pagc::synth

@@ -1,0 +1,125 @@
+#include "synth/realistic_shading.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "panorama/geometry/conventions.h"
+#include "synth/area_light.h"
+#include "synth/procedural_noise.h"
+#include "synth/realistic_materials.h"
+#include "synth/scene_occlusion.h"
+
+namespace pagc::synth {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr double kAoRadius = 0.6;     // metres
+constexpr double kSurfaceOffset = 1e-4;
+
+double luminance(const Vec3& c) { return 0.2126 * c.x() + 0.7152 * c.y() + 0.0722 * c.z(); }
+
+// Orthonormal tangents of a unit normal.
+void tangents(const Vec3& n, Vec3* t, Vec3* b) {
+  const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+  *t = n.cross(a).normalized();
+  *b = n.cross(*t);
+}
+
+double ambient_occlusion(const SynthScene& s, const Vec3& p, const Vec3& n, const PixelSample& ps) {
+  const int per = std::max(1, 8 / ps.count), total = per * ps.count;
+  const int rot = static_cast<int>(lattice_hash(static_cast<int64_t>(ps.pixel_key), 0, 91, 0) * total);
+  Vec3 t, b;
+  tangents(n, &t, &b);
+  double open = 0.0;
+  for (int r = 0; r < per; ++r) {
+    const int j = (ps.index * per + r + rot) % total;
+    const double u1 = (j + lattice_hash(static_cast<int64_t>(ps.pixel_key), j, 92, 0)) / total;
+    const double u2 = lattice_hash(static_cast<int64_t>(ps.pixel_key), j, 93, 0);
+    const double rad = std::sqrt(u1), phi = 2.0 * geometry::kPi * u2;
+    const Vec3 d = rad * std::cos(phi) * t + rad * std::sin(phi) * b + std::sqrt(std::max(0.0, 1.0 - u1)) * n;
+    open += first_occluder(s, p, d, kSurfaceOffset, kAoRadius) / kAoRadius;
+  }
+  return open / per;
+}
+
+// Fraction of the light's stratified points (this sample's share of the pixel's) a shadow ray reaches.
+double light_visibility(const SynthScene& s, const AreaLight& l, int light_index, const Vec3& p,
+                        const PixelSample& ps) {
+  const int per = std::max(1, 4 / ps.count), total = per * ps.count;
+  int g = 1;
+  while (g * g < total) ++g;
+  const int64_t key = static_cast<int64_t>(ps.pixel_key);
+  const int rot = static_cast<int>(lattice_hash(key, light_index, 94, 0) * total);
+  int seen = 0;
+  for (int r = 0; r < per; ++r) {
+    const int j = (ps.index * per + r + rot) % total;
+    const double u = (j % g + lattice_hash(key, j, 95 + 2 * light_index, 0)) / g;
+    const double v = (j / g + lattice_hash(key, j, 96 + 2 * light_index, 0)) / g;
+    if (!segment_blocked(s, p, light_point(l, u, std::min(v, 1.0 - 1e-12)))) ++seen;
+  }
+  return static_cast<double>(seen) / per;
+}
+
+}  // namespace
+
+RealisticExposure realistic_exposure(const SynthScene& s) {
+  RealisticExposure e;
+  constexpr int kProbes = 96;
+  Vec3 direct_sum = Vec3::Zero();
+  std::vector<std::pair<Vec3, Vec3>> seen;  // albedo, direct irradiance
+  for (int i = 0; i < kProbes; ++i) {
+    // Fibonacci sphere: even directions, fixed for every scene.
+    const double zc = 1.0 - (2.0 * i + 1.0) / kProbes;
+    const double phi = std::asin(zc), theta = std::remainder(2.399963229728653 * i, 2.0 * geometry::kPi);
+    const SceneHit hit = cast_scene_ray(s, theta, phi);
+    const Vec3 dir = geometry::ray_direction(theta, phi);
+    const SurfaceLook look = realistic_surface(s, hit, dir);
+    if (!look.lit) continue;
+    const Vec3 p = hit.t * dir + kSurfaceOffset * hit.normal;
+    Vec3 direct = Vec3::Zero();
+    for (const AreaLight& l : s.lights) direct += l.radiance * projected_solid_angle(l, p, hit.normal);
+    direct_sum += direct;
+    seen.emplace_back(look.albedo, direct);
+  }
+  if (seen.empty()) return e;
+  e.indirect = s.look.ambient * direct_sum / static_cast<double>(seen.size());
+  double mean = 0.0;
+  for (const auto& [albedo, direct] : seen) mean += luminance(albedo.cwiseProduct(direct + e.indirect)) / geometry::kPi;
+  mean /= static_cast<double>(seen.size());
+  if (mean > 1e-12) e.exposure = 0.32 * s.look.exposure_bias / mean;
+  return e;
+}
+
+Vec3 shade_realistic(const SynthScene& s, const RealisticExposure& ex, const SceneHit& hit, const Vec3& dir,
+                     const PixelSample& ps) {
+  const SurfaceLook look = realistic_surface(s, hit, dir);
+  Vec3 c = look.emission;
+  if (look.lit) {
+    const Vec3& n = hit.normal;
+    const Vec3 p = hit.t * dir + kSurfaceOffset * n;
+    const Vec3 reflected = dir - 2.0 * dir.dot(n) * n;
+    const double ks = 0.25 * look.gloss, m = 20.0 + 300.0 * look.gloss * look.gloss;
+    Vec3 direct = Vec3::Zero(), highlight = Vec3::Zero();
+    for (size_t i = 0; i < s.lights.size(); ++i) {
+      const AreaLight& l = s.lights[i];
+      if (l.radiance.maxCoeff() <= 0.0) continue;
+      const double omega = projected_solid_angle(l, p, n);
+      if (omega <= 0.0) continue;
+      const double vis = light_visibility(s, l, static_cast<int>(i), p, ps);
+      if (vis <= 0.0) continue;
+      direct += l.radiance * (omega * vis);
+      if (ks > 0.0) {
+        const double rl = std::max(0.0, reflected.dot((l.centre - p).normalized()));
+        const double lobe = std::min(1.0, (m + 2.0) / (2.0 * geometry::kPi) * std::pow(rl, m) * omega);
+        highlight += l.radiance * (ks * lobe * vis);
+      }
+    }
+    const double ao = hit.source == HitSource::Opening ? 0.6 : ambient_occlusion(s, p, n, ps);
+    c += look.albedo.cwiseProduct(direct + ex.indirect * ao) / geometry::kPi + highlight;
+  }
+  return c * ex.exposure;
+}
+
+}  // namespace pagc::synth

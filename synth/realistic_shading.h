@@ -1,0 +1,41 @@
+#pragma once
+// Lighting of the realistic style (pagc-synth/2, docs/SYNTH.md), in linear RGB:
+//   L = emission + albedo/π · (E_direct + E_indirect·AO) + highlights
+//   E_direct    Σ over area lights of radiance · Ω⊥ (exact, area_light.h) · the fraction of
+//               stratified points on the light that a shadow ray reaches (soft shadows)
+//   E_indirect  a constant irradiance standing for the light bounced off the room: look.ambient ×
+//               the scene's mean direct irradiance, darkened by ambient occlusion (cosine-weighted
+//               rays of 0.6 m; an occluder at distance t counts 1 − t/0.6), so corners, the floor
+//               under furniture and wall–floor junctions darken
+//   highlights  glossy surfaces: a Blinn–Phong lobe towards each light's centre, as visible as the
+//               light is, at most gloss/4 of the light's radiance (floors mirror the windows)
+// Shadow and AO rays of one pixel are stratified over all its colour samples (4 shadow rays per
+// light and 8 AO rays per pixel at 1×1 and 2×2, one per colour sample beyond), with jitter and a
+// rotation hashed from the pixel, so the noise is fixed by the seed.
+// The exposure maps the mean radiance seen from the camera over a fixed set of 96 directions
+// (unshadowed) to 0.32 × look.exposure_bias: it depends on the scene only, not on the image size.
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "synth/scene_ray_cast.h"
+#include "synth/synth_scene.h"
+
+namespace pagc::synth {
+
+struct RealisticExposure {
+  double exposure = 1.0;
+  Eigen::Vector3d indirect{0, 0, 0};  // E_indirect before occlusion
+};
+
+RealisticExposure realistic_exposure(const SynthScene& scene);
+
+// Which of a pixel's `count` colour samples this is, and a key of the pixel (for the hashes).
+struct PixelSample {
+  uint64_t pixel_key = 0;
+  int index = 0, count = 1;
+};
+
+Eigen::Vector3d shade_realistic(const SynthScene& scene, const RealisticExposure& exposure, const SceneHit& hit,
+                                const Eigen::Vector3d& dir, const PixelSample& sample);
+
+}  // namespace pagc::synth
