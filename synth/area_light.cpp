@@ -33,7 +33,18 @@ int light_polygon(const AreaLight& l, Vec3* v) {
 }  // namespace
 
 double projected_solid_angle(const AreaLight& l, const Vec3& p, const Vec3& n) {
-  if (l.normal.dot(p - l.centre) <= 0.0) return 0.0;  // behind the emitter
+  const Vec3 to_p = p - l.centre;
+  const double along = l.normal.dot(to_p);
+  if (along <= 0.0) return 0.0;  // behind the emitter
+  // Far from the light (8 times its half size) the point-source form A·cos·cos/r² is within
+  // about 1 % of the exact value (no clipping there: a light that far cannot straddle the surface's
+  // plane by more than its size, which the cosine clamp covers to that accuracy).
+  const double r2 = to_p.squaredNorm(), size2 = l.half_u.squaredNorm() + l.half_v.squaredNorm();
+  if (r2 > 64.0 * size2) {
+    const double area = (l.shape == LightShape::Rectangle ? 4.0 : geometry::kPi) * l.half_u.norm() * l.half_v.norm();
+    const double cos_s = std::max(0.0, -n.dot(to_p)) / std::sqrt(r2);
+    return area * cos_s * (along / std::sqrt(r2)) / r2;
+  }
   Vec3 in[kMaxVertices], out[kMaxVertices];
   const int count = light_polygon(l, in);
   // Clip to the half-space in front of the surface (Sutherland–Hodgman against one plane).

@@ -1,5 +1,6 @@
 #include "synth/prop_intersection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -84,6 +85,42 @@ double prop_entry(const Prop& p, const Eigen::Vector3d& o, const Eigen::Vector3d
     case PropShape::Ellipsoid: return ellipsoid_entry(p.box, o, d, t_min, normal);
   }
   return kInf;
+}
+
+bool ray_meets_box(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) {
+  double t_near = 0.0, t_far = t_max;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) {
+      if (o[i] < b.lo[i] || o[i] > b.hi[i]) return false;
+      continue;
+    }
+    double t0 = (b.lo[i] - o[i]) / d[i], t1 = (b.hi[i] - o[i]) / d[i];
+    if (t0 > t1) std::swap(t0, t1);
+    t_near = std::max(t_near, t0);
+    t_far = std::min(t_far, t1);
+  }
+  return t_near <= t_far;
+}
+
+double first_prop_entry(const std::vector<Prop>& props, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                        double t_min, double t_max, int* index, Eigen::Vector3d* normal) {
+  double best = t_max;
+  *index = -1;
+  for (size_t i = 0; i < props.size(); ++i) {
+    const Prop& p = props[i];
+    if (p.group_end > 0 && !ray_meets_box(p.group_box, o, d, best)) {
+      i = static_cast<size_t>(p.group_end) - 1;
+      continue;
+    }
+    Eigen::Vector3d n;
+    const double t = prop_entry(p, o, d, t_min, &n);
+    if (t < best) {
+      best = t;
+      *index = static_cast<int>(i);
+      *normal = n;
+    }
+  }
+  return best;
 }
 
 }  // namespace pagc::synth

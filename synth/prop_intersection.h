@@ -3,6 +3,7 @@
 // boxes (slab test), vertical cylinders with flat caps and axis-aligned ellipsoids (quadratics).
 // The ray is o + t·d with d a unit vector; only entries from outside with t > t_min count.
 #include <Eigen/Core>
+#include <vector>
 
 #include "synth/synth_scene.h"
 
@@ -19,5 +20,13 @@ double box_entry_from(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::V
 // Entry distance into a prop's primitive (+∞ if none) and the outward normal there.
 double prop_entry(const Prop& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
                   Eigen::Vector3d* normal);
+
+// Whether the ray meets the box at some t in [0, t_max] (origin inside counts): group culling.
+bool ray_meets_box(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max);
+
+// First entry into one of the props along o + t·d with t in (t_min, t_max), skipping groups the
+// ray misses; t_max if none (with *index −1).
+double first_prop_entry(const std::vector<Prop>& props, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                        double t_min, double t_max, int* index, Eigen::Vector3d* normal);
 
 }  // namespace pagc::synth

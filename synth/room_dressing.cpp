@@ -355,16 +355,19 @@ class Dresser {
       const Vec3 c = r.chance(0.6) ? wood(r) : grey(r, 0.2, 0.9);
       Prop p = prop(PropKind::WallShelf, PropShape::Box, plank, c, r);
       p.wood_grain = c.x() > c.z() * 1.4;
+      p.group_box = space;
+      const size_t shelf = s_.props.size();
       s_.props.push_back(p);
       // Books and boxes standing on it, left to right with small gaps.
       double s = s0 + r.uniform(0.02, 0.15);
       while (true) {
-        const double w = r.uniform(0.02, 0.14), hh = r.uniform(0.12, 0.3), d = r.uniform(0.12, depth - 0.02);
+        const double w = r.uniform(0.03, 0.16), hh = r.uniform(0.12, 0.3), d = r.uniform(0.12, depth - 0.02);
         if (s + w > s1 - 0.02) break;
         const AxisBox item = wall_box(k, s, s + w, 0.01, 0.01 + d, h + 0.025, h + 0.025 + hh);
         s_.props.push_back(prop(PropKind::ShelfItem, PropShape::Box, item, colour(r, 0.08, 0.75), r));
-        s += w + (r.chance(0.25) ? r.uniform(0.05, 0.2) : 0.003);
+        s += w + (r.chance(0.3) ? r.uniform(0.05, 0.25) : 0.003);
       }
+      s_.props[shelf].group_end = static_cast<int>(s_.props.size());
       return;
     }
   }

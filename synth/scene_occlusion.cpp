@@ -46,7 +46,8 @@ double first_occluder(const SynthScene& s, const Eigen::Vector3d& o, const Eigen
   Eigen::Vector3d n;
   for (const Structure& st : s.structures) best = std::min(best, box_entry_from(st.box, o, d, t_min, &n));
   for (const Furniture& f : s.furniture) best = std::min(best, box_entry_from(f.box, o, d, t_min, &n));
-  for (const Prop& p : s.props) best = std::min(best, prop_entry(p, o, d, t_min, &n));
+  int index = -1;
+  best = first_prop_entry(s.props, o, d, t_min, best, &index, &n);
   return best;
 }
 
@@ -60,8 +61,8 @@ bool segment_blocked(const SynthScene& s, const Eigen::Vector3d& p, const Eigen:
   Eigen::Vector3d n;
   for (const Furniture& f : s.furniture)
     if (box_entry_from(f.box, p, d, kMargin, &n) < t_max) return true;
-  for (const Prop& pr : s.props)
-    if (pr.emission == 0.0 && prop_entry(pr, p, d, kMargin, &n) < t_max) return true;
+  int index = -1;
+  if (first_prop_entry(s.props, p, d, kMargin, t_max, &index, &n) < t_max) return true;
   for (const Structure& st : s.structures)
     if (box_entry_from(st.box, p, d, kMargin, &n) < t_max) return true;
   return wall_crossing(s, p, d, kMargin, t_max) < t_max;

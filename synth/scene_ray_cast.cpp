@@ -117,13 +117,14 @@ SceneHit cast_scene_ray(const SynthScene& s, double theta, double phi) {
       hit.normal = facing_normal(axis, d);
     }
   }
-  for (size_t i = 0; i < s.props.size(); ++i) {
+  if (!s.props.empty()) {
+    int index = -1;
     Eigen::Vector3d n;
-    const double t = prop_entry(s.props[i], Eigen::Vector3d::Zero(), d, 0.0, &n);
-    if (t < hit.t) {
+    const double t = first_prop_entry(s.props, Eigen::Vector3d::Zero(), d, 0.0, hit.t, &index, &n);
+    if (index >= 0) {
       hit.t = t;
       hit.source = HitSource::Prop;
-      hit.index = static_cast<int>(i);
+      hit.index = index;
       hit.cls = SurfaceClass::Object;
       hit.normal = n;
     }

@@ -166,6 +166,10 @@ struct Prop {
   double gloss = 0.0;  // 0 matte .. 1 glossy (a specular highlight of the lights)
   double emission = 0.0;  // lamp shades glow with this fraction of the lamps' radiance
   uint32_t pattern_seed = 0;
+  // A wall shelf and the items on it form a group: props [this, group_end) lie inside group_box,
+  // so a ray that misses that box skips them all (−1: no group).
+  int group_end = -1;
+  AxisBox group_box;
 };
 
 // A floor region painted with a rug's pattern (zero thickness: the floor stays the floor).
