@@ -47,7 +47,8 @@ RenderedPanorama render_panorama(const SynthScene& scene, const RenderOptions& o
       r.source[i] = centre.source;
       r.background[i] = centre.background() ? 1 : 0;
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      PixelSample ps{dither_seed ^ (static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ULL), 0, n * n};
+      PixelSolidAngles solid_angles;
+      PixelSample ps{dither_seed ^ (static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ULL), 0, n * n, &solid_angles};
       auto shade = [&](const SceneHit& hit, double th, double ph) {
         const Eigen::Vector3d d = geometry::ray_direction(th, ph);
         return realistic ? shade_realistic(scene, exposure, hit, d, ps) : shade_hit(scene, hit, d);

@@ -123,4 +123,43 @@ double first_prop_entry(const std::vector<Prop>& props, const Eigen::Vector3d& o
   return best;
 }
 
+double box_distance(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv,
+                    double t_min) {
+  double t_near = -kInf, t_far = kInf;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) {
+      if (o[i] < b.lo[i] || o[i] > b.hi[i]) return kInf;
+      continue;
+    }
+    double t0 = (b.lo[i] - o[i]) * inv[i], t1 = (b.hi[i] - o[i]) * inv[i];
+    if (t0 > t1) std::swap(t0, t1);
+    t_near = std::max(t_near, t0);
+    t_far = std::min(t_far, t1);
+  }
+  return t_near <= t_far && t_near > t_min ? t_near : kInf;
+}
+
+double first_prop_distance(const std::vector<Prop>& props, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                           const Eigen::Vector3d& inv, double t_min, double t_max) {
+  double best = t_max;
+  for (size_t i = 0; i < props.size(); ++i) {
+    const Prop& p = props[i];
+    // the bounding box first: it is the box itself, or holds the cylinder, ellipsoid or group
+    const AxisBox& bound = p.group_end > 0 ? p.group_box : p.box;
+    const double tb = p.group_end > 0 ? (ray_meets_box(bound, o, d, best) ? 0.0 : kInf) : box_distance(bound, o, d, inv, t_min);
+    if (!(tb < best)) {
+      if (p.group_end > 0) i = static_cast<size_t>(p.group_end) - 1;
+      continue;
+    }
+    if (p.shape == PropShape::Box) {
+      if (p.group_end <= 0) best = tb;
+      else best = std::min(best, box_distance(p.box, o, d, inv, t_min));
+      continue;
+    }
+    Eigen::Vector3d n;
+    best = std::min(best, prop_entry(p, o, d, t_min, &n));
+  }
+  return best;
+}
+
 }  // namespace pagc::synth

@@ -29,4 +29,11 @@ bool ray_meets_box(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::Vect
 double first_prop_entry(const std::vector<Prop>& props, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                         double t_min, double t_max, int* index, Eigen::Vector3d* normal);
 
+// The same entries as distances only, for shadow and occlusion rays: `inv` is 1/d per axis (the
+// slab test then multiplies instead of dividing, the bulk of a shadow ray's cost).
+double box_distance(const AxisBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv,
+                    double t_min);
+double first_prop_distance(const std::vector<Prop>& props, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                           const Eigen::Vector3d& inv, double t_min, double t_max);
+
 }  // namespace pagc::synth

@@ -9,6 +9,7 @@
 #include "synth/procedural_noise.h"
 #include "synth/realistic_materials.h"
 #include "synth/scene_occlusion.h"
+#include "synth/synth_rng.h"
 
 namespace pagc::synth {
 namespace {
@@ -27,18 +28,28 @@ void tangents(const Vec3& n, Vec3* t, Vec3* b) {
   *b = n.cross(*t);
 }
 
+// The random numbers of one sample's rays: a SplitMix64 stream per (pixel, sample, purpose).
+SplitMix64 sample_stream(const PixelSample& ps, uint64_t purpose) {
+  return SplitMix64(mix64(ps.pixel_key ^ (0xD1B54A32D192ED03ULL * (purpose + 1))));
+}
+
 double ambient_occlusion(const SynthScene& s, const Vec3& p, const Vec3& n, const PixelSample& ps) {
   const int per = std::max(1, 8 / ps.count), total = per * ps.count;
-  const int rot = static_cast<int>(lattice_hash(static_cast<int64_t>(ps.pixel_key), 0, 91, 0) * total);
+  SplitMix64 pixel = sample_stream(ps, 0);  // shared by the pixel's samples: rotation of the strata
+  const int rot = pixel.uniform_int(0, total - 1);
+  const double spin = 2.0 * geometry::kPi * pixel.uniform();
+  SplitMix64 r = sample_stream(ps, 1 + static_cast<uint64_t>(ps.index));
   Vec3 t, b;
   tangents(n, &t, &b);
+  // Strata in cos²θ (equal cosine-weighted mass), azimuths a golden-angle sequence turned by `spin`.
+  const double cs = std::cos(spin), sn = std::sin(spin);
+  const Vec3 t2 = cs * t + sn * b, b2 = -sn * t + cs * b;
   double open = 0.0;
-  for (int r = 0; r < per; ++r) {
-    const int j = (ps.index * per + r + rot) % total;
-    const double u1 = (j + lattice_hash(static_cast<int64_t>(ps.pixel_key), j, 92, 0)) / total;
-    const double u2 = lattice_hash(static_cast<int64_t>(ps.pixel_key), j, 93, 0);
-    const double rad = std::sqrt(u1), phi = 2.0 * geometry::kPi * u2;
-    const Vec3 d = rad * std::cos(phi) * t + rad * std::sin(phi) * b + std::sqrt(std::max(0.0, 1.0 - u1)) * n;
+  for (int k = 0; k < per; ++k) {
+    const int j = (ps.index * per + k + rot) % total;
+    const double u1 = (j + r.uniform()) / total;
+    const double rad = std::sqrt(u1), phi = 2.399963229728653 * j;
+    const Vec3 d = rad * std::cos(phi) * t2 + rad * std::sin(phi) * b2 + std::sqrt(std::max(0.0, 1.0 - u1)) * n;
     open += first_occluder(s, p, d, kSurfaceOffset, kAoRadius) / kAoRadius;
   }
   return open / per;
@@ -54,13 +65,14 @@ double light_visibility(const SynthScene& s, const AreaLight& l, int light_index
   int g = 1;
   while (g * g < total) ++g;
   const int gv = (total % g == 0) ? total / g : g;  // 8 strata: 4 × 2
-  const int64_t key = static_cast<int64_t>(ps.pixel_key);
-  const int rot = static_cast<int>(lattice_hash(key, light_index, 94, 0) * total);
+  const uint64_t purpose = 100 + 100 * static_cast<uint64_t>(light_index);
+  const int rot = sample_stream(ps, purpose).uniform_int(0, total - 1);
+  SplitMix64 r = sample_stream(ps, purpose + 1 + static_cast<uint64_t>(ps.index));
   int seen = 0;
-  for (int r = 0; r < per; ++r) {
-    const int j = (ps.index * per + r + rot) % total;
-    const double u = (j % g + lattice_hash(key, j, 95 + 2 * light_index, 0)) / g;
-    const double v = (j / g + lattice_hash(key, j, 96 + 2 * light_index, 0)) / gv;
+  for (int k = 0; k < per; ++k) {
+    const int j = (ps.index * per + k + rot) % total;
+    const double u = (j % g + r.uniform()) / g;
+    const double v = (j / g + r.uniform()) / gv;
     if (!segment_blocked(s, p, light_point(l, u, std::min(v, 1.0 - 1e-12)))) ++seen;
   }
   return static_cast<double>(seen) / per;
@@ -106,17 +118,33 @@ Vec3 shade_realistic(const SynthScene& s, const RealisticExposure& ex, const Sce
     const Vec3 reflected = dir - 2.0 * dir.dot(n) * n;
     const double ks = 0.25 * look.gloss, m = 20.0 + 300.0 * look.gloss * look.gloss;
     Vec3 direct = Vec3::Zero(), highlight = Vec3::Zero();
-    for (size_t i = 0; i < s.lights.size(); ++i) {
+    const int count = static_cast<int>(std::min<size_t>(s.lights.size(), PixelSolidAngles::kMaxLights));
+    double omega[PixelSolidAngles::kMaxLights];
+    PixelSolidAngles* cache = ps.cache;
+    const bool flat = hit.source != HitSource::Prop || s.props[hit.index].shape == PropShape::Box;
+    if (cache && cache->valid && flat && cache->source == hit.source && cache->index == hit.index &&
+        cache->normal == n) {
+      std::copy(cache->omega, cache->omega + count, omega);
+    } else {
+      for (int i = 0; i < count; ++i)
+        omega[i] = s.lights[i].radiance.maxCoeff() > 0.0 ? projected_solid_angle(s.lights[i], p, n) : 0.0;
+      if (cache && flat) {
+        *cache = {true, hit.source, hit.index, n, {}};
+        std::copy(omega, omega + count, cache->omega);
+      }
+    }
+    double total = 0.0;
+    for (int i = 0; i < count; ++i) total += omega[i] * luminance(s.lights[i].radiance);
+    for (int i = 0; i < count; ++i) {
       const AreaLight& l = s.lights[i];
-      if (l.radiance.maxCoeff() <= 0.0) continue;
-      const double omega = projected_solid_angle(l, p, n);
-      if (omega <= 0.0) continue;
-      const double vis = light_visibility(s, l, static_cast<int>(i), p, ps);
+      if (omega[i] <= 0.0) continue;
+      const bool minor = omega[i] * luminance(l.radiance) < 0.02 * total;
+      const double vis = minor ? 1.0 : light_visibility(s, l, i, p, ps);
       if (vis <= 0.0) continue;
-      direct += l.radiance * (omega * vis);
+      direct += l.radiance * (omega[i] * vis);
       if (ks > 0.0) {
         const double rl = std::max(0.0, reflected.dot((l.centre - p).normalized()));
-        const double lobe = std::min(1.0, (m + 2.0) / (2.0 * geometry::kPi) * std::pow(rl, m) * omega);
+        const double lobe = std::min(1.0, (m + 2.0) / (2.0 * geometry::kPi) * std::pow(rl, m) * omega[i]);
         highlight += l.radiance * (ks * lobe * vis);
       }
     }

@@ -9,7 +9,8 @@
 //               under furniture and wall–floor junctions darken
 //   highlights  glossy surfaces: a Blinn–Phong lobe towards each light's centre, as visible as the
 //               light is, at most gloss/4 of the light's radiance (floors mirror the windows)
-// Shadow and AO rays of one pixel are stratified over all its colour samples (4 shadow rays per
+// Lights giving under 2 % of a point's unshadowed direct light get no shadow rays (taken as
+// visible). Shadow and AO rays of one pixel are stratified over all its colour samples (4 shadow rays per
 // lamp, 8 per window and 8 AO rays per pixel at 1×1 and 2×2, one per colour sample beyond), with jitter and a
 // rotation hashed from the pixel, so the noise is fixed by the seed.
 // The exposure maps the mean radiance seen from the camera over a fixed set of 96 directions
@@ -29,10 +30,22 @@ struct RealisticExposure {
 
 RealisticExposure realistic_exposure(const SynthScene& scene);
 
+// Ω⊥ of every light from the first flat surface a pixel's samples hit: the pixel's other samples
+// on the same surface reuse them (a sub-pixel step changes them by far less than the noise).
+struct PixelSolidAngles {
+  static constexpr int kMaxLights = 16;
+  bool valid = false;
+  HitSource source = HitSource::Room;
+  int index = -1;
+  Eigen::Vector3d normal{0, 0, 0};
+  double omega[kMaxLights] = {};
+};
+
 // Which of a pixel's `count` colour samples this is, and a key of the pixel (for the hashes).
 struct PixelSample {
   uint64_t pixel_key = 0;
   int index = 0, count = 1;
+  PixelSolidAngles* cache = nullptr;  // optional, reset per pixel
 };
 
 Eigen::Vector3d shade_realistic(const SynthScene& scene, const RealisticExposure& exposure, const SceneHit& hit,

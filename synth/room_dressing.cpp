@@ -276,16 +276,22 @@ class Dresser {
     const double size_v = disc ? size_u : (r.chance(0.3) ? r.uniform(0.08, 0.15) : size_u);
     const bool along_x = r.chance(0.5);
     for (int i = 0; i < count; ++i) {
-      for (int attempt = 0; attempt < 40; ++attempt) {
-        const Vec2 c(r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y()));
-        const Vec2 ext = along_x ? Vec2(size_u, size_v) : Vec2(size_v, size_u);
-        if (!rect_inside_plan(s_.plan, c - ext - Vec2(0.4, 0.4), c + ext + Vec2(0.4, 0.4))) continue;
+      // The first lamp must exist (a room without windows has no other light): later attempts
+      // relax the wall margin; the last resort is a small lamp above the camera.
+      const int attempts = i == 0 ? 120 : 40;
+      for (int attempt = 0; attempt <= attempts; ++attempt) {
+        const bool last = i == 0 && attempt == attempts;
+        if (attempt == attempts && !last) break;
+        const Vec2 c = last ? Vec2(0.0, 0.0) : Vec2(r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y()));
+        const Vec2 ext = last ? Vec2(0.1, 0.1) : along_x ? Vec2(size_u, size_v) : Vec2(size_v, size_u);
+        const double margin = last ? 0.0 : attempt < 40 ? 0.4 : 0.1;
+        if (!rect_inside_plan(s_.plan, c - ext - Vec2(margin, margin), c + ext + Vec2(margin, margin))) continue;
         const AxisBox foot{Vec3(c.x() - ext.x(), -h_u, c.y() - ext.y()), Vec3(c.x() + ext.x(), -h_u + 0.5, c.y() + ext.y())};
         bool clash = false;
         for (const Structure& st : s_.structures) clash = clash || boxes_overlap(foot, st.box);
         for (const AreaLight& l : s_.lights)
           clash = clash || (l.window < 0 && std::hypot(l.centre.x() - c.x(), l.centre.z() - c.y()) < 1.2);
-        if (clash) continue;
+        if (clash && !last) continue;
         AreaLight l;
         l.shape = disc ? LightShape::Disc : LightShape::Rectangle;
         l.centre = Vec3(c.x(), -h_u, c.y());

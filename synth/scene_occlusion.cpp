@@ -1,5 +1,6 @@
 #include "synth/scene_occlusion.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "synth/prop_intersection.h"
@@ -43,12 +44,10 @@ double first_occluder(const SynthScene& s, const Eigen::Vector3d& o, const Eigen
   if (d.y() > 0.0) best = std::min(best, std::max(t_min, (h_c - o.y()) / d.y()));
   if (d.y() < 0.0) best = std::min(best, std::max(t_min, (-h_u - o.y()) / d.y()));
   best = wall_crossing(s, o, d, t_min, best);
-  Eigen::Vector3d n;
-  for (const Structure& st : s.structures) best = std::min(best, box_entry_from(st.box, o, d, t_min, &n));
-  for (const Furniture& f : s.furniture) best = std::min(best, box_entry_from(f.box, o, d, t_min, &n));
-  int index = -1;
-  best = first_prop_entry(s.props, o, d, t_min, best, &index, &n);
-  return best;
+  const Eigen::Vector3d inv = d.cwiseInverse();
+  for (const Structure& st : s.structures) best = std::min(best, box_distance(st.box, o, d, inv, t_min));
+  for (const Furniture& f : s.furniture) best = std::min(best, box_distance(f.box, o, d, inv, t_min));
+  return first_prop_distance(s.props, o, d, inv, t_min, best);
 }
 
 bool segment_blocked(const SynthScene& s, const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
@@ -58,13 +57,12 @@ bool segment_blocked(const SynthScene& s, const Eigen::Vector3d& p, const Eigen:
   if (len <= 2 * kMargin) return false;
   const Eigen::Vector3d d = v / len;
   const double t_max = len - kMargin;
-  Eigen::Vector3d n;
+  const Eigen::Vector3d inv = d.cwiseInverse();
   for (const Furniture& f : s.furniture)
-    if (box_entry_from(f.box, p, d, kMargin, &n) < t_max) return true;
-  int index = -1;
-  if (first_prop_entry(s.props, p, d, kMargin, t_max, &index, &n) < t_max) return true;
+    if (box_distance(f.box, p, d, inv, kMargin) < t_max) return true;
   for (const Structure& st : s.structures)
-    if (box_entry_from(st.box, p, d, kMargin, &n) < t_max) return true;
+    if (box_distance(st.box, p, d, inv, kMargin) < t_max) return true;
+  if (first_prop_distance(s.props, p, d, inv, kMargin, t_max) < t_max) return true;
   return wall_crossing(s, p, d, kMargin, t_max) < t_max;
 }
 

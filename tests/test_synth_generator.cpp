@@ -60,6 +60,40 @@ std::string fingerprint(const SynthScene& s) {
   return f;
 }
 
+// The plain fingerprint plus every element the realistic style adds (pagc-synth/2).
+std::string realistic_fingerprint(const SynthScene& s) {
+  std::string f = fingerprint(s) + "|";
+  auto num = [&](double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    f += std::to_string(bits) + ",";
+  };
+  auto v3 = [&](const Eigen::Vector3d& v) { num(v.x()); num(v.y()); num(v.z()); };
+  auto rect = [&](const WallRect& r) { f += std::to_string(r.edge) + ":"; num(r.s0); num(r.s1); num(r.y_top); num(r.y_bottom); };
+  for (const Window& w : s.windows) {
+    rect(w.rect); num(w.frame_width); f += std::to_string(w.mullions) + std::to_string(w.transom);
+    v3(w.frame_albedo); num(w.blind_drop); f += std::to_string(w.view_seed);
+  }
+  for (const ClosedDoor& d : s.doors) { rect(d.rect); num(d.frame_width); v3(d.leaf_albedo); f += std::to_string(d.wood); }
+  for (const WallArt& a : s.art) { rect(a.rect); num(a.frame_width); f += std::to_string(a.pattern_seed); }
+  for (const AreaLight& l : s.lights) { v3(l.centre); v3(l.half_u); v3(l.half_v); v3(l.normal); v3(l.radiance); }
+  for (const Prop& p : s.props) {
+    f += to_string(p.kind) + std::to_string(static_cast<int>(p.shape));
+    v3(p.box.lo); v3(p.box.hi); v3(p.albedo); num(p.gloss); num(p.emission); f += std::to_string(p.pattern_seed);
+  }
+  for (const Rug& g : s.rugs) { num(g.lo.x()); num(g.lo.y()); num(g.hi.x()); num(g.hi.y()); v3(g.albedo); }
+  const RealisticLook& l = s.look;
+  f += to_string(l.wall_finish);
+  num(l.dirt); num(l.floor_gloss); num(l.ambient); num(l.exposure_bias); v3(l.sky_radiance); v3(l.lamp_radiance);
+  return f;
+}
+
+RoomGeneratorOptions plain() {
+  RoomGeneratorOptions o;
+  o.style = SynthStyle::Plain;
+  return o;
+}
+
 uint64_t fnv1a(const std::string& s) {
   uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
@@ -112,11 +146,15 @@ TEST(SynthGenerator, SameSeedSameRoomDifferentSeedsDiffer) {
 TEST(SynthGenerator, PinnedSeedsOfThisGeneratorVersion) {
   // If this fails after an intended change of the generator, bump kSynthGeneratorVersion and
   // update the values (printed below); an unintended change breaks the seed contract.
+  // The plain style is pagc-synth/1 unchanged.
   ASSERT_STREQ(kSynthGeneratorVersion, "pagc-synth/1");
+  ASSERT_STREQ(generator_version(SynthStyle::Plain), "pagc-synth/1");
   const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
       {0, 0xfda843445f761209ULL}, {1, 0x1ee88c2f46c675c3ULL}, {2, 0xbb41970ddea72465ULL}, {1000, 0x98d93977ff5628faULL}};
   for (const auto& [seed, digest] : pinned) {
-    const SynthScene s = generate_room(seed);
+    const SynthScene s = generate_room(seed, plain());
+    EXPECT_EQ(s.style, SynthStyle::Plain);
+    EXPECT_TRUE(s.lights.empty() && s.windows.empty() && s.props.empty() && s.rugs.empty());
     const uint64_t got = fnv1a(fingerprint(s));
     std::printf("seed %llu: %s, %zu corners, digest 0x%016llxULL\n", static_cast<unsigned long long>(seed),
                 to_string(s.shape), s.plan.size(), static_cast<unsigned long long>(got));
@@ -124,8 +162,109 @@ TEST(SynthGenerator, PinnedSeedsOfThisGeneratorVersion) {
   }
 }
 
+TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
+  // pagc-synth/2: the plain room's draws are untouched (its fingerprint is the plain one) and the
+  // added stages are pinned here; a change to them bumps kSynthRealisticGeneratorVersion.
+  ASSERT_STREQ(kSynthRealisticGeneratorVersion, "pagc-synth/2");
+  ASSERT_STREQ(generator_version(SynthStyle::Realistic), "pagc-synth/2");
+  const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
+      {0, 0x0ULL}, {1, 0x0ULL}, {2, 0x0ULL}, {1000, 0x0ULL}};
+  for (const auto& [seed, digest] : pinned) {
+    const SynthScene s = generate_room(seed);
+    EXPECT_EQ(s.style, SynthStyle::Realistic);
+    EXPECT_EQ(fingerprint(s), fingerprint(generate_room(seed, plain())));
+    EXPECT_EQ(realistic_fingerprint(s), realistic_fingerprint(generate_room(seed)));
+    const uint64_t got = fnv1a(realistic_fingerprint(s));
+    std::printf("seed %llu: %zu lights, %zu windows, %zu doors, %zu props, digest 0x%016llxULL\n",
+                static_cast<unsigned long long>(seed), s.lights.size(), s.windows.size(), s.doors.size(),
+                s.props.size(), static_cast<unsigned long long>(got));
+    EXPECT_EQ(got, digest) << "seed " << seed;
+  }
+}
+
+TEST(SynthGenerator, RealisticElementsOver1000Seeds) {
+  // Lamps in the ceiling inside the plan; window lights on their window; windows, doors and art
+  // inside their wall, in the room's height and disjoint on a wall; props inside the plan, below
+  // the ceiling, above the floor, clear of the camera (0.3 m) and of furniture; rugs inside.
+  int windows = 0, doors = 0, art = 0, props = 0, rugs = 0, lamps = 0, leaves = 0, plants = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const uint64_t seed = 7919ULL * i + 3;
+    const SynthScene s = generate_room(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const int nc = static_cast<int>(s.plan.size());
+    const double h_c = s.camera_height, h_u = s.ceiling_distance();
+    auto wall_rect_ok = [&](const WallRect& r) {
+      const double len = (s.plan[(r.edge + 1) % nc] - s.plan[r.edge]).norm();
+      ASSERT_GE(r.s0, 0.0);
+      ASSERT_LE(r.s1, len);
+      ASSERT_LT(r.s0, r.s1);
+      ASSERT_GE(r.y_top, -h_u);
+      ASSERT_LE(r.y_bottom, h_c + 1e-12);
+      ASSERT_LT(r.y_top, r.y_bottom);
+    };
+    for (const Window& w : s.windows) wall_rect_ok(w.rect);
+    for (const ClosedDoor& d : s.doors) {
+      wall_rect_ok(d.rect);
+      ASSERT_NEAR(d.rect.y_bottom, h_c, 1e-12);  // from the floor
+    }
+    for (const WallArt& a : s.art) wall_rect_ok(a.rect);
+    std::vector<WallRect> on_walls;
+    for (const Window& w : s.windows) on_walls.push_back(w.rect);
+    for (const ClosedDoor& d : s.doors) on_walls.push_back(d.rect);
+    for (const WallArt& a : s.art) on_walls.push_back(a.rect);
+    for (size_t a = 0; a < on_walls.size(); ++a)
+      for (size_t b = 0; b < a; ++b) {
+        const WallRect &p = on_walls[a], &q = on_walls[b];
+        ASSERT_FALSE(p.edge == q.edge && p.s0 < q.s1 && q.s0 < p.s1 && p.y_top < q.y_bottom && q.y_top < p.y_bottom);
+      }
+    int window_lights = 0;
+    for (const AreaLight& l : s.lights) {
+      if (l.window >= 0) {
+        ++window_lights;
+        ASSERT_LT(l.window, static_cast<int>(s.windows.size()));
+        continue;
+      }
+      ++lamps;
+      ASSERT_EQ(l.centre.y(), -h_u);
+      ASSERT_TRUE(geometry::contains_point(s.plan, {l.centre.x(), l.centre.z()}));
+    }
+    ASSERT_EQ(window_lights, static_cast<int>(s.windows.size()));
+    ASSERT_GE(static_cast<int>(s.lights.size()) - window_lights, 1);  // every room has a lamp
+    for (const Prop& p : s.props) {
+      const Eigen::Vector2d lo(p.box.lo.x(), p.box.lo.z()), hi(p.box.hi.x(), p.box.hi.z());
+      ASSERT_TRUE(rect_inside_plan(s.plan, lo, hi)) << to_string(p.kind);
+      ASSERT_GE(p.box.lo.y(), -h_u);
+      ASSERT_LE(p.box.hi.y(), h_c);
+      ASSERT_GE(distance_to_rect({0.0, 0.0}, lo, hi), 0.3 - 1e-12) << to_string(p.kind);
+      for (const Furniture& f : s.furniture) {
+        bool overlap = true;
+        for (int k = 0; k < 3; ++k) overlap = overlap && p.box.lo[k] < f.box.hi[k] && f.box.lo[k] < p.box.hi[k];
+        ASSERT_FALSE(overlap) << to_string(p.kind);
+      }
+      if (p.shape == PropShape::Cylinder) ASSERT_NEAR(p.box.hi.x() - p.box.lo.x(), p.box.hi.z() - p.box.lo.z(), 1e-12);
+      leaves += p.kind == PropKind::DoorLeaf;
+      plants += p.kind == PropKind::PlantPot;
+    }
+    for (const Rug& g : s.rugs) ASSERT_TRUE(rect_inside_plan(s.plan, g.lo, g.hi));
+    windows += static_cast<int>(s.windows.size());
+    doors += static_cast<int>(s.doors.size());
+    art += static_cast<int>(s.art.size());
+    props += static_cast<int>(s.props.size());
+    rugs += static_cast<int>(s.rugs.size());
+  }
+  std::printf("per room: windows %.2f, closed doors %.2f, wall art %.2f, lamps %.2f, props %.2f (open door leaves "
+              "%.2f, plants %.2f), rugs %.2f\n",
+              windows / 1e3, doors / 1e3, art / 1e3, lamps / 1e3, props / 1e3, leaves / 1e3, plants / 1e3, rugs / 1e3);
+  EXPECT_GT(windows, 1000);
+  EXPECT_GT(doors, 300);
+  EXPECT_GT(art, 500);
+  EXPECT_GT(leaves, 100);
+  EXPECT_GT(plants, 300);
+  EXPECT_GT(rugs, 200);
+}
+
 TEST(SynthGenerator, DistributionsAndInvariantsOver3000Seeds) {
-  const RoomGeneratorOptions opt;
+  const RoomGeneratorOptions opt = plain();
   const int n = 3000;
   std::map<RoomShape, int> shapes;
   std::map<int, int> corners;
@@ -135,7 +274,7 @@ TEST(SynthGenerator, DistributionsAndInvariantsOver3000Seeds) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) {
     const uint64_t seed = 1000003ULL * i + 17;
-    const SynthScene s = generate_room(seed);
+    const SynthScene s = generate_room(seed, opt);
     SCOPED_TRACE("seed " + std::to_string(seed));
     ++shapes[s.shape];
     const int nc = static_cast<int>(s.plan.size());

@@ -16,6 +16,7 @@
 // and prints the time per sample at 256×512 and 512×1024.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -138,7 +139,8 @@ void check_files(const std::string& dir, const SynthSample& s) {
   const nlohmann::json meta = nlohmann::json::parse(test::read_file(dir + "/meta.json"));
   const nlohmann::json layout = nlohmann::json::parse(test::read_file(dir + "/layout.json"));
   EXPECT_EQ(meta["seed"].get<uint64_t>(), s.scene.seed);
-  EXPECT_EQ(meta["generator"], kSynthGeneratorVersion);
+  EXPECT_EQ(meta["generator"], generator_version(s.scene.style));
+  EXPECT_EQ(meta.contains("realistic"), s.scene.style == SynthStyle::Realistic);
   const double h_c = meta["camera_height_m"].get<double>(), h_u = meta["ceiling_distance_m"].get<double>();
   EXPECT_EQ(h_c, s.scene.camera_height);
   EXPECT_NEAR(meta["ceiling_height_m"].get<double>() - h_c, h_u, 1e-12);
@@ -211,16 +213,20 @@ void check_files(const std::string& dir, const SynthSample& s) {
 TEST(SynthRender, GroundTruthIsSelfConsistent) {
   Stats st;
   test::TempDir tmp("pagc_synth_");
-  auto run = [&](uint64_t seed, int height) {
-    SCOPED_TRACE("seed " + std::to_string(seed) + " at H " + std::to_string(height));
-    const SynthSample s = make_synth_sample(seed, size(height));
+  auto run = [&](uint64_t seed, int height, SynthStyle style = SynthStyle::Realistic) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " at H " + std::to_string(height) + ", " + to_string(style));
+    RoomGeneratorOptions g;
+    g.style = style;
+    const SynthSample s = make_synth_sample(seed, size(height), g);
     check_sample(s, st);
-    const std::string dir = tmp.path().string() + "/" + std::to_string(seed) + "_" + std::to_string(height);
+    const std::string dir = tmp.path().string() + "/" + std::to_string(seed) + "_" + std::to_string(height) + "_" +
+                            to_string(style);
     write_synth_sample(dir, s);
     check_files(dir, s);
   };
   for (uint64_t seed = 0; seed < 16; ++seed) run(seed, 128);
   for (uint64_t seed : {100ULL, 101ULL, 102ULL, 103ULL}) run(seed, 256);
+  for (uint64_t seed : {0ULL, 1ULL, 2ULL, 3ULL}) run(seed, 128, SynthStyle::Plain);
   std::printf("floor: %ld px, max |D sin(phi) - h_c| %.3g m (float), %.3g m (PNG mm)\n", st.floor_px, st.floor_max,
               st.floor_png_max);
   std::printf("room ceiling: %ld px, max |-D sin(phi) - h_u| %.3g m\n", st.ceil_px, st.ceil_max);
@@ -259,6 +265,34 @@ TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
   // No temporaries left behind by the atomic writes.
   for (const auto& e : fs::directory_iterator(tmp.path().string() + "/a"))
     EXPECT_NE(e.path().filename().string()[0], '.');
+}
+
+TEST(SynthRender, RealisticExposureIsNeitherBlackNorBlownOut) {
+  // Linear radiance over 12 rooms: the median pixel in [0.08, 0.6], under 8 % of the pixels above
+  // 1 (windows, lamps), every room with some pixel above 1 only where a light is seen; the 8-bit
+  // image is the gamma of the clipped linear one (±2 levels of dither and rounding).
+  for (uint64_t seed = 40; seed < 52; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const SynthSample s = make_synth_sample(seed, size(64, 1));
+    const size_t n = s.image.depth.size();
+    ASSERT_EQ(s.image.linear.size(), 3 * n);
+    std::vector<float> lum(n);
+    size_t over = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const float* c = &s.image.linear[3 * i];
+      lum[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+      over += lum[i] > 1.0f;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(c[k], 0.0f);
+        const double want = 255.0 * std::pow(std::min(1.0, static_cast<double>(c[k])), 1.0 / 2.2);
+        ASSERT_NEAR(s.image.rgb.rgb[3 * i + k], want, 2.0);
+      }
+    }
+    std::nth_element(lum.begin(), lum.begin() + n / 2, lum.end());
+    EXPECT_GE(lum[n / 2], 0.08);
+    EXPECT_LE(lum[n / 2], 0.6);
+    EXPECT_LT(over, n * 8 / 100);
+  }
 }
 
 TEST(SynthRender, SameRoomAtEveryResolution) {
