@@ -31,7 +31,7 @@ Eigen::Vector3d outdoor_radiance(const SynthScene& s, const Window& w, const Eig
     const double tone = 0.25 + 0.35 * lattice_hash(block, 3, 0, seed);
     // rows of windows on the facade
     const double row = std::fmod(elevation * 60.0, 1.0), col = std::fmod(std::abs(cell) * 6.0, 1.0);
-    const double glass = row > 0.45 && col > 0.35 ? 0.6 : 1.0;
+    const double glass = row > 0.45 && col > 0.35 ? 0.8 : 1.0;
     return sky.cwiseProduct(Vec3(tone, tone * 0.97, tone * 0.93)) * glass;
   }
   const double t = std::clamp(elevation / 1.2, 0.0, 1.0);

@@ -78,6 +78,29 @@ double light_visibility(const SynthScene& s, const AreaLight& l, int light_index
   return static_cast<double>(seen) / per;
 }
 
+// Sunlight reaching p: the ray towards the sun must leave through a window's glass with nothing
+// in between (a hard shadow: the sun is small).
+double sun_visibility(const SynthScene& s, const Vec3& p) {
+  const Vec3& d = s.look.to_sun;
+  for (const Window& w : s.windows) {
+    const Eigen::Vector2d a = s.plan[w.rect.edge], b = s.plan[(w.rect.edge + 1) % s.plan.size()];
+    const Eigen::Vector2d u = (b - a).normalized(), inward(-u.y(), u.x());
+    const double across = inward.x() * d.x() + inward.y() * d.z();  // < 0: the ray heads out
+    if (across >= 0.0) continue;
+    const double dist = inward.dot(Eigen::Vector2d(p.x(), p.z()) - a);
+    if (dist <= 0.0) continue;  // p is not in front of this wall
+    const double t = dist / -across;
+    const Vec3 q = p + t * d;
+    const double along = u.dot(Eigen::Vector2d(q.x(), q.z()) - a);
+    const double f = w.frame_width;
+    const double glass_top = w.rect.y_top + f, glass_bottom = w.rect.y_bottom - f;
+    const double blinds = (glass_bottom - glass_top) * w.blind_drop;  // from the top
+    if (along < w.rect.s0 + f || along > w.rect.s1 - f || q.y() < glass_top + blinds || q.y() > glass_bottom) continue;
+    if (!segment_blocked(s, p, q)) return 1.0;
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 RealisticExposure realistic_exposure(const SynthScene& s) {
@@ -146,6 +169,13 @@ Vec3 shade_realistic(const SynthScene& s, const RealisticExposure& ex, const Sce
         const double rl = std::max(0.0, reflected.dot((l.centre - p).normalized()));
         const double lobe = std::min(1.0, (m + 2.0) / (2.0 * geometry::kPi) * std::pow(rl, m) * omega[i]);
         highlight += l.radiance * (ks * lobe * vis);
+      }
+    }
+    if (s.look.sun_irradiance > 0.0) {
+      const double cos_sun = n.dot(s.look.to_sun);
+      if (cos_sun > 0.0 && hit.source != HitSource::Opening) {
+        const double sun = sun_visibility(s, p);
+        direct += s.look.sky_radiance * (s.look.sun_irradiance * cos_sun * sun);
       }
     }
     const double ao = hit.source == HitSource::Opening ? 0.6 : ambient_occlusion(s, p, n, ps);

@@ -3,6 +3,7 @@
 //   L = emission + albedo/π · (E_direct + E_indirect·AO) + highlights
 //   E_direct    Σ over area lights of radiance · Ω⊥ (exact, area_light.h) · the fraction of
 //               stratified points on the light that a shadow ray reaches (soft shadows)
+//               + on a clear day, sunlight through the windows' glass (one hard shadow ray)
 //   E_indirect  a constant irradiance standing for the light bounced off the room: look.ambient ×
 //               the scene's mean direct irradiance, darkened by ambient occlusion (cosine-weighted
 //               rays of 0.6 m; an occluder at distance t counts 1 − t/0.6), so corners, the floor

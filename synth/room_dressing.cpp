@@ -14,7 +14,7 @@ using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 
 // Tags 1..8 are the plain stages of room_generator.cpp.
-enum DressingStage : uint64_t { kWindows = 9, kDoors, kLamps, kProps, kLook };
+enum DressingStage : uint64_t { kWindows = 9, kDoors, kLamps, kProps, kLook, kSun };
 
 struct Edge {
   Vec2 a, dir, inward;
@@ -61,6 +61,7 @@ class Dresser {
     draw_doors();
     draw_lamps();
     draw_props();
+    draw_sun();
   }
 
  private:
@@ -160,6 +161,17 @@ class Dresser {
     const double warm = r.uniform(0.0, 1.0);
     l.lamp_radiance = r.uniform(25.0, 60.0) * Vec3(1.0, 0.93 - 0.13 * warm, 0.85 - 0.3 * warm);
     l.lamps_on = !r.chance(0.25);  // off only where a window lights the room (draw_lamps)
+  }
+
+  // A clear day in a third of the rooms with windows: the sun low enough to reach in (15–50°).
+  void draw_sun() {
+    SplitMix64 r = stage_stream(seed_, kSun);
+    if (s_.windows.empty() || !r.chance(0.35)) return;
+    const double elevation = r.uniform(15.0, 50.0) * 3.14159265358979323846 / 180.0;
+    const double azimuth = r.uniform(-3.14159265358979323846, 3.14159265358979323846);
+    s_.look.to_sun = Vec3(std::cos(elevation) * std::sin(azimuth), -std::sin(elevation),
+                          std::cos(elevation) * std::cos(azimuth));
+    s_.look.sun_irradiance = r.uniform(1.5, 4.0);
   }
 
   void draw_windows() {

@@ -29,8 +29,11 @@ struct RoomGeneratorOptions {
   std::array<double, 6> shape_weights = {0.30, 0.22, 0.12, 0.12, 0.09, 0.15};
   bool openings = true, structures = true, furniture = true;
   int max_furniture = 7;  // pieces drawn uniformly from 0..max_furniture (placement may drop some)
-  // realistic: the plain room plus windows, doors, lamps, props and the look (room_dressing.h)
-  SynthStyle style = SynthStyle::Realistic;
+  // realistic: the plain room plus windows, doors, lamps, props and the look (room_dressing.h).
+  // The library keeps plain as its default so that the tests and tools that render rooms for
+  // other purposes (alignment, vanishing points, benchmarks) keep their exact inputs; pagc-synth
+  // defaults to realistic.
+  SynthStyle style = SynthStyle::Plain;
 };
 
 // Throws pagc::Error(InvalidArgument) on inconsistent options (a range with min > max, heights

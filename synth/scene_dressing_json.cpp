@@ -60,7 +60,8 @@ ojson scene_dressing_json(const SynthScene& s) {
   j["look"] = {{"wall_finish", to_string(l.wall_finish)}, {"dirt", l.dirt},
                {"floor_gloss", l.floor_gloss},            {"ambient", l.ambient},
                {"exposure_bias", l.exposure_bias},        {"sky_radiance", vec(l.sky_radiance)},
-               {"lamp_radiance", vec(l.lamp_radiance)},   {"lamps_on", l.lamps_on}};
+               {"lamp_radiance", vec(l.lamp_radiance)},   {"lamps_on", l.lamps_on},
+               {"to_sun", vec(l.to_sun)},                 {"sun_irradiance", l.sun_irradiance}};
   return j;
 }
 

@@ -194,6 +194,9 @@ struct RealisticLook {
   Eigen::Vector3d sky_radiance{3.0, 3.2, 3.6};  // windows' outdoor light (relative)
   Eigen::Vector3d lamp_radiance{20, 18, 15};
   bool lamps_on = true;         // off: the lamps are drawn but do not glow (daylight rooms)
+  // Direct sunlight through the windows (sharp patches on the floor and walls); 0: overcast.
+  Eigen::Vector3d to_sun{0.0, -1.0, 0.0};  // unit, camera frame (y down: to_sun.y < 0)
+  double sun_irradiance = 0.0;             // × sky_radiance, on a surface facing the sun
 };
 
 struct SynthScene {

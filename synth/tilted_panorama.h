@@ -1,8 +1,8 @@
 #pragma once
 // A synthetic scene seen by a camera that is not level: the photo frame's ray d (docs/spec/GEOMETRY.md
 // §1.2) looks along R·d in the scene's upright frame (R as in align/gravity_rotation.h, photo →
-// upright). Colour exactly as render_panorama makes it (stratified rgb_samples², gamma 1/2.2,
-// the same dither), so an identity R gives the same image up to the rounding of the ray round
+// upright). Colour exactly as render_panorama makes it (stratified rgb_samples², either style's
+// shading, gamma 1/2.2, the same dither), so an identity R gives the same image up to the rounding of the ray round
 // trip. Used to test levelling with a known pitch/roll without resampling an upright render.
 #include <Eigen/Core>
 

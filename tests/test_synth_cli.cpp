@@ -1,6 +1,7 @@
 // The `pagc-synth` command line ($PAGC_BINARY_DIR/bin/pagc-synth, built before this test): sample
 // directories named by seed with the nine files, bytes identical to the library's
-// write_synth_sample for the same seed and options, exit code 2 with a message on bad command
+// write_synth_sample for the same seed and options (--style realistic by default, --style plain
+// the pagc-synth/1 rooms), exit code 2 with a message on bad command
 // lines, 3 with one line naming the sample when the output cannot be written.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -49,19 +50,28 @@ TEST_F(SynthCli, WritesSamplesNamedBySeedWithTheLibrarysBytes) {
   ASSERT_EQ(r.exit_code, 0) << r.error;
   EXPECT_NE(r.output.find("2 samples at 64x32"), std::string::npos) << r.output;
   EXPECT_TRUE(r.error.empty()) << r.error;
+  const std::string plain = tmp.path().string() + "/plain";
+  ASSERT_EQ(run("--out " + shell_quote(plain) + " --seed 41 --count 1 --height 32 --style plain --quiet").exit_code, 0);
+  EXPECT_EQ(run("--out " + shell_quote(plain) + " --style fancy").exit_code, 2);
   synth::RenderOptions o;
   o.height = 32;
   o.width = 64;
   o.rgb_samples = 2;  // the CLI's default
-  for (uint64_t seed : {41ULL, 42ULL}) {
-    const std::string dir = out + "/000000" + std::to_string(seed);
-    const std::string ref = tmp.path().string() + "/ref" + std::to_string(seed);
-    synth::write_synth_sample(ref, synth::make_synth_sample(seed, o));
+  synth::RoomGeneratorOptions realistic;
+  realistic.style = synth::SynthStyle::Realistic;
+  auto same_files = [&](const std::string& dir, uint64_t seed, const synth::RoomGeneratorOptions& g) {
+    const std::string ref = tmp.path().string() + "/ref" + std::to_string(seed) + synth::to_string(g.style);
+    synth::write_synth_sample(ref, synth::make_synth_sample(seed, o, g));
     for (const char* f : kFiles) {
       ASSERT_TRUE(fs::exists(dir + "/" + f)) << dir << "/" << f;
       EXPECT_EQ(read_file(dir + "/" + f), read_file(ref + "/" + f)) << f;
     }
-  }
+  };
+  for (uint64_t seed : {41ULL, 42ULL}) same_files(out + "/000000" + std::to_string(seed), seed, realistic);
+  same_files(plain + "/00000041", 41, synth::RoomGeneratorOptions{});
+  EXPECT_NE(read_file(out + "/00000041/rgb.png"), read_file(plain + "/00000041/rgb.png"));
+  EXPECT_NE(read_file(out + "/00000041/meta.json").find("pagc-synth/2"), std::string::npos);
+  EXPECT_NE(read_file(plain + "/00000041/meta.json").find("pagc-synth/1"), std::string::npos);
   EXPECT_FALSE(fs::exists(out + "/00000043"));
 }
 

@@ -85,12 +85,19 @@ std::string realistic_fingerprint(const SynthScene& s) {
   const RealisticLook& l = s.look;
   f += to_string(l.wall_finish);
   num(l.dirt); num(l.floor_gloss); num(l.ambient); num(l.exposure_bias); v3(l.sky_radiance); v3(l.lamp_radiance);
+  f += std::to_string(l.lamps_on);
+  num(l.sun_irradiance);  // (to_sun goes through sin/cos, like the plain light direction)
   return f;
 }
 
 RoomGeneratorOptions plain() {
   RoomGeneratorOptions o;
   o.style = SynthStyle::Plain;
+  return o;
+}
+RoomGeneratorOptions realistic() {
+  RoomGeneratorOptions o;
+  o.style = SynthStyle::Realistic;
   return o;
 }
 
@@ -154,6 +161,7 @@ TEST(SynthGenerator, PinnedSeedsOfThisGeneratorVersion) {
   for (const auto& [seed, digest] : pinned) {
     const SynthScene s = generate_room(seed, plain());
     EXPECT_EQ(s.style, SynthStyle::Plain);
+    EXPECT_EQ(fingerprint(s), fingerprint(generate_room(seed)));  // the library's default is plain
     EXPECT_TRUE(s.lights.empty() && s.windows.empty() && s.props.empty() && s.rugs.empty());
     const uint64_t got = fnv1a(fingerprint(s));
     std::printf("seed %llu: %s, %zu corners, digest 0x%016llxULL\n", static_cast<unsigned long long>(seed),
@@ -168,12 +176,12 @@ TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
   ASSERT_STREQ(kSynthRealisticGeneratorVersion, "pagc-synth/2");
   ASSERT_STREQ(generator_version(SynthStyle::Realistic), "pagc-synth/2");
   const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
-      {0, 0x0ULL}, {1, 0x0ULL}, {2, 0x0ULL}, {1000, 0x0ULL}};
+      {0, 0x4792ea764f83eb4bULL}, {1, 0xd57236c454fcfb79ULL}, {2, 0x7399e60d619034a0ULL}, {1000, 0x242beec0dcafae78ULL}};
   for (const auto& [seed, digest] : pinned) {
-    const SynthScene s = generate_room(seed);
+    const SynthScene s = generate_room(seed, realistic());
     EXPECT_EQ(s.style, SynthStyle::Realistic);
     EXPECT_EQ(fingerprint(s), fingerprint(generate_room(seed, plain())));
-    EXPECT_EQ(realistic_fingerprint(s), realistic_fingerprint(generate_room(seed)));
+    EXPECT_EQ(realistic_fingerprint(s), realistic_fingerprint(generate_room(seed, realistic())));
     const uint64_t got = fnv1a(realistic_fingerprint(s));
     std::printf("seed %llu: %zu lights, %zu windows, %zu doors, %zu props, digest 0x%016llxULL\n",
                 static_cast<unsigned long long>(seed), s.lights.size(), s.windows.size(), s.doors.size(),
@@ -189,7 +197,7 @@ TEST(SynthGenerator, RealisticElementsOver1000Seeds) {
   int windows = 0, doors = 0, art = 0, props = 0, rugs = 0, lamps = 0, leaves = 0, plants = 0;
   for (int i = 0; i < 1000; ++i) {
     const uint64_t seed = 7919ULL * i + 3;
-    const SynthScene s = generate_room(seed);
+    const SynthScene s = generate_room(seed, realistic());
     SCOPED_TRACE("seed " + std::to_string(seed));
     const int nc = static_cast<int>(s.plan.size());
     const double h_c = s.camera_height, h_u = s.ceiling_distance();

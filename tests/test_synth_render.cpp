@@ -247,12 +247,18 @@ TEST(SynthRender, GroundTruthIsSelfConsistent) {
   EXPECT_GT(st.clean_columns, st.columns / 10);
 }
 
+RoomGeneratorOptions realistic() {
+  RoomGeneratorOptions g;
+  g.style = SynthStyle::Realistic;
+  return g;
+}
+
 TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
   test::TempDir tmp("pagc_synth_");
   const RenderOptions o = size(64, 2);
-  write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o));
-  write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o));
-  write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o));
+  write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o, realistic()));
+  write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o, realistic()));
+  write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o, realistic()));
   for (const char* f : kFiles) {
     const std::string a = test::read_file(tmp.path().string() + "/a/" + f),
                       b = test::read_file(tmp.path().string() + "/b/" + f);
@@ -268,12 +274,12 @@ TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
 }
 
 TEST(SynthRender, RealisticExposureIsNeitherBlackNorBlownOut) {
-  // Linear radiance over 12 rooms: the median pixel in [0.08, 0.6], under 8 % of the pixels above
-  // 1 (windows, lamps), every room with some pixel above 1 only where a light is seen; the 8-bit
+  // Linear radiance over 12 rooms: the median pixel in [0.08, 0.6], under 20 % of the pixels above
+  // 1 (windows, lamps: a window next to the camera is most of a wall); the 8-bit
   // image is the gamma of the clipped linear one (±2 levels of dither and rounding).
   for (uint64_t seed = 40; seed < 52; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const SynthSample s = make_synth_sample(seed, size(64, 1));
+    const SynthSample s = make_synth_sample(seed, size(64, 1), realistic());
     const size_t n = s.image.depth.size();
     ASSERT_EQ(s.image.linear.size(), 3 * n);
     std::vector<float> lum(n);
@@ -291,7 +297,7 @@ TEST(SynthRender, RealisticExposureIsNeitherBlackNorBlownOut) {
     std::nth_element(lum.begin(), lum.begin() + n / 2, lum.end());
     EXPECT_GE(lum[n / 2], 0.08);
     EXPECT_LE(lum[n / 2], 0.6);
-    EXPECT_LT(over, n * 8 / 100);
+    EXPECT_LT(over, n * 20 / 100);  // a window next to the camera fills much of the view
   }
 }
 
@@ -300,7 +306,7 @@ TEST(SynthRender, SameRoomAtEveryResolution) {
   // the same ray of a 3× finer rendering (2× finer has no common centres). θ and φ are computed
   // from different fractions, so they agree to rounding; a ray that grazes an edge may then hit
   // the other side of it (a handful of pixels).
-  const SynthSample a = make_synth_sample(21, size(32)), b = make_synth_sample(21, size(96));
+  const SynthSample a = make_synth_sample(21, size(32), realistic()), b = make_synth_sample(21, size(96), realistic());
   int off = 0;
   double rel = 0.0;
   for (int y = 0; y < 32; ++y)
@@ -316,20 +322,23 @@ TEST(SynthRender, SameRoomAtEveryResolution) {
 }
 
 TEST(SynthRender, TimePerSample) {
-  for (int h : {256, 512}) {
-    const int count = h == 256 ? 4 : 2;
-    double render_ms = 0.0, write_ms = 0.0;
+  // Realistic style at the budget sizes (docs/SYNTH.md: 256×128 ≤ 0.25 s, 512×256 ≤ 1 s on one
+  // core), median of 5 rooms; printed, not asserted (the build machine is shared).
+  for (int h : {128, 256}) {
+    std::vector<double> render_ms, write_ms;
     test::TempDir tmp("pagc_synth_");
-    for (int i = 0; i < count; ++i) {
+    for (int i = 0; i < 5; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
-      const SynthSample s = make_synth_sample(500 + i, size(h, 2));
+      const SynthSample s = make_synth_sample(500 + i, size(h, 2), realistic());
       const auto t1 = std::chrono::steady_clock::now();
       write_synth_sample(tmp.path().string() + "/" + std::to_string(i), s);
       const auto t2 = std::chrono::steady_clock::now();
-      render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-      write_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      render_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      write_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     }
-    std::printf("%dx%d (2x2 colour rays per pixel): render + GT %.0f ms, write %.0f ms per sample (mean of %d)\n", 2 * h,
-                h, render_ms / count, write_ms / count, count);
+    std::sort(render_ms.begin(), render_ms.end());
+    std::sort(write_ms.begin(), write_ms.end());
+    std::printf("%dx%d realistic (2x2 colour rays per pixel): render + GT %.0f ms (median of 5, %.0f..%.0f), write %.0f ms\n",
+                2 * h, h, render_ms[2], render_ms[0], render_ms[4], write_ms[2]);
   }
 }
