@@ -22,7 +22,7 @@ double projected_solid_angle(const AreaLight& light, const Eigen::Vector3d& p, c
 // onto the disc (equal areas to equal areas, so stratified (u, v) give stratified points).
 Eigen::Vector3d light_point(const AreaLight& light, double u, double v);
 
-// Whether a point of the light's plane lies on it (lamps drawn on the ceiling).
+// Whether a point lies on the light (in its plane, within its outline): lamps drawn on the ceiling.
 bool light_covers(const AreaLight& light, const Eigen::Vector3d& p);
 
 }  // namespace pagc::synth

@@ -189,7 +189,7 @@ SurfaceLook realistic_surface(const SynthScene& s, const SceneHit& hit, const Ve
         return out;
       }
       for (const AreaLight& l : s.lights)  // ceiling: lamps are flush in it
-        if (l.window < 0 && light_covers(l, p)) {
+        if (l.kind == LightKind::CeilingLamp && light_covers(l, p)) {
           out.lit = l.radiance.maxCoeff() == 0.0;  // a lamp that is off is a white diffuser
           out.albedo = Vec3(0.92, 0.92, 0.9);
           out.emission = l.radiance;

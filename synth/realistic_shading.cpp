@@ -60,7 +60,7 @@ double light_visibility(const SynthScene& s, const AreaLight& l, int light_index
                         const PixelSample& ps) {
   // Windows are large and often partly hidden (curtains, jambs): twice the rays of a lamp, with
   // the extra strata along the window's width.
-  const int per_pixel = l.window >= 0 ? 8 : 4;
+  const int per_pixel = l.kind == LightKind::Window ? 8 : 4;
   const int per = std::max(1, per_pixel / ps.count), total = per * ps.count;
   int g = 1;
   while (g * g < total) ++g;

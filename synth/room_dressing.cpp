@@ -212,6 +212,7 @@ class Dresser {
         light.normal = Vec3(e.inward.x(), 0.0, e.inward.y());
         light.radiance = 0.6 * (1.0 - 0.75 * win.blind_drop) * s_.look.sky_radiance;
         light.window = index;
+        light.kind = LightKind::Window;
         s_.lights.push_back(light);
         if (r.chance(0.45)) add_curtains(r, k, s0, s1, top);
         break;
@@ -302,7 +303,7 @@ class Dresser {
         bool clash = false;
         for (const Structure& st : s_.structures) clash = clash || boxes_overlap(foot, st.box);
         for (const AreaLight& l : s_.lights)
-          clash = clash || (l.window < 0 && std::hypot(l.centre.x() - c.x(), l.centre.z() - c.y()) < 1.2);
+          clash = clash || (l.kind == LightKind::CeilingLamp && std::hypot(l.centre.x() - c.x(), l.centre.z() - c.y()) < 1.2);
         if (clash && !last) continue;
         AreaLight l;
         l.shape = disc ? LightShape::Disc : LightShape::Rectangle;
@@ -457,6 +458,17 @@ class Dresser {
       Prop p = prop(PropKind::LampShade, PropShape::Cylinder, shade, grey(r, 0.75, 0.92), r);
       p.emission = s_.look.lamps_on ? 0.04 : 0.0;
       s_.props.push_back(p);
+      if (s_.look.lamps_on) {  // the shade lights the floor around it: a disc 1 mm under its rim
+        AreaLight l;
+        l.kind = LightKind::FloorLamp;
+        l.shape = LightShape::Disc;
+        l.centre = Vec3(c.x(), h_c_ - (h - sh) + 0.001, c.y());
+        l.half_u = Vec3(0.9 * sr, 0.0, 0.0);
+        l.half_v = Vec3(0.0, 0.0, 0.9 * sr);
+        l.normal = Vec3(0.0, 1.0, 0.0);
+        l.radiance = 0.5 * s_.look.lamp_radiance;
+        s_.lights.push_back(l);
+      }
       return;
     }
   }

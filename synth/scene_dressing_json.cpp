@@ -25,7 +25,7 @@ ojson scene_dressing_json(const SynthScene& s) {
   ojson j;
   ojson lights = ojson::array();
   for (const AreaLight& l : s.lights)
-    lights.push_back({{"kind", l.window >= 0 ? "window" : "ceiling_lamp"},
+    lights.push_back({{"kind", to_string(l.kind)},
                       {"shape", l.shape == LightShape::Disc ? "disc" : "rectangle"},
                       {"centre", vec(l.centre)},
                       {"half_u", vec(l.half_u)},

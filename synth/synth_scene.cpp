@@ -76,6 +76,15 @@ const char* to_string(PropKind k) {
   return "?";
 }
 
+const char* to_string(LightKind k) {
+  switch (k) {
+    case LightKind::CeilingLamp: return "ceiling_lamp";
+    case LightKind::Window: return "window";
+    case LightKind::FloorLamp: return "floor_lamp";
+  }
+  return "?";
+}
+
 const char* to_string(WallFinish f) {
   switch (f) {
     case WallFinish::Paint: return "paint";

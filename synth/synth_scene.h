@@ -137,10 +137,13 @@ struct WallArt {
   uint32_t pattern_seed = 0;     // the picture
 };
 
-// Emissive area light; flush ceiling lamps (in the plane y = −h_u, facing down) and windows (in
-// their wall, facing into the room) both are one.
+// Emissive area light: flush ceiling lamps (in the plane y = −h_u, facing down), windows (in
+// their wall, facing into the room) and floor lamps (a disc just under the shade, facing down).
 enum class LightShape { Rectangle, Disc };
+enum class LightKind { CeilingLamp, Window, FloorLamp };
+const char* to_string(LightKind k);
 struct AreaLight {
+  LightKind kind = LightKind::CeilingLamp;
   LightShape shape = LightShape::Rectangle;
   Eigen::Vector3d centre{0, 0, 0};
   Eigen::Vector3d half_u{0.1, 0, 0}, half_v{0, 0, 0.1};  // half extents; disc: the two radii

@@ -76,7 +76,7 @@ std::string realistic_fingerprint(const SynthScene& s) {
   }
   for (const ClosedDoor& d : s.doors) { rect(d.rect); num(d.frame_width); v3(d.leaf_albedo); f += std::to_string(d.wood); }
   for (const WallArt& a : s.art) { rect(a.rect); num(a.frame_width); f += std::to_string(a.pattern_seed); }
-  for (const AreaLight& l : s.lights) { v3(l.centre); v3(l.half_u); v3(l.half_v); v3(l.normal); v3(l.radiance); }
+  for (const AreaLight& l : s.lights) { f += to_string(l.kind); v3(l.centre); v3(l.half_u); v3(l.half_v); v3(l.normal); v3(l.radiance); }
   for (const Prop& p : s.props) {
     f += to_string(p.kind) + std::to_string(static_cast<int>(p.shape));
     v3(p.box.lo); v3(p.box.hi); v3(p.albedo); num(p.gloss); num(p.emission); f += std::to_string(p.pattern_seed);
@@ -176,7 +176,7 @@ TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
   ASSERT_STREQ(kSynthRealisticGeneratorVersion, "pagc-synth/2");
   ASSERT_STREQ(generator_version(SynthStyle::Realistic), "pagc-synth/2");
   const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
-      {0, 0x4792ea764f83eb4bULL}, {1, 0xd57236c454fcfb79ULL}, {2, 0x7399e60d619034a0ULL}, {1000, 0x242beec0dcafae78ULL}};
+      {0, 0x5064ef69c25d7bddULL}, {1, 0xdf35e8a2e701715bULL}, {2, 0xccf2957f1084b446ULL}, {1000, 0x32e9997df9b2c8e6ULL}};
   for (const auto& [seed, digest] : pinned) {
     const SynthScene s = generate_room(seed, realistic());
     EXPECT_EQ(s.style, SynthStyle::Realistic);
@@ -191,7 +191,7 @@ TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
 }
 
 TEST(SynthGenerator, RealisticElementsOver1000Seeds) {
-  // Lamps in the ceiling inside the plan; window lights on their window; windows, doors and art
+  // Lamps in the ceiling inside the plan; window lights on their window; floor lamps' lights in the room; windows, doors and art
   // inside their wall, in the room's height and disjoint on a wall; props inside the plan, below
   // the ceiling, above the floor, clear of the camera (0.3 m) and of furniture; rugs inside.
   int windows = 0, doors = 0, art = 0, props = 0, rugs = 0, lamps = 0, leaves = 0, plants = 0;
@@ -227,7 +227,12 @@ TEST(SynthGenerator, RealisticElementsOver1000Seeds) {
       }
     int window_lights = 0;
     for (const AreaLight& l : s.lights) {
-      if (l.window >= 0) {
+      if (l.kind == LightKind::FloorLamp) {
+        ASSERT_GT(l.centre.y(), -h_u);
+        ASSERT_LT(l.centre.y(), h_c);
+        continue;
+      }
+      if (l.kind == LightKind::Window) {
         ++window_lights;
         ASSERT_LT(l.window, static_cast<int>(s.windows.size()));
         continue;
