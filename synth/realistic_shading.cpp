@@ -123,9 +123,12 @@ RealisticExposure realistic_exposure(const SynthScene& s) {
     seen.emplace_back(look.albedo, direct);
   }
   if (seen.empty()) return e;
-  e.indirect = s.look.ambient * direct_sum / static_cast<double>(seen.size());
+  const Vec3 mean_direct = direct_sum / static_cast<double>(seen.size());
+  e.indirect = s.look.ambient * mean_direct;
+  e.from_floor = 0.5 * s.materials.floor_albedo.cwiseProduct(mean_direct);
   double mean = 0.0;
-  for (const auto& [albedo, direct] : seen) mean += luminance(albedo.cwiseProduct(direct + e.indirect)) / geometry::kPi;
+  for (const auto& [albedo, direct] : seen)
+    mean += luminance(albedo.cwiseProduct(direct + e.indirect + 0.5 * e.from_floor)) / geometry::kPi;
   mean /= static_cast<double>(seen.size());
   if (mean > 1e-12) e.exposure = 0.32 * s.look.exposure_bias / mean;
   return e;
@@ -179,7 +182,8 @@ Vec3 shade_realistic(const SynthScene& s, const RealisticExposure& ex, const Sce
       }
     }
     const double ao = hit.source == HitSource::Opening ? 0.6 : ambient_occlusion(s, p, n, ps);
-    c += look.albedo.cwiseProduct(direct + ex.indirect * ao) / geometry::kPi + highlight;
+    const Vec3 indirect = ex.indirect + ex.from_floor * (0.5 * (1.0 + n.y()));  // y down: n.y = 1 faces down
+    c += look.albedo.cwiseProduct(direct + indirect * ao) / geometry::kPi + highlight;
   }
   return c * ex.exposure;
 }

@@ -7,7 +7,10 @@
 //   E_indirect  a constant irradiance standing for the light bounced off the room: look.ambient ×
 //               the scene's mean direct irradiance, darkened by ambient occlusion (cosine-weighted
 //               rays of 0.6 m; an occluder at distance t counts 1 − t/0.6), so corners, the floor
-//               under furniture and wall–floor junctions darken
+//               under furniture and wall–floor junctions darken; plus the floor's bounce,
+//               floor albedo/2 × the mean direct irradiance × (1 + n_down)/2, so ceilings (lit by
+//               nothing else when the lamps are flush in them) and walls take the floor's light
+//               and colour
 //   highlights  glossy surfaces: a Blinn–Phong lobe towards each light's centre, as visible as the
 //               light is, at most gloss/4 of the light's radiance (floors mirror the windows)
 // Lights giving under 2 % of a point's unshadowed direct light get no shadow rays (taken as
@@ -26,7 +29,8 @@ namespace pagc::synth {
 
 struct RealisticExposure {
   double exposure = 1.0;
-  Eigen::Vector3d indirect{0, 0, 0};  // E_indirect before occlusion
+  Eigen::Vector3d indirect{0, 0, 0};    // E_indirect before occlusion, from every side
+  Eigen::Vector3d from_floor{0, 0, 0};  // light bounced off the floor, on surfaces facing down
 };
 
 RealisticExposure realistic_exposure(const SynthScene& scene);

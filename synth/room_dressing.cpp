@@ -153,7 +153,7 @@ class Dresser {
       case FloorStyle::Tile: l.floor_gloss = r.uniform(0.3, 0.9); break;
       case FloorStyle::Carpet: l.floor_gloss = 0.0; break;
     }
-    l.ambient = r.uniform(0.25, 0.5);
+    l.ambient = r.uniform(0.15, 0.45);
     l.exposure_bias = r.uniform(0.75, 1.3);
     // Daylight from blue-grey overcast to a bright clear sky; lamps from warm 2700 K to neutral.
     const double sky = r.uniform(3.0, 8.0), blue = r.uniform(0.0, 0.25);

@@ -176,7 +176,7 @@ TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
   ASSERT_STREQ(kSynthRealisticGeneratorVersion, "pagc-synth/2");
   ASSERT_STREQ(generator_version(SynthStyle::Realistic), "pagc-synth/2");
   const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
-      {0, 0x5064ef69c25d7bddULL}, {1, 0xdf35e8a2e701715bULL}, {2, 0xccf2957f1084b446ULL}, {1000, 0x32e9997df9b2c8e6ULL}};
+      {0, 0xa563def4cf7dd765ULL}, {1, 0xcef9ad4d7379f5c2ULL}, {2, 0x686ffc5630bb88e3ULL}, {1000, 0x55ce59612e344946ULL}};
   for (const auto& [seed, digest] : pinned) {
     const SynthScene s = generate_room(seed, realistic());
     EXPECT_EQ(s.style, SynthStyle::Realistic);
