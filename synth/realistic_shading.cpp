@@ -33,7 +33,19 @@ SplitMix64 sample_stream(const PixelSample& ps, uint64_t purpose) {
   return SplitMix64(mix64(ps.pixel_key ^ (0xD1B54A32D192ED03ULL * (purpose + 1))));
 }
 
+// cos and sin of the golden-angle azimuths j·2.39996 of the AO strata (j < 64).
+struct GoldenAzimuths {
+  double c[64], s[64];
+  GoldenAzimuths() {
+    for (int j = 0; j < 64; ++j) {
+      c[j] = std::cos(2.399963229728653 * j);
+      s[j] = std::sin(2.399963229728653 * j);
+    }
+  }
+};
+
 double ambient_occlusion(const SynthScene& s, const Vec3& p, const Vec3& n, const PixelSample& ps) {
+  static const GoldenAzimuths golden;
   const int per = std::max(1, 8 / ps.count), total = per * ps.count;
   SplitMix64 pixel = sample_stream(ps, 0);  // shared by the pixel's samples: rotation of the strata
   const int rot = pixel.uniform_int(0, total - 1);
@@ -48,8 +60,8 @@ double ambient_occlusion(const SynthScene& s, const Vec3& p, const Vec3& n, cons
   for (int k = 0; k < per; ++k) {
     const int j = (ps.index * per + k + rot) % total;
     const double u1 = (j + r.uniform()) / total;
-    const double rad = std::sqrt(u1), phi = 2.399963229728653 * j;
-    const Vec3 d = rad * std::cos(phi) * t2 + rad * std::sin(phi) * b2 + std::sqrt(std::max(0.0, 1.0 - u1)) * n;
+    const double rad = std::sqrt(u1);
+    const Vec3 d = rad * golden.c[j % 64] * t2 + rad * golden.s[j % 64] * b2 + std::sqrt(std::max(0.0, 1.0 - u1)) * n;
     open += first_occluder(s, p, d, kSurfaceOffset, kAoRadius) / kAoRadius;
   }
   return open / per;

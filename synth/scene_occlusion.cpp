@@ -10,8 +10,8 @@ namespace {
 
 // Nearest crossing of a wall outside every opening, in (t_min, t_max); t_max if none. The plan's
 // edges are exactly axis-aligned (synth_scene.h), so each is one coordinate plane.
-double wall_crossing(const SynthScene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
-                     double t_max) {
+double wall_crossing(const SynthScene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                     const Eigen::Vector3d& inv, double t_min, double t_max) {
   const size_t n = s.plan.size();
   double best = t_max;
   for (size_t k = 0; k < n; ++k) {
@@ -20,7 +20,7 @@ double wall_crossing(const SynthScene& s, const Eigen::Vector3d& o, const Eigen:
     const int axis = along_x ? 2 : 0, other = along_x ? 0 : 2;
     const double plane = along_x ? a.y() : a.x();
     if (d[axis] == 0.0) continue;
-    const double t = (plane - o[axis]) / d[axis];
+    const double t = (plane - o[axis]) * inv[axis];
     if (!(t > t_min && t < best)) continue;
     const double u = o[other] + t * d[other];
     const double ua = along_x ? a.x() : a.y(), ub = along_x ? b.x() : b.y();
@@ -43,8 +43,8 @@ double first_occluder(const SynthScene& s, const Eigen::Vector3d& o, const Eigen
   const double h_c = s.camera_height, h_u = s.ceiling_distance();
   if (d.y() > 0.0) best = std::min(best, std::max(t_min, (h_c - o.y()) / d.y()));
   if (d.y() < 0.0) best = std::min(best, std::max(t_min, (-h_u - o.y()) / d.y()));
-  best = wall_crossing(s, o, d, t_min, best);
   const Eigen::Vector3d inv = d.cwiseInverse();
+  best = wall_crossing(s, o, d, inv, t_min, best);
   for (const Structure& st : s.structures) best = std::min(best, box_distance(st.box, o, d, inv, t_min));
   for (const Furniture& f : s.furniture) best = std::min(best, box_distance(f.box, o, d, inv, t_min));
   return first_prop_distance(s.props, o, d, inv, t_min, best);
@@ -63,7 +63,7 @@ bool segment_blocked(const SynthScene& s, const Eigen::Vector3d& p, const Eigen:
   for (const Structure& st : s.structures)
     if (box_distance(st.box, p, d, inv, kMargin) < t_max) return true;
   if (first_prop_distance(s.props, p, d, inv, kMargin, t_max) < t_max) return true;
-  return wall_crossing(s, p, d, kMargin, t_max) < t_max;
+  return wall_crossing(s, p, d, inv, kMargin, t_max) < t_max;
 }
 
 }  // namespace pagc::synth
