@@ -85,8 +85,11 @@ Vec3 light_point(const AreaLight& l, double u, double v) {
 }
 
 bool light_covers(const AreaLight& l, const Vec3& p) {
+  return std::abs((p - l.centre).dot(l.normal)) <= 1e-6 && light_covers_loose(l, p);
+}
+
+bool light_covers_loose(const AreaLight& l, const Vec3& p) {
   const Vec3 q = p - l.centre;
-  if (std::abs(q.dot(l.normal)) > 1e-6) return false;
   const double a = q.dot(l.half_u) / l.half_u.squaredNorm(), b = q.dot(l.half_v) / l.half_v.squaredNorm();
   if (l.shape == LightShape::Rectangle) return std::abs(a) <= 1.0 && std::abs(b) <= 1.0;
   return a * a + b * b <= 1.0;

@@ -24,5 +24,7 @@ Eigen::Vector3d light_point(const AreaLight& light, double u, double v);
 
 // Whether a point lies on the light (in its plane, within its outline): lamps drawn on the ceiling.
 bool light_covers(const AreaLight& light, const Eigen::Vector3d& p);
+// The same for a point known to lie in the light's plane up to rounding (a ray–plane hit).
+bool light_covers_loose(const AreaLight& light, const Eigen::Vector3d& p);
 
 }  // namespace pagc::synth

@@ -3,9 +3,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "panorama/geometry/conventions.h"
 #include "synth/area_light.h"
+#include "synth/outdoor_view.h"
 #include "synth/procedural_noise.h"
 #include "synth/realistic_materials.h"
 #include "synth/scene_occlusion.h"
@@ -113,6 +115,42 @@ double sun_visibility(const SynthScene& s, const Vec3& p) {
   return 0.0;
 }
 
+// The lights seen in a polished surface: the mirror ray, blurred by a roughness that falls with
+// the gloss, meets a light's face with nothing in between → its radiance (a window: the outdoors
+// in that direction) × gloss × Schlick's Fresnel factor (strong at grazing angles, as on floors).
+Vec3 mirrored_lights(const SynthScene& s, const Vec3& p, const Vec3& n, const Vec3& dir, double gloss,
+                     const PixelSample& ps) {
+  SplitMix64 r = sample_stream(ps, 50 + static_cast<uint64_t>(ps.index));
+  Vec3 t, b;
+  tangents(n, &t, &b);
+  const double rough = 0.015 + 0.1 * (1.0 - gloss);
+  const Vec3 m = dir - 2.0 * dir.dot(n) * n;
+  const Vec3 ray = (m + rough * ((2.0 * r.uniform() - 1.0) * t + (2.0 * r.uniform() - 1.0) * b)).normalized();
+  if (ray.dot(n) <= 0.0) return Vec3::Zero();
+  const AreaLight* seen = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 q;
+  for (const AreaLight& l : s.lights) {
+    const double facing = ray.dot(l.normal);
+    if (facing >= 0.0 || l.radiance.maxCoeff() <= 0.0) continue;  // its back, or a lamp that is off
+    const double tl = (l.centre - p).dot(l.normal) / facing;
+    if (!(tl > 0.0 && tl < best)) continue;
+    const Vec3 hit = p + tl * ray;
+    if (!light_covers_loose(l, hit)) continue;
+    best = tl;
+    seen = &l;
+    q = hit;
+  }
+  if (!seen || segment_blocked(s, p, q)) return Vec3::Zero();
+  const double c = std::max(0.0, -dir.dot(n));
+  const double fresnel = 0.04 + 0.96 * std::pow(1.0 - c, 5.0);
+  const Vec3 radiance = seen->kind == LightKind::Window
+                            ? Vec3(outdoor_radiance(s, s.windows[seen->window], ray) *
+                                   (1.0 - 0.75 * s.windows[seen->window].blind_drop))
+                            : seen->radiance;
+  return radiance * (gloss * fresnel);
+}
+
 }  // namespace
 
 RealisticExposure realistic_exposure(const SynthScene& s) {
@@ -154,7 +192,9 @@ Vec3 shade_realistic(const SynthScene& s, const RealisticExposure& ex, const Sce
     const Vec3& n = hit.normal;
     const Vec3 p = hit.t * dir + kSurfaceOffset * n;
     const Vec3 reflected = dir - 2.0 * dir.dot(n) * n;
-    const double ks = 0.25 * look.gloss, m = 20.0 + 300.0 * look.gloss * look.gloss;
+    // Polished surfaces (gloss ≥ 0.3) mirror the lights; the less glossy get a highlight lobe.
+    const bool mirror = look.gloss >= 0.3;
+    const double ks = mirror ? 0.0 : 0.25 * look.gloss, m = 20.0 + 300.0 * look.gloss * look.gloss;
     Vec3 direct = Vec3::Zero(), highlight = Vec3::Zero();
     const int count = static_cast<int>(std::min<size_t>(s.lights.size(), PixelSolidAngles::kMaxLights));
     double omega[PixelSolidAngles::kMaxLights];
@@ -195,6 +235,7 @@ Vec3 shade_realistic(const SynthScene& s, const RealisticExposure& ex, const Sce
     }
     const double ao = hit.source == HitSource::Opening ? 0.6 : ambient_occlusion(s, p, n, ps);
     const Vec3 indirect = ex.indirect + ex.from_floor * (0.5 * (1.0 + n.y()));  // y down: n.y = 1 faces down
+    if (mirror) highlight += mirrored_lights(s, p, n, dir, look.gloss, ps);
     c += look.albedo.cwiseProduct(direct + indirect * ao) / geometry::kPi + highlight;
   }
   return c * ex.exposure;

@@ -11,8 +11,11 @@
 //               floor albedo/2 × the mean direct irradiance × (1 + n_down)/2, so ceilings (lit by
 //               nothing else when the lamps are flush in them) and walls take the floor's light
 //               and colour
-//   highlights  glossy surfaces: a Blinn–Phong lobe towards each light's centre, as visible as the
-//               light is, at most gloss/4 of the light's radiance (floors mirror the windows)
+//   highlights  surfaces with gloss ≥ 0.3 mirror the lights: the reflected ray, blurred by a
+//               roughness 0.015 + 0.1·(1 − gloss), that meets a light's face unblocked adds its
+//               radiance (a window's: the outdoors in that direction) × gloss × Schlick's Fresnel
+//               factor; less glossy ones get a Blinn–Phong lobe towards each light's centre, as
+//               visible as the light is, at most gloss/4 of its radiance
 // Lights giving under 2 % of a point's unshadowed direct light get no shadow rays (taken as
 // visible). Shadow and AO rays of one pixel are stratified over all its colour samples (4 shadow rays per
 // lamp, 8 per window and 8 AO rays per pixel at 1×1 and 2×2, one per colour sample beyond), with jitter and a
