@@ -56,6 +56,9 @@ class Dresser {
 
   void run() {
     s_.style = SynthStyle::Realistic;
+    for (Furniture& f : s_.furniture)  // no draws: the same boxes, hollow below the top
+      f.on_legs = f.kind == FurnitureKind::Table || f.kind == FurnitureKind::Desk ||
+                  f.kind == FurnitureKind::CoffeeTable || f.kind == FurnitureKind::Stool;
     draw_look();  // first: the props' and lights' colours depend on the look's choices
     draw_windows();
     draw_doors();

@@ -34,6 +34,10 @@ ojson scene_dressing_json(const SynthScene& s) {
                       {"radiance", vec(l.radiance)},
                       {"window", l.window}});
   j["lights"] = lights;
+  ojson legs = ojson::array();
+  for (size_t i = 0; i < s.furniture.size(); ++i)
+    if (s.furniture[i].on_legs) legs.push_back(i);
+  j["furniture_on_legs"] = legs;  // indices into furniture: a 4 cm top on four legs inside the box
   ojson windows = ojson::array();
   for (const Window& w : s.windows)
     windows.push_back({{"rect", rect_json(w.rect)},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "synth/prop_intersection.h"
 
@@ -35,6 +36,17 @@ double wall_crossing(const SynthScene& s, const Eigen::Vector3d& o, const Eigen:
   return best;
 }
 
+double furniture_distance(const Furniture& f, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                          const Eigen::Vector3d& inv, double t_min) {
+  if (!f.on_legs) return box_distance(f.box, o, d, inv, t_min);
+  if (!ray_meets_box(f.box, o, d, std::numeric_limits<double>::infinity())) return std::numeric_limits<double>::infinity();
+  AxisBox parts[5];
+  const int n = furniture_parts(f, parts);
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) best = std::min(best, box_distance(parts[k], o, d, inv, t_min));
+  return best;
+}
+
 }  // namespace
 
 double first_occluder(const SynthScene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
@@ -46,7 +58,7 @@ double first_occluder(const SynthScene& s, const Eigen::Vector3d& o, const Eigen
   const Eigen::Vector3d inv = d.cwiseInverse();
   best = wall_crossing(s, o, d, inv, t_min, best);
   for (const Structure& st : s.structures) best = std::min(best, box_distance(st.box, o, d, inv, t_min));
-  for (const Furniture& f : s.furniture) best = std::min(best, box_distance(f.box, o, d, inv, t_min));
+  for (const Furniture& f : s.furniture) best = std::min(best, furniture_distance(f, o, d, inv, t_min));
   return first_prop_distance(s.props, o, d, inv, t_min, best);
 }
 
@@ -59,7 +71,7 @@ bool segment_blocked(const SynthScene& s, const Eigen::Vector3d& p, const Eigen:
   const double t_max = len - kMargin;
   const Eigen::Vector3d inv = d.cwiseInverse();
   for (const Furniture& f : s.furniture)
-    if (box_distance(f.box, p, d, inv, kMargin) < t_max) return true;
+    if (furniture_distance(f, p, d, inv, kMargin) < t_max) return true;
   for (const Structure& st : s.structures)
     if (box_distance(st.box, p, d, inv, kMargin) < t_max) return true;
   if (first_prop_distance(s.props, p, d, inv, kMargin, t_max) < t_max) return true;

@@ -108,7 +108,17 @@ SceneHit cast_scene_ray(const SynthScene& s, double theta, double phi) {
   }
   for (size_t i = 0; i < s.furniture.size(); ++i) {
     int axis = 0;
-    const double t = box_entry(s.furniture[i].box, inv, &axis);
+    double t = box_entry(s.furniture[i].box, inv, &axis);
+    if (t < hit.t && s.furniture[i].on_legs) {  // inside the bounds: the nearest of the parts
+      AxisBox parts[5];
+      const int n = furniture_parts(s.furniture[i], parts);
+      t = kInf;
+      for (int k = 0; k < n; ++k) {
+        int a = 0;
+        const double tk = box_entry(parts[k], inv, &a);
+        if (tk < t) { t = tk; axis = a; }
+      }
+    }
     if (t < hit.t) {
       hit.t = t;
       hit.source = HitSource::Furniture;

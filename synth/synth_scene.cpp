@@ -1,5 +1,7 @@
 #include "synth/synth_scene.h"
 
+#include <algorithm>
+
 namespace pagc::synth {
 
 const char* to_string(RoomShape s) {
@@ -45,6 +47,24 @@ const char* to_string(FurnitureKind k) {
     case FurnitureKind::Stool: return "stool";
   }
   return "?";
+}
+
+int furniture_parts(const Furniture& f, AxisBox* parts) {
+  if (!f.on_legs) {
+    parts[0] = f.box;
+    return 1;
+  }
+  const Eigen::Vector3d lo = f.box.lo, hi = f.box.hi;  // y down: lo.y is the top
+  const double top = std::min(0.04, 0.25 * (hi.y() - lo.y()));
+  const double leg = std::clamp(0.06 * std::min(hi.x() - lo.x(), hi.z() - lo.z()), 0.03, 0.06);
+  parts[0] = {lo, Eigen::Vector3d(hi.x(), lo.y() + top, hi.z())};
+  int n = 1;
+  for (int ix = 0; ix < 2; ++ix)
+    for (int iz = 0; iz < 2; ++iz) {
+      const double x0 = ix == 0 ? lo.x() : hi.x() - leg, z0 = iz == 0 ? lo.z() : hi.z() - leg;
+      parts[n++] = {Eigen::Vector3d(x0, lo.y() + top, z0), Eigen::Vector3d(x0 + leg, hi.y(), z0 + leg)};
+    }
+  return n;
 }
 
 const char* to_string(FloorStyle s) {

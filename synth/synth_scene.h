@@ -72,7 +72,13 @@ struct Furniture {
   Eigen::Vector3d albedo{0.5, 0.4, 0.3};
   bool wood_grain = false;
   uint32_t pattern_seed = 0;
+  // Realistic style: tables, desks and stools are a top slab on four legs inside `box` (the floor
+  // shows under them); plain furniture is the solid box.
+  bool on_legs = false;
 };
+
+// The solid parts of a piece of furniture: the box itself, or the top and four legs (at most 5).
+int furniture_parts(const Furniture& f, AxisBox* parts);
 
 enum class FloorStyle { Wood, Tile, Carpet };
 const char* to_string(FloorStyle s);

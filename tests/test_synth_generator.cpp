@@ -81,6 +81,7 @@ std::string realistic_fingerprint(const SynthScene& s) {
     f += to_string(p.kind) + std::to_string(static_cast<int>(p.shape));
     v3(p.box.lo); v3(p.box.hi); v3(p.albedo); num(p.gloss); num(p.emission); f += std::to_string(p.pattern_seed);
   }
+  for (const Furniture& fu : s.furniture) f += std::to_string(fu.on_legs);
   for (const Rug& g : s.rugs) { num(g.lo.x()); num(g.lo.y()); num(g.hi.x()); num(g.hi.y()); v3(g.albedo); }
   const RealisticLook& l = s.look;
   f += to_string(l.wall_finish);
@@ -176,7 +177,7 @@ TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
   ASSERT_STREQ(kSynthRealisticGeneratorVersion, "pagc-synth/2");
   ASSERT_STREQ(generator_version(SynthStyle::Realistic), "pagc-synth/2");
   const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
-      {0, 0xa563def4cf7dd765ULL}, {1, 0xcef9ad4d7379f5c2ULL}, {2, 0x686ffc5630bb88e3ULL}, {1000, 0x55ce59612e344946ULL}};
+      {0, 0xb4dd258474e82a26ULL}, {1, 0xa5bb5e1e1a8156cdULL}, {2, 0x2f8678e954fb4473ULL}, {1000, 0xf1cda9d780c13a01ULL}};
   for (const auto& [seed, digest] : pinned) {
     const SynthScene s = generate_room(seed, realistic());
     EXPECT_EQ(s.style, SynthStyle::Realistic);

@@ -299,3 +299,41 @@ TEST(SynthRayCast, ShadowSegmentsStopAtWallsButPassOpenings) {
   EXPECT_EQ(first_occluder(s, {0, 0, 0}, {0, 0, 1}, 1e-6, 10.0), 10.0);
   EXPECT_NEAR(first_occluder(s, {0, 0, 0}, {0, 0, 1}, 1e-6, 0.6), 0.6, 1e-12);
 }
+
+TEST(SynthRayCast, TablesOnLegsShowTheFloorBelowTheirTop) {
+  SynthScene s = box_scene();
+  Furniture f;
+  f.kind = FurnitureKind::Table;
+  f.box = {{1.0, 0.75, -0.5}, {2.0, 1.5, 0.5}};  // 0.75 m high, 1 × 1 m
+  f.on_legs = true;
+  s.furniture.push_back(f);
+  AxisBox parts[5];
+  ASSERT_EQ(furniture_parts(f, parts), 5);
+  const double leg = parts[1].hi.x() - parts[1].lo.x();
+  EXPECT_NEAR(leg, 0.06, 1e-12);
+  EXPECT_NEAR(parts[0].hi.y() - parts[0].lo.y(), 0.04, 1e-12);
+  double th, ph;
+  // under the top, between the legs: the floor (D·sin φ = h_c), background
+  angles_to({1.5, 1.5, 0.0}, &th, &ph);
+  SceneHit h = cast_scene_ray(s, th, ph);
+  EXPECT_EQ(h.cls, SurfaceClass::Floor);
+  EXPECT_EQ(h.source, HitSource::Room);
+  EXPECT_NEAR(h.t * std::sin(ph), 1.5, 1e-12);
+  // the top's front edge face (x = 1, 2 cm below the top surface) and the top surface
+  angles_to({1.0, 0.77, 0.0}, &th, &ph);
+  h = cast_scene_ray(s, th, ph);
+  EXPECT_EQ(h.source, HitSource::Furniture);
+  EXPECT_NEAR(h.t, Eigen::Vector3d(1.0, 0.77, 0.0).norm(), 1e-12);
+  angles_to({1.5, 0.75, 0.2}, &th, &ph);
+  h = cast_scene_ray(s, th, ph);
+  EXPECT_EQ(h.source, HitSource::Furniture);
+  EXPECT_EQ(h.normal, Eigen::Vector3d(0, -1, 0));
+  // a leg's face at x = 1 (the leg at the corner x 1..1.06, z −0.5..−0.44)
+  angles_to({1.0, 1.2, -0.47}, &th, &ph);
+  h = cast_scene_ray(s, th, ph);
+  EXPECT_EQ(h.source, HitSource::Furniture);
+  EXPECT_NEAR(h.t, Eigen::Vector3d(1.0, 1.2, -0.47).norm(), 1e-12);
+  // shadows: a point on the floor under the table sees past the legs sideways, not up
+  EXPECT_TRUE(segment_blocked(s, {1.5, 1.4999, 0.0}, {1.5, -1.3, 0.0}));
+  EXPECT_FALSE(segment_blocked(s, {1.5, 1.4999, 0.0}, {-1.0, 1.4, 0.0}));
+}
