@@ -333,6 +333,47 @@ class Dresser {
     if (r.chance(0.5)) add_rug(r);
     const int art = r.uniform_int(0, 3);
     for (int i = 0; i < art; ++i) add_art(r);
+    if (r.chance(0.4)) add_table_lamp(r);
+  }
+
+  // A lamp standing on a cabinet, desk or table near one of its corners.
+  void add_table_lamp(SplitMix64& r) {
+    std::vector<int> hosts;
+    for (size_t i = 0; i < s_.furniture.size(); ++i) {
+      const Furniture& f = s_.furniture[i];
+      const bool low = h_c_ - f.box.lo.y() < 1.1;
+      if (low && (f.kind == FurnitureKind::Cabinet || f.kind == FurnitureKind::Desk || f.kind == FurnitureKind::Table))
+        hosts.push_back(static_cast<int>(i));
+    }
+    if (hosts.empty()) return;
+    const Furniture& f = s_.furniture[hosts[r.uniform_int(0, static_cast<int>(hosts.size()) - 1)]];
+    const double sr = r.uniform(0.1, 0.17), sh = r.uniform(0.16, 0.24), stem = r.uniform(0.22, 0.35);
+    const Vec2 lo(f.box.lo.x() + sr + 0.03, f.box.lo.z() + sr + 0.03), hi(f.box.hi.x() - sr - 0.03, f.box.hi.z() - sr - 0.03);
+    if (!(lo.x() < hi.x() && lo.y() < hi.y())) return;
+    const Vec2 c(r.chance(0.5) ? lo.x() : hi.x(), r.chance(0.5) ? lo.y() : hi.y());
+    const double top = h_c_ - f.box.lo.y();  // the furniture's top, height above the floor
+    if (top + stem + sh > rh_ - 0.1) return;
+    const AxisBox all = floor_box(c - Vec2(sr, sr), c + Vec2(sr, sr), top, top + stem + sh);
+    if (!free_box(all)) return;
+    const Vec3 body = r.chance(0.5) ? grey(r, 0.1, 0.9) : colour(r, 0.2, 0.7);
+    s_.props.push_back(prop(PropKind::LampStand, PropShape::Cylinder,
+                            floor_box(c - Vec2(0.06, 0.06), c + Vec2(0.06, 0.06), top, top + 0.03), body, r));
+    s_.props.push_back(prop(PropKind::LampStand, PropShape::Cylinder,
+                            floor_box(c - Vec2(0.012, 0.012), c + Vec2(0.012, 0.012), top + 0.03, top + stem), body, r));
+    Prop shade = prop(PropKind::LampShade, PropShape::Cylinder,
+                      floor_box(c - Vec2(sr, sr), c + Vec2(sr, sr), top + stem, top + stem + sh), grey(r, 0.75, 0.92), r);
+    shade.emission = s_.look.lamps_on ? 0.04 : 0.0;
+    s_.props.push_back(shade);
+    if (!s_.look.lamps_on) return;
+    AreaLight l;
+    l.kind = LightKind::TableLamp;
+    l.shape = LightShape::Disc;
+    l.centre = Vec3(c.x(), h_c_ - (top + stem) + 0.001, c.y());
+    l.half_u = Vec3(0.9 * sr, 0.0, 0.0);
+    l.half_v = Vec3(0.0, 0.0, 0.9 * sr);
+    l.normal = Vec3(0.0, 1.0, 0.0);
+    l.radiance = 0.5 * s_.look.lamp_radiance;
+    s_.lights.push_back(l);
   }
 
   void add_kitchen(SplitMix64& r) {

@@ -101,6 +101,7 @@ const char* to_string(LightKind k) {
     case LightKind::CeilingLamp: return "ceiling_lamp";
     case LightKind::Window: return "window";
     case LightKind::FloorLamp: return "floor_lamp";
+    case LightKind::TableLamp: return "table_lamp";
   }
   return "?";
 }

@@ -144,9 +144,10 @@ struct WallArt {
 };
 
 // Emissive area light: flush ceiling lamps (in the plane y = −h_u, facing down), windows (in
-// their wall, facing into the room) and floor lamps (a disc just under the shade, facing down).
+// their wall, facing into the room), floor and table lamps (a disc just under the shade, facing
+// down).
 enum class LightShape { Rectangle, Disc };
-enum class LightKind { CeilingLamp, Window, FloorLamp };
+enum class LightKind { CeilingLamp, Window, FloorLamp, TableLamp };
 const char* to_string(LightKind k);
 struct AreaLight {
   LightKind kind = LightKind::CeilingLamp;

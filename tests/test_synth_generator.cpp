@@ -177,7 +177,7 @@ TEST(SynthGenerator, PinnedSeedsOfTheRealisticStyle) {
   ASSERT_STREQ(kSynthRealisticGeneratorVersion, "pagc-synth/2");
   ASSERT_STREQ(generator_version(SynthStyle::Realistic), "pagc-synth/2");
   const std::vector<std::pair<uint64_t, uint64_t>> pinned = {
-      {0, 0xb4dd258474e82a26ULL}, {1, 0xa5bb5e1e1a8156cdULL}, {2, 0x2f8678e954fb4473ULL}, {1000, 0xf1cda9d780c13a01ULL}};
+      {0, 0xb4dd258474e82a26ULL}, {1, 0x70712ae6b6cf6a4bULL}, {2, 0x2f8678e954fb4473ULL}, {1000, 0xf1cda9d780c13a01ULL}};
   for (const auto& [seed, digest] : pinned) {
     const SynthScene s = generate_room(seed, realistic());
     EXPECT_EQ(s.style, SynthStyle::Realistic);
@@ -228,7 +228,7 @@ TEST(SynthGenerator, RealisticElementsOver1000Seeds) {
       }
     int window_lights = 0;
     for (const AreaLight& l : s.lights) {
-      if (l.kind == LightKind::FloorLamp) {
+      if (l.kind == LightKind::FloorLamp || l.kind == LightKind::TableLamp) {
         ASSERT_GT(l.centre.y(), -h_u);
         ASSERT_LT(l.centre.y(), h_c);
         continue;

@@ -141,6 +141,17 @@ void check_files(const std::string& dir, const SynthSample& s) {
   EXPECT_EQ(meta["seed"].get<uint64_t>(), s.scene.seed);
   EXPECT_EQ(meta["generator"], generator_version(s.scene.style));
   EXPECT_EQ(meta.contains("realistic"), s.scene.style == SynthStyle::Realistic);
+  if (s.scene.style == SynthStyle::Realistic) {  // meta.json lists the realistic elements
+    const nlohmann::json& r = meta["realistic"];
+    EXPECT_EQ(r["lights"].size(), s.scene.lights.size());
+    EXPECT_EQ(r["windows"].size(), s.scene.windows.size());
+    EXPECT_EQ(r["closed_doors"].size(), s.scene.doors.size());
+    EXPECT_EQ(r["wall_art"].size(), s.scene.art.size());
+    EXPECT_EQ(r["objects"].size(), s.scene.props.size());
+    EXPECT_EQ(r["rugs"].size(), s.scene.rugs.size());
+    for (size_t i = 0; i < s.scene.props.size(); ++i)
+      EXPECT_EQ(r["objects"][i]["box"]["lo"][1].get<double>(), s.scene.props[i].box.lo.y());
+  }
   const double h_c = meta["camera_height_m"].get<double>(), h_u = meta["ceiling_distance_m"].get<double>();
   EXPECT_EQ(h_c, s.scene.camera_height);
   EXPECT_NEAR(meta["ceiling_height_m"].get<double>() - h_c, h_u, 1e-12);
