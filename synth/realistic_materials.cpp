@@ -54,7 +54,7 @@ Vec3 wall_finish(const SynthScene& s, double x, double z, double h, double along
     }
     case WallFinish::Concrete: {
       const double g = 0.5 + 0.1 * fractal_noise(along * 1.5, h * 1.5, 0.0, seed + 2, 4);
-      a = Vec3(g, g * 0.99, g * 0.96) * (0.9 + 0.1 * fractal_noise(along * 25.0, h * 25.0, x + z, seed + 6, 2));
+      a = Vec3(g, g * 0.99, g * 0.96) * (0.94 + 0.06 * fractal_noise(along * 8.0, h * 8.0, x + z, seed + 6, 2));
       // form-tie holes on a 0.6 × 0.5 m grid
       const double fu = std::fmod(along, 0.6) - 0.3, fv = std::fmod(h, 0.5) - 0.25;
       if (fu * fu + fv * fv < 0.012 * 0.012) a *= 0.5;

@@ -72,13 +72,15 @@ double ambient_occlusion(const SynthScene& s, const Vec3& p, const Vec3& n, cons
 // Fraction of the light's stratified points (this sample's share of the pixel's) a shadow ray reaches.
 double light_visibility(const SynthScene& s, const AreaLight& l, int light_index, const Vec3& p,
                         const PixelSample& ps) {
-  // Windows are large and often partly hidden (curtains, jambs): twice the rays of a lamp, with
-  // the extra strata along the window's width.
-  const int per_pixel = l.kind == LightKind::Window ? 8 : 4;
+  // Windows are large and mostly hidden by vertical edges (curtains, jambs, the corners of the
+  // room): twice the rays of a lamp, all strata along the window's width (v is jittered freely).
+  const bool window = l.kind == LightKind::Window;
+  const int per_pixel = window ? 8 : 4;
   const int per = std::max(1, per_pixel / ps.count), total = per * ps.count;
   int g = 1;
   while (g * g < total) ++g;
-  const int gv = (total % g == 0) ? total / g : g;  // 8 strata: 4 × 2
+  if (window) g = total;
+  const int gv = window ? 1 : (total % g == 0) ? total / g : g;
   const uint64_t purpose = 100 + 100 * static_cast<uint64_t>(light_index);
   const int rot = sample_stream(ps, purpose).uniform_int(0, total - 1);
   SplitMix64 r = sample_stream(ps, purpose + 1 + static_cast<uint64_t>(ps.index));

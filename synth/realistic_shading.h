@@ -18,7 +18,8 @@
 //               visible as the light is, at most gloss/4 of its radiance
 // Lights giving under 2 % of a point's unshadowed direct light get no shadow rays (taken as
 // visible). Shadow and AO rays of one pixel are stratified over all its colour samples (4 shadow rays per
-// lamp, 8 per window and 8 AO rays per pixel at 1×1 and 2×2, one per colour sample beyond), with jitter and a
+// lamp (2 × 2 strata), 8 per window (8 strata across its width: curtains, jambs and room corners
+// hide windows along vertical edges) and 8 AO rays per pixel at 1×1 and 2×2, one per colour sample beyond), with jitter and a
 // rotation hashed from the pixel, so the noise is fixed by the seed.
 // The exposure maps the mean radiance seen from the camera over a fixed set of 96 directions
 // (unshadowed) to 0.32 × look.exposure_bias: it depends on the scene only, not on the image size.
