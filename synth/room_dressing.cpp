@@ -334,6 +334,77 @@ class Dresser {
     const int art = r.uniform_int(0, 3);
     for (int i = 0; i < art; ++i) add_art(r);
     if (r.chance(0.4)) add_table_lamp(r);
+    const double fixture = r.uniform();
+    if (fixture < 0.25) add_ceiling_fan(r);
+    else if (fixture < 0.45) add_pendant(r);
+  }
+
+  // A point under the ceiling for a hanging fixture of half-size `half`: 0.5 m from the walls,
+  // 0.6 m from the flush lamps, not under a beam.
+  bool ceiling_spot(SplitMix64& r, double half, Vec2* c) const {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      if (!floor_spot(r, Vec2(half, half), 0.5, c)) return false;
+      bool clash = false;
+      const AxisBox column{Vec3(c->x() - half, -s_.ceiling_distance(), c->y() - half), Vec3(c->x() + half, h_c_, c->y() + half)};
+      for (const Structure& st : s_.structures) clash = clash || (st.kind == StructureKind::Beam && boxes_overlap(column, st.box));
+      for (const AreaLight& l : s_.lights)
+        clash = clash || (l.kind == LightKind::CeilingLamp && std::hypot(l.centre.x() - c->x(), l.centre.z() - c->y()) < 0.6 + half);
+      if (!clash) return true;
+    }
+    return false;
+  }
+
+  // A ceiling fan: down-rod, motor hub and four axis-aligned blades, 30–50 cm below the ceiling,
+  // kept at least 0.3 m above the camera.
+  void add_ceiling_fan(SplitMix64& r) {
+    const double drop = r.uniform(0.3, 0.5), blade = r.uniform(0.5, 0.65), h = rh_ - drop;
+    if (h - 0.12 < h_c_ + 0.3) return;
+    Vec2 c;
+    if (!ceiling_spot(r, blade, &c)) return;
+    const AxisBox all = floor_box(c - Vec2(blade, blade), c + Vec2(blade, blade), h - 0.12, rh_);
+    if (!free_box(all)) return;
+    const Vec3 body = r.chance(0.5) ? grey(r, 0.75, 0.92) : wood(r);
+    const Vec3 blades = r.chance(0.5) ? body : wood(r);
+    s_.props.push_back(prop(PropKind::CeilingFixture, PropShape::Cylinder,
+                            floor_box(c - Vec2(0.015, 0.015), c + Vec2(0.015, 0.015), h, rh_), body, r));
+    s_.props.push_back(prop(PropKind::CeilingFixture, PropShape::Cylinder,
+                            floor_box(c - Vec2(0.1, 0.1), c + Vec2(0.1, 0.1), h - 0.12, h), body, r));
+    const double w = 0.06, t = 0.012, y0 = h - 0.05;
+    for (int k = 0; k < 4; ++k) {
+      const Vec2 dir = k == 0 ? Vec2(1, 0) : k == 1 ? Vec2(-1, 0) : k == 2 ? Vec2(0, 1) : Vec2(0, -1);
+      const Vec2 across(dir.y(), dir.x());
+      const Vec2 p0 = c + 0.08 * dir - w * across, p1 = c + blade * dir + w * across;
+      Prop b = prop(PropKind::CeilingFixture, PropShape::Box, floor_box(p0.cwiseMin(p1), p0.cwiseMax(p1), y0, y0 + t), blades, r);
+      b.wood_grain = blades.x() > blades.z() * 1.4;
+      s_.props.push_back(b);
+    }
+  }
+
+  // A pendant lamp: a cord and a shade 0.3–0.8 m below the ceiling, lit from under the shade.
+  void add_pendant(SplitMix64& r) {
+    const double sr = r.uniform(0.12, 0.25), sh = r.uniform(0.12, 0.3), cord = r.uniform(0.3, 0.8);
+    const double top = rh_ - cord, bottom = top - sh;
+    if (bottom < h_c_ + 0.3) return;
+    Vec2 c;
+    if (!ceiling_spot(r, sr, &c)) return;
+    const AxisBox all = floor_box(c - Vec2(sr, sr), c + Vec2(sr, sr), bottom, rh_);
+    if (!free_box(all)) return;
+    s_.props.push_back(prop(PropKind::CeilingFixture, PropShape::Cylinder,
+                            floor_box(c - Vec2(0.008, 0.008), c + Vec2(0.008, 0.008), top, rh_), Vec3(0.1, 0.1, 0.1), r));
+    Prop shade = prop(PropKind::LampShade, PropShape::Cylinder, floor_box(c - Vec2(sr, sr), c + Vec2(sr, sr), bottom, top),
+                      r.chance(0.5) ? grey(r, 0.05, 0.9) : colour(r, 0.2, 0.8), r);
+    shade.emission = s_.look.lamps_on ? 0.03 : 0.0;
+    s_.props.push_back(shade);
+    if (!s_.look.lamps_on) return;
+    AreaLight l;
+    l.kind = LightKind::Pendant;
+    l.shape = LightShape::Disc;
+    l.centre = Vec3(c.x(), h_c_ - bottom + 0.001, c.y());
+    l.half_u = Vec3(0.9 * sr, 0.0, 0.0);
+    l.half_v = Vec3(0.0, 0.0, 0.9 * sr);
+    l.normal = Vec3(0.0, 1.0, 0.0);
+    l.radiance = 0.6 * s_.look.lamp_radiance;
+    s_.lights.push_back(l);
   }
 
   // A lamp standing on a cabinet, desk or table near one of its corners.

@@ -92,6 +92,7 @@ const char* to_string(PropKind k) {
     case PropKind::Foliage: return "foliage";
     case PropKind::LampStand: return "lamp_stand";
     case PropKind::LampShade: return "lamp_shade";
+    case PropKind::CeilingFixture: return "ceiling_fixture";
   }
   return "?";
 }
@@ -102,6 +103,7 @@ const char* to_string(LightKind k) {
     case LightKind::Window: return "window";
     case LightKind::FloorLamp: return "floor_lamp";
     case LightKind::TableLamp: return "table_lamp";
+    case LightKind::Pendant: return "pendant";
   }
   return "?";
 }

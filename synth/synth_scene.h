@@ -144,10 +144,10 @@ struct WallArt {
 };
 
 // Emissive area light: flush ceiling lamps (in the plane y = −h_u, facing down), windows (in
-// their wall, facing into the room), floor and table lamps (a disc just under the shade, facing
-// down).
+// their wall, facing into the room), floor, table and pendant lamps (a disc just under the
+// shade, facing down).
 enum class LightShape { Rectangle, Disc };
-enum class LightKind { CeilingLamp, Window, FloorLamp, TableLamp };
+enum class LightKind { CeilingLamp, Window, FloorLamp, TableLamp, Pendant };
 const char* to_string(LightKind k);
 struct AreaLight {
   LightKind kind = LightKind::CeilingLamp;
@@ -164,7 +164,7 @@ struct AreaLight {
 enum class PropShape { Box, Cylinder, Ellipsoid };  // cylinder: vertical axis
 enum class PropKind {
   BaseCabinet, WallCabinet, Worktop, WallShelf, ShelfItem, Television, Curtain, DoorLeaf,
-  PlantPot, Foliage, LampStand, LampShade
+  PlantPot, Foliage, LampStand, LampShade, CeilingFixture  // fan parts, pendant cords
 };
 const char* to_string(PropKind k);
 struct Prop {

@@ -228,7 +228,7 @@ TEST(SynthGenerator, RealisticElementsOver1000Seeds) {
       }
     int window_lights = 0;
     for (const AreaLight& l : s.lights) {
-      if (l.kind == LightKind::FloorLamp || l.kind == LightKind::TableLamp) {
+      if (l.kind == LightKind::FloorLamp || l.kind == LightKind::TableLamp || l.kind == LightKind::Pendant) {
         ASSERT_GT(l.centre.y(), -h_u);
         ASSERT_LT(l.centre.y(), h_c);
         continue;
