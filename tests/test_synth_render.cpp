@@ -37,6 +37,7 @@
 #include "panorama/output/npy_writer.h"
 #include "synth/sample_files.h"
 #include "synth/synth_sample.h"
+#include "synth/tilted_panorama.h"
 #include "read_file.h"
 #include "temp_dir.h"
 
@@ -310,6 +311,18 @@ TEST(SynthRender, RealisticExposureIsNeitherBlackNorBlownOut) {
     EXPECT_LE(lum[n / 2], 0.6);
     EXPECT_LT(over, n * 20 / 100);  // a window next to the camera fills much of the view
   }
+}
+
+TEST(SynthRender, LevelTiltedRenderMatchesTheRealisticPanorama) {
+  // render_tilted_rgb with the identity shades like render_panorama in either style: the rays
+  // differ only by the rounding of the angle round trip, so nearly every pixel is the same.
+  const RenderOptions o = size(32, 2);
+  const SynthSample s = make_synth_sample(12, o, realistic());
+  const RgbImage tilted = render_tilted_rgb(s.scene, Eigen::Matrix3d::Identity(), o);
+  ASSERT_EQ(tilted.rgb.size(), s.image.rgb.rgb.size());
+  size_t off = 0;
+  for (size_t i = 0; i < tilted.rgb.size(); ++i) off += std::abs(int(tilted.rgb[i]) - int(s.image.rgb.rgb[i])) > 3;
+  EXPECT_LT(off, tilted.rgb.size() / 50);
 }
 
 TEST(SynthRender, SameRoomAtEveryResolution) {
