@@ -22,8 +22,10 @@ const char* to_string(CameraMode m);
 // "none" or "phone"; false for anything else.
 bool parse_camera_mode(const std::string& text, CameraMode* mode);
 
+// The library's default is None (the renderer's own image), like RoomGeneratorOptions' plain
+// style: callers that measure other things keep their inputs. pagc-synth defaults to phone.
 struct CameraOptions {
-  CameraMode mode = CameraMode::Phone;
+  CameraMode mode = CameraMode::None;
 };
 
 // What covers the nadir, where the tripod stood.

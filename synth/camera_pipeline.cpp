@@ -19,6 +19,11 @@
 namespace pagc::synth {
 
 FloatRgbImage camera_input_linear(const RenderedPanorama& image) {
+  if (image.linear.size() == image.rgb.rgb.size() && !image.linear.empty()) {
+    FloatRgbImage out(image.rgb.width, image.rgb.height);
+    out.rgb = image.linear;
+    return out;
+  }
   float table[256];
   for (int v = 0; v < 256; ++v) table[v] = static_cast<float>(std::pow(v / 255.0, 2.2));
   FloatRgbImage out(image.rgb.width, image.rgb.height);

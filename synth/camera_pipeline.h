@@ -19,10 +19,9 @@
 
 namespace pagc::synth {
 
-// ADAPTER, the one place that says where the camera's linear input comes from. The renderer
-// does not yet keep its linear image, so this inverts its encoding of the 8-bit rgb,
-// (v/255)^2.2; the ±1.5-level dither and the clamp to [0, 1] are not undone. When
-// RenderedPanorama carries the linear image, return that here instead.
+// The camera's linear input: the renderer's unclipped linear image (RenderedPanorama::linear,
+// highlights above 1 included, so windows and lamps can blow out), or, for a panorama without
+// one, the inverse of the 8-bit rgb's encoding, (v/255)^2.2 (dither and clamp not undone).
 FloatRgbImage camera_input_linear(const RenderedPanorama& image);
 
 // The luminance that auto-exposure meters (step 1).

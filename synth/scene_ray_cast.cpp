@@ -5,6 +5,7 @@
 
 #include "panorama/geometry/conventions.h"
 #include "panorama/geometry/room_polygon.h"
+#include "synth/prop_intersection.h"
 
 namespace pagc::synth {
 namespace {
@@ -107,13 +108,35 @@ SceneHit cast_scene_ray(const SynthScene& s, double theta, double phi) {
   }
   for (size_t i = 0; i < s.furniture.size(); ++i) {
     int axis = 0;
-    const double t = box_entry(s.furniture[i].box, inv, &axis);
+    double t = box_entry(s.furniture[i].box, inv, &axis);
+    if (t < hit.t && s.furniture[i].on_legs) {  // inside the bounds: the nearest of the parts
+      AxisBox parts[5];
+      const int n = furniture_parts(s.furniture[i], parts);
+      t = kInf;
+      for (int k = 0; k < n; ++k) {
+        int a = 0;
+        const double tk = box_entry(parts[k], inv, &a);
+        if (tk < t) { t = tk; axis = a; }
+      }
+    }
     if (t < hit.t) {
       hit.t = t;
       hit.source = HitSource::Furniture;
       hit.index = static_cast<int>(i);
       hit.cls = SurfaceClass::Object;
       hit.normal = facing_normal(axis, d);
+    }
+  }
+  if (!s.props.empty()) {
+    int index = -1;
+    Eigen::Vector3d n;
+    const double t = first_prop_entry(s.props, Eigen::Vector3d::Zero(), d, 0.0, hit.t, &index, &n);
+    if (index >= 0) {
+      hit.t = t;
+      hit.source = HitSource::Prop;
+      hit.index = index;
+      hit.cls = SurfaceClass::Object;
+      hit.normal = n;
     }
   }
   return hit;

@@ -1,7 +1,8 @@
 // The `pagc-synth` command line ($PAGC_BINARY_DIR/bin/pagc-synth, built before this test): sample
 // directories named by seed with the nine files, bytes identical to the library's
-// write_synth_sample for the same seed and options (the default camera, phone, and --camera none),
-// exit code 2 with a message on bad command
+// write_synth_sample for the same seed and options (--style realistic and --camera phone by
+// default; --style plain the pagc-synth/1 rooms, --camera none the renderer's own encoding), exit
+// code 2 with a message on bad command
 // lines, 3 with one line naming the sample when the output cannot be written.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -45,33 +46,44 @@ class SynthCli : public ::testing::Test {
 
 TEST_F(SynthCli, WritesSamplesNamedBySeedWithTheLibrarysBytes) {
   test::TempDir tmp("pagc_synth_cli_");
-  for (const char* mode : {"", "none"}) {
-    SCOPED_TRACE(std::string("--camera ") + (*mode ? mode : "(default)"));
-    const std::string out = tmp.path().string() + "/out" + mode;
-    const std::string camera_arg = *mode ? std::string(" --camera ") + mode : std::string();
-    const test::RunResult r = run("--out " + shell_quote(out) + " --seed 41 --count 2 --height 32 --quiet" + camera_arg);
-    ASSERT_EQ(r.exit_code, 0) << r.error;
-    EXPECT_NE(r.output.find("2 samples at 64x32"), std::string::npos) << r.output;
-    EXPECT_TRUE(r.error.empty()) << r.error;
-    synth::RenderOptions o;
-    o.height = 32;
-    o.width = 64;
-    o.rgb_samples = 2;  // the CLI's default
-    synth::CameraOptions camera;  // the library's default is the CLI's: phone
-    if (*mode) ASSERT_TRUE(synth::parse_camera_mode(mode, &camera.mode));
-    for (uint64_t seed : {41ULL, 42ULL}) {
-      const std::string dir = out + "/000000" + std::to_string(seed);
-      const std::string ref = tmp.path().string() + "/ref" + mode + std::to_string(seed);
-      synth::write_synth_sample(ref, synth::make_synth_sample(seed, o, {}, camera));
-      for (const char* f : kFiles) {
-        ASSERT_TRUE(fs::exists(dir + "/" + f)) << dir << "/" << f;
-        EXPECT_EQ(read_file(dir + "/" + f), read_file(ref + "/" + f)) << f;
+  // Every style × camera: the CLI's files are the library's bytes.
+  synth::RenderOptions o;
+  o.height = 32;
+  o.width = 64;
+  o.rgb_samples = 2;  // the CLI's default
+  for (const char* style : {"", "plain"})
+    for (const char* mode : {"", "none"}) {
+      const std::string tag = std::string(*style ? style : "realistic") + "_" + (*mode ? mode : "phone");
+      SCOPED_TRACE(tag);
+      const std::string out = tmp.path().string() + "/out_" + tag;
+      std::string args = " --seed 41 --count 2 --height 32 --quiet";
+      if (*style) args += std::string(" --style ") + style;
+      if (*mode) args += std::string(" --camera ") + mode;
+      const test::RunResult r = run("--out " + shell_quote(out) + args);
+      ASSERT_EQ(r.exit_code, 0) << r.error;
+      EXPECT_NE(r.output.find("2 samples at 64x32"), std::string::npos) << r.output;
+      EXPECT_TRUE(r.error.empty()) << r.error;
+      synth::RoomGeneratorOptions g;  // the library's default style is plain; the CLI's realistic
+      g.style = *style ? synth::SynthStyle::Plain : synth::SynthStyle::Realistic;
+      synth::CameraOptions camera;  // the library's default camera is none; the CLI's phone
+      ASSERT_TRUE(synth::parse_camera_mode(*mode ? mode : "phone", &camera.mode));
+      for (uint64_t seed : {41ULL, 42ULL}) {
+        const std::string dir = out + "/000000" + std::to_string(seed);
+        const std::string ref = tmp.path().string() + "/ref_" + tag + std::to_string(seed);
+        synth::write_synth_sample(ref, synth::make_synth_sample(seed, o, g, camera));
+        for (const char* f : kFiles) {
+          ASSERT_TRUE(fs::exists(dir + "/" + f)) << dir << "/" << f;
+          EXPECT_EQ(read_file(dir + "/" + f), read_file(ref + "/" + f)) << f;
+        }
       }
+      EXPECT_FALSE(fs::exists(out + "/00000043"));
+      EXPECT_NE(read_file(out + "/00000041/meta.json").find(*style ? "pagc-synth/1" : "pagc-synth/2"),
+                std::string::npos);
     }
-    EXPECT_FALSE(fs::exists(out + "/00000043"));
-  }
-  EXPECT_NE(read_file(tmp.path().string() + "/out/00000041/rgb.png"),
-            read_file(tmp.path().string() + "/outnone/00000041/rgb.png"));
+  const std::string t = tmp.path().string();
+  EXPECT_NE(read_file(t + "/out_realistic_phone/00000041/rgb.png"), read_file(t + "/out_realistic_none/00000041/rgb.png"));
+  EXPECT_NE(read_file(t + "/out_realistic_none/00000041/rgb.png"), read_file(t + "/out_plain_none/00000041/rgb.png"));
+  EXPECT_EQ(run("--out " + shell_quote(t + "/bad") + " --style fancy").exit_code, 2);
 }
 
 TEST_F(SynthCli, BadCommandLinesAndUnwritableOutput) {

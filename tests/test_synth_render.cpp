@@ -17,6 +17,7 @@
 // and prints the time per sample at 256×512 and 512×1024.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,6 +38,7 @@
 #include "panorama/output/npy_writer.h"
 #include "synth/sample_files.h"
 #include "synth/synth_sample.h"
+#include "synth/tilted_panorama.h"
 #include "read_file.h"
 #include "temp_dir.h"
 
@@ -139,7 +141,19 @@ void check_files(const std::string& dir, const SynthSample& s) {
   const nlohmann::json meta = nlohmann::json::parse(test::read_file(dir + "/meta.json"));
   const nlohmann::json layout = nlohmann::json::parse(test::read_file(dir + "/layout.json"));
   EXPECT_EQ(meta["seed"].get<uint64_t>(), s.scene.seed);
-  EXPECT_EQ(meta["generator"], kSynthGeneratorVersion);
+  EXPECT_EQ(meta["generator"], generator_version(s.scene.style));
+  EXPECT_EQ(meta.contains("realistic"), s.scene.style == SynthStyle::Realistic);
+  if (s.scene.style == SynthStyle::Realistic) {  // meta.json lists the realistic elements
+    const nlohmann::json& r = meta["realistic"];
+    EXPECT_EQ(r["lights"].size(), s.scene.lights.size());
+    EXPECT_EQ(r["windows"].size(), s.scene.windows.size());
+    EXPECT_EQ(r["closed_doors"].size(), s.scene.doors.size());
+    EXPECT_EQ(r["wall_art"].size(), s.scene.art.size());
+    EXPECT_EQ(r["objects"].size(), s.scene.props.size());
+    EXPECT_EQ(r["rugs"].size(), s.scene.rugs.size());
+    for (size_t i = 0; i < s.scene.props.size(); ++i)
+      EXPECT_EQ(r["objects"][i]["box"]["lo"][1].get<double>(), s.scene.props[i].box.lo.y());
+  }
   const double h_c = meta["camera_height_m"].get<double>(), h_u = meta["ceiling_distance_m"].get<double>();
   EXPECT_EQ(h_c, s.scene.camera_height);
   EXPECT_NEAR(meta["ceiling_height_m"].get<double>() - h_c, h_u, 1e-12);
@@ -212,16 +226,20 @@ void check_files(const std::string& dir, const SynthSample& s) {
 TEST(SynthRender, GroundTruthIsSelfConsistent) {
   Stats st;
   test::TempDir tmp("pagc_synth_");
-  auto run = [&](uint64_t seed, int height) {
-    SCOPED_TRACE("seed " + std::to_string(seed) + " at H " + std::to_string(height));
-    const SynthSample s = make_synth_sample(seed, size(height));
+  auto run = [&](uint64_t seed, int height, SynthStyle style = SynthStyle::Realistic) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " at H " + std::to_string(height) + ", " + to_string(style));
+    RoomGeneratorOptions g;
+    g.style = style;
+    const SynthSample s = make_synth_sample(seed, size(height), g);
     check_sample(s, st);
-    const std::string dir = tmp.path().string() + "/" + std::to_string(seed) + "_" + std::to_string(height);
+    const std::string dir = tmp.path().string() + "/" + std::to_string(seed) + "_" + std::to_string(height) + "_" +
+                            to_string(style);
     write_synth_sample(dir, s);
     check_files(dir, s);
   };
   for (uint64_t seed = 0; seed < 16; ++seed) run(seed, 128);
   for (uint64_t seed : {100ULL, 101ULL, 102ULL, 103ULL}) run(seed, 256);
+  for (uint64_t seed : {0ULL, 1ULL, 2ULL, 3ULL}) run(seed, 128, SynthStyle::Plain);
   std::printf("floor: %ld px, max |D sin(phi) - h_c| %.3g m (float), %.3g m (PNG mm)\n", st.floor_px, st.floor_max,
               st.floor_png_max);
   std::printf("room ceiling: %ld px, max |-D sin(phi) - h_u| %.3g m\n", st.ceil_px, st.ceil_max);
@@ -242,17 +260,23 @@ TEST(SynthRender, GroundTruthIsSelfConsistent) {
   EXPECT_GT(st.clean_columns, st.columns / 10);
 }
 
+RoomGeneratorOptions realistic() {
+  RoomGeneratorOptions g;
+  g.style = SynthStyle::Realistic;
+  return g;
+}
+
 TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
-  // With the renderer's own encoding (--camera none) and with the simulated camera (the default).
+  // Realistic rooms with the renderer's own encoding (--camera none) and with the simulated camera.
   for (CameraMode mode : {CameraMode::None, CameraMode::Phone}) {
     SCOPED_TRACE(to_string(mode));
     CameraOptions camera;
     camera.mode = mode;
     test::TempDir tmp("pagc_synth_");
     const RenderOptions o = size(64, 2);
-    write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o, {}, camera));
-    write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o, {}, camera));
-    write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o, {}, camera));
+    write_synth_sample(tmp.path().string() + "/a", make_synth_sample(7, o, realistic(), camera));
+    write_synth_sample(tmp.path().string() + "/b", make_synth_sample(7, o, realistic(), camera));
+    write_synth_sample(tmp.path().string() + "/c", make_synth_sample(8, o, realistic(), camera));
     for (const char* f : kFiles) {
       const std::string a = test::read_file(tmp.path().string() + "/a/" + f),
                         b = test::read_file(tmp.path().string() + "/b/" + f);
@@ -268,12 +292,52 @@ TEST(SynthRender, SameSeedSameBytesDifferentSeedDiffers) {
   }
 }
 
+TEST(SynthRender, RealisticExposureIsNeitherBlackNorBlownOut) {
+  // Linear radiance over 12 rooms: the median pixel in [0.08, 0.6], under 20 % of the pixels above
+  // 1 (windows, lamps: a window next to the camera is most of a wall); the 8-bit
+  // image is the gamma of the clipped linear one (±2 levels of dither and rounding).
+  for (uint64_t seed = 40; seed < 52; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const SynthSample s = make_synth_sample(seed, size(64, 1), realistic());
+    const size_t n = s.image.depth.size();
+    ASSERT_EQ(s.image.linear.size(), 3 * n);
+    std::vector<float> lum(n);
+    size_t over = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const float* c = &s.image.linear[3 * i];
+      lum[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+      over += lum[i] > 1.0f;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(c[k], 0.0f);
+        const double want = 255.0 * std::pow(std::min(1.0, static_cast<double>(c[k])), 1.0 / 2.2);
+        ASSERT_NEAR(s.image.rgb.rgb[3 * i + k], want, 2.0);
+      }
+    }
+    std::nth_element(lum.begin(), lum.begin() + n / 2, lum.end());
+    EXPECT_GE(lum[n / 2], 0.08);
+    EXPECT_LE(lum[n / 2], 0.6);
+    EXPECT_LT(over, n * 20 / 100);  // a window next to the camera fills much of the view
+  }
+}
+
+TEST(SynthRender, LevelTiltedRenderMatchesTheRealisticPanorama) {
+  // render_tilted_rgb with the identity shades like render_panorama in either style: the rays
+  // differ only by the rounding of the angle round trip, so nearly every pixel is the same.
+  const RenderOptions o = size(32, 2);
+  const SynthSample s = make_synth_sample(12, o, realistic());
+  const RgbImage tilted = render_tilted_rgb(s.scene, Eigen::Matrix3d::Identity(), o);
+  ASSERT_EQ(tilted.rgb.size(), s.image.rgb.rgb.size());
+  size_t off = 0;
+  for (size_t i = 0; i < tilted.rgb.size(); ++i) off += std::abs(int(tilted.rgb[i]) - int(s.image.rgb.rgb[i])) > 3;
+  EXPECT_LT(off, tilted.rgb.size() / 50);
+}
+
 TEST(SynthRender, SameRoomAtEveryResolution) {
   // The scene does not depend on the size: the depth of a coarse pixel centre equals the depth at
   // the same ray of a 3× finer rendering (2× finer has no common centres). θ and φ are computed
   // from different fractions, so they agree to rounding; a ray that grazes an edge may then hit
   // the other side of it (a handful of pixels).
-  const SynthSample a = make_synth_sample(21, size(32)), b = make_synth_sample(21, size(96));
+  const SynthSample a = make_synth_sample(21, size(32), realistic()), b = make_synth_sample(21, size(96), realistic());
   int off = 0;
   double rel = 0.0;
   for (int y = 0; y < 32; ++y)
@@ -289,20 +353,23 @@ TEST(SynthRender, SameRoomAtEveryResolution) {
 }
 
 TEST(SynthRender, TimePerSample) {
-  for (int h : {256, 512}) {
-    const int count = h == 256 ? 4 : 2;
-    double render_ms = 0.0, write_ms = 0.0;
+  // Realistic style at the budget sizes (docs/SYNTH.md: 256×128 ≤ 0.25 s, 512×256 ≤ 1 s on one
+  // core), median of 5 rooms; printed, not asserted (the build machine is shared).
+  for (int h : {128, 256}) {
+    std::vector<double> render_ms, write_ms;
     test::TempDir tmp("pagc_synth_");
-    for (int i = 0; i < count; ++i) {
+    for (int i = 0; i < 5; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
-      const SynthSample s = make_synth_sample(500 + i, size(h, 2));
+      const SynthSample s = make_synth_sample(500 + i, size(h, 2), realistic());
       const auto t1 = std::chrono::steady_clock::now();
       write_synth_sample(tmp.path().string() + "/" + std::to_string(i), s);
       const auto t2 = std::chrono::steady_clock::now();
-      render_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-      write_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      render_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      write_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     }
-    std::printf("%dx%d (2x2 colour rays per pixel): render + GT %.0f ms, write %.0f ms per sample (mean of %d)\n", 2 * h,
-                h, render_ms / count, write_ms / count, count);
+    std::sort(render_ms.begin(), render_ms.end());
+    std::sort(write_ms.begin(), write_ms.end());
+    std::printf("%dx%d realistic (2x2 colour rays per pixel): render + GT %.0f ms (median of 5, %.0f..%.0f), write %.0f ms\n",
+                2 * h, h, render_ms[2], render_ms[0], render_ms[4], write_ms[2]);
   }
 }

@@ -159,7 +159,8 @@ def main():
     out = mr.resolve(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = list(range(args.seed, args.seed + args.count))
-    metas = mr.ensure_synth(mr.resolve(args.data), seeds, mr.resolve(args.synth), args.height)
+    metas = mr.ensure_synth(mr.resolve(args.data), seeds, mr.resolve(args.synth), args.height, args.synth_style,
+                            args.synth_camera)
 
     infer_dir = run_engine(args, model, out, seeds)
     recs = load_set(infer_dir, mr.resolve(args.data), seeds, args.max_depth)

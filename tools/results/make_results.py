@@ -263,7 +263,7 @@ def check_seeds(seed, count):
     refuse_overlap(seed, count, used_seed_ranges())
 
 
-def ensure_synth(data, seeds, synth_bin, height):
+def ensure_synth(data, seeds, synth_bin, height, style="plain", camera="none"):
     missing = [s for s in seeds if not (data / f"{s:08d}" / "meta.json").exists()]
     if missing:
         if not synth_bin.exists():
@@ -281,7 +281,7 @@ def ensure_synth(data, seeds, synth_bin, height):
         t0 = time.monotonic()
         for a, n in runs:
             cmd = [str(synth_bin), "--out", str(data), "--seed", str(a), "--count", str(n), "--height", str(height),
-                   "--quiet"]
+                   "--style", style, "--camera", camera, "--quiet"]
             log("render: " + shlex.join(cmd))
             subprocess.check_call(cmd)
         log(f"  rendered {len(missing)} panoramas in {time.monotonic() - t0:.1f} s")
@@ -991,6 +991,9 @@ def add_set_arguments(ap, data, seed, count, out, what):
     ap.add_argument("--max-depth", type=float, default=10.0, help="GT depth mask upper bound (pagc eval's default)")
     ap.add_argument("--pagc", default=str(REPO / "build/bin/pagc"))
     ap.add_argument("--synth", default=str(REPO / "build/bin/pagc-synth"))
+    # The committed model was trained and measured on plain rooms without the simulated camera.
+    ap.add_argument("--synth-style", default="plain", choices=["plain", "realistic"], help="pagc-synth --style")
+    ap.add_argument("--synth-camera", default="none", choices=["none", "phone"], help="pagc-synth --camera")
     ap.add_argument("--device", default="", help="pagc --device (default: $PAGC_DEVICE, else the best)")
 
 
@@ -1022,7 +1025,8 @@ def main():
     out = resolve(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = list(range(args.seed, args.seed + args.count))
-    metas = ensure_synth(resolve(args.data), seeds, resolve(args.synth), args.height)
+    metas = ensure_synth(resolve(args.data), seeds, resolve(args.synth), args.height, args.synth_style,
+                         args.synth_camera)
 
     try:
         synth = evaluate_synth(args, model, out, metas, seeds)

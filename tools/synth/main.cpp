@@ -1,6 +1,6 @@
 // pagc-synth: synthetic indoor panoramas with exact ground truth (docs/SYNTH.md).
-//   pagc-synth --out DIR [--seed S] [--count N] [--height H] [--rgb-samples K] [--camera none|phone]
-//              [--quiet]
+//   pagc-synth --out DIR [--seed S] [--count N] [--height H] [--rgb-samples K] [--style plain|realistic]
+//              [--camera none|phone] [--quiet]
 // Sample i of a run has seed S + i and goes to DIR/<seed, 8 digits>/, so runs with disjoint seed
 // ranges can share DIR. Exit codes: 0 ok, 2 bad command line, 3 a sample could not be made or
 // written (the message names it).
@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   int rgb_samples = 2;
   std::string camera_mode = "phone";
   bool quiet = false;
+  std::string style = "realistic";
   app.add_option("--out", out, "output directory (one subdirectory per sample)")->required();
   app.add_option("--seed", seed, "seed of the first sample; sample i uses seed + i");
   app.add_option("--count", count, "number of samples")->check(CLI::Range(int64_t(1), int64_t(1) << 40));
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
                  "simulated camera for rgb.png: phone (exposure, white balance, tone curve, lens stitching, tripod "
                  "patch, noise, blur, JPEG) or none (the renderer's gamma 1/2.2)")
       ->check(CLI::IsMember({"none", "phone"}));
+  app.add_option("--style", style, "plain: the pagc-synth/1 rooms; realistic: pagc-synth/2 (lights, windows, props)")
+      ->check(CLI::IsMember({"plain", "realistic"}));
   app.add_flag("--quiet", quiet, "print only the summary");
   try {
     app.parse(argc, argv);
@@ -56,13 +59,15 @@ int main(int argc, char** argv) {
   render.height = height;
   render.width = 2 * height;
   render.rgb_samples = rgb_samples;
+  synth::RoomGeneratorOptions generator;
+  generator.style = style == "plain" ? synth::SynthStyle::Plain : synth::SynthStyle::Realistic;
   double total_ms = 0.0;
   for (int64_t i = 0; i < count; ++i) {
     const uint64_t s = seed + static_cast<uint64_t>(i);
     const std::string dir = sample_dir(out, s);
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      const synth::SynthSample sample = synth::make_synth_sample(s, render, {}, camera);
+      const synth::SynthSample sample = synth::make_synth_sample(s, render, generator, camera);
       const auto t1 = std::chrono::steady_clock::now();
       synth::write_synth_sample(dir, sample);
       const auto t2 = std::chrono::steady_clock::now();

@@ -73,7 +73,9 @@ def one_cycle(p, lr_max, warm=0.1, final_div=1e3, start_div=25.0):
     return lo + (lr_max - lo) * 0.5 * (1 + math.cos(math.pi * a))
 
 
-def render_if_missing(synth, folder, seed, count, height):
+def render_if_missing(synth, folder, seed, count, height, style="realistic", camera="phone"):
+    """Renders the missing samples with pagc-synth --style/--camera (the config's
+    synth_style/synth_camera; default the command's: realistic rooms through the phone camera)."""
     done = 0
     if os.path.isdir(folder):
         done = sum(os.path.isfile(os.path.join(folder, n, "meta.json")) for n in os.listdir(folder))
@@ -82,9 +84,9 @@ def render_if_missing(synth, folder, seed, count, height):
     if not synth or not os.path.isfile(synth):
         raise SystemExit(f"train: {folder} has {done} of {count} samples and no pagc-synth "
                          f"binary was given (--synth build/bin/pagc-synth)")
-    print(f"rendering {count} samples (seed {seed}..) into {folder}", flush=True)
+    print(f"rendering {count} samples (seed {seed}.., {style}, camera {camera}) into {folder}", flush=True)
     subprocess.run([synth, "--out", folder, "--seed", str(seed), "--count", str(count),
-                    "--height", str(height), "--quiet"], check=True)
+                    "--height", str(height), "--style", style, "--camera", camera, "--quiet"], check=True)
 
 
 # The batch count (losses.total_loss's n_<target>) each logged loss term depends on.
@@ -111,7 +113,9 @@ def build_dataset(entries, data, H, args, data_path, seed, train):
             seed_key = "train" if train else "val"
             if "seed" in e or e["dir"] == data.get(f"{seed_key}_dir"):
                 render_if_missing(args.synth, d, e.get("seed", data.get(f"{seed_key}_seed")),
-                                  e.get("count", data.get(f"{seed_key}_count")), H)
+                                  e.get("count", data.get(f"{seed_key}_count")), H,
+                                  e.get("style", data.get("synth_style", "realistic")),
+                                  e.get("camera", data.get("synth_camera", "phone")))
         sources.append(make_source(e, H, data_path))
         weights.append(float(e.get("weight", 1.0)))
     aug = args.augment if train else {}
