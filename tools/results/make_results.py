@@ -242,13 +242,13 @@ RESULTS_SEEDS = (900000, 900300, "docs/RESULTS.md test")  # this script's defaul
 def used_seed_ranges():
     """(first, end, what) of every seed range the project uses for something other than results."""
     ranges = list(USED_SEED_RANGES) + [CALIBRATION_SEEDS]
-    cfg = REPO / "tools/train/config_default.json"
-    try:
-        d = json.loads(cfg.read_text())["data"]
-        ranges.append((d["train_seed"], d["train_seed"] + d["train_count"], "training (config_default.json)"))
-        ranges.append((d["val_seed"], d["val_seed"] + d["val_count"], "validation (config_default.json)"))
-    except (OSError, ValueError, KeyError):
-        pass
+    for name in ("config_default.json", "config_transfer.json"):
+        try:
+            d = json.loads((REPO / "tools/train" / name).read_text())["data"]
+            ranges.append((d["train_seed"], d["train_seed"] + d["train_count"], f"training ({name})"))
+            ranges.append((d["val_seed"], d["val_seed"] + d["val_count"], f"validation ({name})"))
+        except (OSError, ValueError, KeyError):
+            pass
     return ranges
 
 
