@@ -92,6 +92,7 @@ struct OutputEntry {
   const char* kind;
   Applies applies;
   Writer write;
+  const char* what;  // one line for `pagc infer --help` (output_file_list), with when it applies
   // A second file the writer makes beside the first (an OBJ's material, a layout's overlay).
   const char* companion_suffix = nullptr;
   const char* companion_kind = nullptr;
@@ -194,26 +195,37 @@ bool layout_json(OutputContext& c, const std::string& path) {
 
 // The table, in the order the files are written and listed.
 const OutputEntry kOutputs[] = {
-    {".depth.png", "depth_png", always, depth_png<&Result::fused_depth>},
-    {".depth.npy", "depth_npy", always, npy<&Result::fused_depth>},
-    {".depth_pred.png", "depth_pred_png", always, depth_png<&Result::predicted_depth>},
-    {".depth_pred.npy", "depth_pred_npy", always, npy<&Result::predicted_depth>},
-    {".preview.png", "preview_png", always, preview_png},
-    {".points.ply", "points_ply", always, points_ply},
-    {".texture.png", "texture_png", always, texture_png},
-    {".upright.png", "upright_png", aligned, upright_png},
-    {".mesh.ply", "mesh_ply", always, mesh_ply},
-    {".mesh.obj", "mesh_obj", always, mesh_obj, ".mesh.mtl", "mesh_mtl"},
-    {".room.obj", "room_obj", has_room, room_obj, ".room.mtl", "room_mtl"},
-    {".layout.json", "layout_json", has_layout, layout_json, ".layout.png", "layout_png"},
-    {".mask_bg.png", "mask_bg_png", has_regions, probability_png<&Result::background_prob>},
-    {".mask_ir.png", "mask_ir_png", has_regions, probability_png<&Result::irregular_prob>},
-    {".weight.png", "weight_png", has_layout, probability_png<&Result::fusion_weight>},
-    {".background.npy", "background_npy", raw_background, npy<&Result::background_depth>},
-    {".valid.npy", "valid_npy", raw_valid, npy<&Result::background_valid>},
-    {".weight.npy", "weight_npy", raw_weight, npy<&Result::fusion_weight>},
-    {".prob_bg.npy", "prob_bg_npy", raw_prob_bg, npy<&Result::background_prob>},
-    {".prob_ir.npy", "prob_ir_npy", raw_prob_ir, npy<&Result::irregular_prob>},
+    {".depth.png", "depth_png", always, depth_png<&Result::fused_depth>,
+     "fused depth D_f, uint16 millimetres (0 invalid)"},
+    {".depth.npy", "depth_npy", always, npy<&Result::fused_depth>, "D_f, float32 metres (NaN invalid)"},
+    {".depth_pred.png", "depth_pred_png", always, depth_png<&Result::predicted_depth>,
+     "network depth D_p, uint16 millimetres"},
+    {".depth_pred.npy", "depth_pred_npy", always, npy<&Result::predicted_depth>, "D_p, float32 metres"},
+    {".preview.png", "preview_png", always, preview_png, "D_f colourised"},
+    {".points.ply", "points_ply", always, points_ply, "D_f as a binary point cloud coloured by the image"},
+    {".texture.png", "texture_png", always, texture_png,
+     "the panorama (--vfov: on its padded 2:1 canvas), texture of the OBJ meshes"},
+    {".upright.png", "upright_png", aligned, upright_png,
+     "with --align: the levelled panorama, texture of room.obj"},
+    {".mesh.ply", "mesh_ply", always, mesh_ply, "D_f as a triangle mesh with vertex colours"},
+    {".mesh.obj", "mesh_obj", always, mesh_obj, "D_f as a textured triangle mesh", ".mesh.mtl", "mesh_mtl"},
+    {".room.obj", "room_obj", has_room, room_obj,
+     "the layout's room (floor, ceiling, walls), closed, textured [layout decoder]", ".room.mtl", "room_mtl"},
+    {".layout.json", "layout_json", has_layout, layout_json,
+     "layout (HorizonNet uv + per-column boundaries) and its overlay [layout decoder]", ".layout.png",
+     "layout_png"},
+    {".mask_bg.png", "mask_bg_png", has_regions, probability_png<&Result::background_prob>,
+     "background mask, 8-bit probability [region decoder]"},
+    {".mask_ir.png", "mask_ir_png", has_regions, probability_png<&Result::irregular_prob>,
+     "irregular-region mask, 8-bit probability [region decoder]"},
+    {".weight.png", "weight_png", has_layout, probability_png<&Result::fusion_weight>,
+     "fusion weight w [layout decoder]"},
+    {".background.npy", "background_npy", raw_background, npy<&Result::background_depth>,
+     "with --save-raw: background depth D_b, float32"},
+    {".valid.npy", "valid_npy", raw_valid, npy<&Result::background_valid>, "with --save-raw: D_b defined (0/1)"},
+    {".weight.npy", "weight_npy", raw_weight, npy<&Result::fusion_weight>, "with --save-raw: w, float32"},
+    {".prob_bg.npy", "prob_bg_npy", raw_prob_bg, npy<&Result::background_prob>, "with --save-raw: σ(z_bg), float32"},
+    {".prob_ir.npy", "prob_ir_npy", raw_prob_ir, npy<&Result::irregular_prob>, "with --save-raw: σ(z_ir), float32"},
 };
 
 nlohmann::json band_json(const resample::PanoramaBand& b, int grid_height, bool original) {
@@ -300,6 +312,17 @@ void fill_layout(output::InferenceSummary& s, const PhotoInference& p, const Mod
 }
 
 }  // namespace
+
+std::string output_file_list() {
+  std::string out;
+  const auto line = [&](const std::string& names, const char* what) {
+    out += "  " + names + std::string(names.size() < 33 ? 33 - names.size() : 1, ' ') + what + "\n";
+  };
+  for (const OutputEntry& e : kOutputs)
+    line(e.companion_suffix ? std::string(e.suffix) + " " + e.companion_suffix : std::string(e.suffix), e.what);
+  line(".summary.json", "camera height and its parts, room numbers, scale, timings, device, every file");
+  return out;
+}
 
 OutputFiles write_outputs(const PhotoInference& p, const OutputPlan& plan, std::vector<std::string>& warnings) {
   OutputContext c(p, plan, warnings);

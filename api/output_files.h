@@ -1,22 +1,11 @@
 #pragma once
 // The files of `pagc infer`, written from a PhotoInference (api/photo_inference.h). One table
 // (output_files.cpp) lists every file: its suffix, its kind (the key in summary.json "outputs"),
-// when it applies and its writer. Files per image, named <stem><suffix> in the output directory:
-//   .depth.png / .depth.npy            D_f, uint16 mm (Structured3D) / float32 metres
-//   .depth_pred.png / .depth_pred.npy  D_p, the same
-//   .preview.png                       D_f colourised (Turbo, 2-98 % range)
-//   .points.ply                        D_f as a binary PLY coloured by the image
-//   .texture.png                       the panorama, texture of the OBJ meshes
-//   .upright.png                       with --align: the levelled panorama (room.obj's texture)
-//   .mesh.ply / .mesh.obj + .mesh.mtl  D_f as a triangle mesh (vertex colours / textured)
-//   .room.obj + .room.mtl              the layout polygon's room, closed and textured
-//   .layout.json / .layout.png         layout decoder: HorizonNet-compatible JSON, overlay
-//   .mask_bg.png / .mask_ir.png        region decoder: σ(z_bg), σ(z_ir)
-//   .weight.png                        fusion weight w (layout decoder)
-//   with save_raw, float32 .npy of every per-pixel fusion input (evaluation, ablations):
-//   .background.npy / .valid.npy / .weight.npy / .prob_bg.npy / .prob_ir.npy
-//   .summary.json                      camera height and its parts, room numbers, scale, timings,
-//                                      device, every file above
+// when it applies, its writer and its one-line description (output_file_list: the CLI's help
+// prints it, so the list is written once). Files per image are named <stem><suffix> in the output
+// directory: the fused and network depth (PNG, npy), a preview, point cloud, meshes, the layout's
+// room, layout JSON and overlay, masks, fusion weight, with save_raw every per-pixel fusion input,
+// and summary.json.
 // Every file is written atomically (panorama/output/atomic_file.h). Per-pixel files are on the
 // result's grid; the 3D files need the whole sphere, so a band result goes back onto its canvas
 // with NaN padding.
@@ -45,6 +34,9 @@ using OutputFiles = std::vector<std::pair<std::string, std::string>>;
 // Writes every file of the table that applies, except summary.json; `warnings` gains a line for a
 // file left out (e.g. a room polygon that cannot be triangulated). Throws Error(BadFile) when a
 // file cannot be written.
+// One line per file of the table (suffix, companion, description), for help texts.
+std::string output_file_list();
+
 OutputFiles write_outputs(const PhotoInference& p, const OutputPlan& plan, std::vector<std::string>& warnings);
 
 // The summary of one inference (summary.json) without outputs and timings of the writing.

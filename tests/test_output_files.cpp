@@ -104,6 +104,14 @@ class OutputFiles : public ::testing::Test {
       }
     }
     for (const auto& [name, bytes] : lib) EXPECT_TRUE(cli.count(name)) << c.name << ": only the library wrote " << name;
+    // Every file written is described in the one list the CLI's help prints.
+    const std::string list = output_file_list();
+    const test::CliRun help = test::run_pagc("infer --help");
+    EXPECT_NE(help.out.find(list), std::string::npos) << "pagc infer --help does not print output_file_list()";
+    for (const auto& [name, bytes] : lib) {
+      const std::string suffix = name.substr(plan.stem.size());
+      EXPECT_NE(list.find(" " + suffix + " "), std::string::npos) << c.name << ": " << suffix << " is not described";
+    }
   }
 
   static test::TempDir* photos_;

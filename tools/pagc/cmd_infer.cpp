@@ -190,21 +190,10 @@ Command add_infer_command(CLI::App& app) {
       ->check(non_negative_number());
   sub->footer(
       "Files per image <stem> in the output directory, per-pixel ones at the image's size (--output-size\n"
-      "original, the default; a --vfov image's own band, no padding) or the network's (model):\n"
-      "  .depth.png .depth.npy             fused depth D_f: uint16 millimetres (0 invalid) / float32 metres\n"
-      "  .depth_pred.png .depth_pred.npy   network depth D_p, the same\n"
-      "  .preview.png                      D_f colourised\n"
-      "  .points.ply                       D_f as a binary point cloud coloured by the image\n"
-      "  .mesh.ply .mesh.obj .mesh.mtl     D_f as a triangle mesh: vertex colours (PLY) / textured (OBJ)\n"
-      "  .texture.png                      the panorama (--vfov: on its padded 2:1 canvas), texture of the OBJ meshes\n"
-      "  .room.obj .room.mtl               the layout's room (floor, ceiling, walls), closed, textured [layout]\n"
-      "  .layout.json .layout.png          layout (HorizonNet uv + per-column boundaries), overlay [layout decoder]\n"
-      "  .mask_bg.png .mask_ir.png         region masks (8-bit probabilities) [region decoder]\n"
-      "  .weight.png                       fusion weight w [layout decoder]\n"
-      "  .summary.json                     camera height and its parts, ceiling distance, timings, device\n"
-      "  with --save-raw: .background.npy .valid.npy .weight.npy .prob_bg.npy .prob_ir.npy (float32)\n"
-      "  with --align: .upright.png (the levelled panorama, texture of room.obj); summary.json \"alignment\";\n"
-      "  the per-pixel and 3D files are then in the photo's frame, room numbers and room.obj upright\n"
+      "original, the default; a --vfov image's own band, no padding) or the network's (model):\n" +
+      output_file_list() +
+      "With --align summary.json has \"alignment\"; the per-pixel and 3D files are then in the photo's frame,\n"
+      "room numbers and room.obj upright.\n"
       "3D files and room numbers: metres, camera frame x right, y DOWN (floor at y = +h_c), z forward (the\n"
       "panorama's centre column); each PLY/OBJ header says so. --camera-height rescales all of them.\n"
       "layout.json rows refer to the whole 2:1 panorama at the output width (--vfov: its canvas); the overlay\n"
