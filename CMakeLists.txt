@@ -73,23 +73,28 @@ endfunction()
 pagc_layer(pagc_base ${PAGC_BASE_SOURCES})
 
 pagc_layer(pagc_engine ${PAGC_ENGINE_SOURCES} ${PAGC_SHADER_SOURCES})
-# volk's header dir is found again by pagcConfig.cmake on the consumer's side.
+# Header-only dependencies (volk, Vulkan, Eigen, nlohmann_json) are build-tree usage only: the
+# installed public headers (cmake/PagcInstall.cmake) need none of them, so an installed pagc
+# exports only what links.
 target_include_directories(pagc_engine SYSTEM PUBLIC $<BUILD_INTERFACE:${VOLK_INCLUDE_DIR}>)
-target_link_libraries(pagc_engine PUBLIC pagc_base Vulkan::Headers ${CMAKE_DL_LIBS})
+target_link_libraries(pagc_engine PUBLIC pagc_base $<BUILD_INTERFACE:Vulkan::Headers> ${CMAKE_DL_LIBS})
 target_compile_definitions(pagc_engine PUBLIC VK_NO_PROTOTYPES)
 
 pagc_layer(pagc_ops ${PAGC_OPS_SOURCES})
-target_link_libraries(pagc_ops PUBLIC pagc_engine Eigen3::Eigen)
+target_link_libraries(pagc_ops PUBLIC pagc_engine $<BUILD_INTERFACE:Eigen3::Eigen>)
 
 pagc_layer(pagc_panorama ${PAGC_PANORAMA_SOURCES})
-target_link_libraries(pagc_panorama PUBLIC pagc_base Eigen3::Eigen nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_link_libraries(pagc_panorama PUBLIC pagc_base $<BUILD_INTERFACE:Eigen3::Eigen>
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ${OpenCV_LIBS})
 
 pagc_layer(pagc_network ${PAGC_NETWORK_SOURCES})
-target_link_libraries(pagc_network PUBLIC pagc_ops pagc_panorama nlohmann_json::nlohmann_json)
+target_link_libraries(pagc_network PUBLIC pagc_ops pagc_panorama $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 pagc_layer(pagc ${PAGC_API_SOURCES})
 add_library(pagc::pagc ALIAS pagc)
-target_link_libraries(pagc PUBLIC pagc_network pagc_panorama)
+# PRIVATE: an application of pagc::pagc compiles against api/pagc.h alone (the layers below only
+# link); the project's own tools and tests link the layers they include themselves.
+target_link_libraries(pagc PRIVATE pagc_network pagc_panorama)
 
 pagc_layer(pagc_synthetic ${PAGC_SYNTH_SOURCES})
 target_link_libraries(pagc_synthetic PUBLIC pagc_panorama)

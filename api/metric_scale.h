@@ -17,7 +17,7 @@ double metric_scale_factor(double estimated_m, double known_m);
 
 // Multiplies every metric field of `r` by s: D_p, D_f, D_b, h_c, h_u and their pose/geometry parts.
 // Unitless fields (valid, w, probabilities, κ, the layout's unit-height floor plan and its
-// angles) are unchanged; the metric floor plan follows from decoded.metric_plan(r.camera_height).
+// angles) are unchanged; the metric floor plan is decoded.plan_unit times r.camera_height.
 void apply_metric_scale(Result& r, double s);
 
 }  // namespace pagc

@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <optional>
 
+#include "api/internal/layout_conversion.h"
+#include "api/internal/pagc_internal.h"
 #include "base/elapsed.h"
+#include "network/room_fusion.h"
 #include "panorama/geometry/pole_mask.h"
 #include "panorama/output/axis_convention.h"
 #include "panorama/output/depth_mesh.h"
@@ -179,7 +182,7 @@ bool room_obj(OutputContext& c, const std::string& path) {
 // With --align: the upright layout plus its "photo_frame"; the overlay maps it onto the photo.
 bool layout_json(OutputContext& c, const std::string& path) {
   const output::LayoutColumns cols = c.layout_columns();
-  const auto& dec = c.r.layout->decoded;
+  const geometry::LayoutDecodeResult dec = internal::to_geometry(c.r.layout->decoded);
   std::optional<double> h;
   if (std::isfinite(c.r.camera_height)) h = c.r.camera_height;
   const std::string png = c.path(".layout.png");
@@ -335,8 +338,8 @@ output::InferenceSummary make_inference_summary(const PhotoInference& p, const M
   if (p.band) s.valid_band = band_json(*p.band, r.height, original);
   s.model_path = model.path();
   s.model_name = fs::path(model.path()).stem().string();
-  s.model_variant = describe(model.config());
-  s.device = model.device().banner();
+  s.model_variant = describe(internal::config(model));
+  s.device = internal::device_caps(model).banner();
   s.layout_mode = fusion_mode_name(model.options().mode);
   fill_layout(s, p, model);
   if (!std::isfinite(r.camera_height)) s.warnings.push_back("camera height undefined");

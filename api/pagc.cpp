@@ -3,8 +3,13 @@
 #include <chrono>
 #include <cmath>
 
+#include <mutex>
+
+#include "api/internal/layout_conversion.h"
+#include "api/internal/pagc_internal.h"
 #include "api/model_input.h"
 #include "base/elapsed.h"
+#include "engine/validation.h"
 #include "network/pagcnet_runtime.h"
 
 namespace pagc {
@@ -20,88 +25,138 @@ std::vector<float> sigmoid(const std::vector<float>& z) {
 
 }  // namespace
 
+struct Engine::Impl {
+  std::unique_ptr<Context> ctx;
+};
+
+struct Model::Impl {
+  ModelLoadOptions options;
+  std::string path;
+  const Engine* engine = nullptr;
+  double corner_threshold = 0;
+  std::string corner_threshold_source;
+  double fusion_weight_max = 1;
+  std::string fusion_weight_max_source;
+  std::unique_ptr<PagcnetRuntime> runtime;
+  std::mutex mutex;
+
+  void prepare();
+  Result run(const RgbImage& image);
+};
+
+// The one place that opens the pimpls, for api/internal/pagc_internal.h.
+struct internal::Access {
+  static Context& context(const Engine& e) { return *e.impl_->ctx; }
+  static const Model::Impl& impl(const Model& m) { return *m.impl_; }
+};
+
+Context& internal::context(Engine& engine) { return Access::context(engine); }
+const DeviceCaps& internal::device_caps(const Engine& engine) { return Access::context(engine).caps(); }
+const DeviceCaps& internal::device_caps(const Model& model) { return device_caps(*Access::impl(model).engine); }
+const ModelConfig& internal::config(const Model& model) { return Access::impl(model).runtime->config(); }
+const ModelCalibration& internal::calibration(const Model& model) {
+  return Access::impl(model).runtime->calibration();
+}
+
+ValidationCounts validation_counts() {
+  const validation::Counts c = validation::counts();
+  return {c.errors, c.warnings};
+}
+
 Engine::Engine(const EngineOptions& options) {
   ContextOptions co;
   co.device = options.device;
   co.validation = options.validation;
   co.quiet = options.quiet;
   co.limits_profile = options.limits_profile;
-  ctx_ = std::make_unique<Context>(co);
+  impl_ = std::make_unique<Impl>();
+  impl_->ctx = std::make_unique<Context>(co);
 }
 Engine::~Engine() = default;
-const DeviceCaps& Engine::device() const { return ctx_->caps(); }
-std::vector<DeviceSummary> Engine::list_devices() { return Context::list_devices(); }
+const std::string& Engine::device_name() const { return impl_->ctx->caps().name; }
+bool Engine::validation_enabled() const { return impl_->ctx->validation_enabled(); }
 
-Model::Model(Engine& engine, const std::string& path, const ModelLoadOptions& options)
-    : options_(options), path_(path), engine_(&engine), model_(PagcnetRuntime::from_file(engine.context(), path)) {
-  prepare();
+Model::Model(Engine& engine, const std::string& path, const ModelLoadOptions& options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  impl_->path = path;
+  impl_->engine = &engine;
+  impl_->runtime = PagcnetRuntime::from_file(internal::context(engine), path);
+  impl_->prepare();
 }
 
 Model::Model(Engine& engine, const ModelConfig& config, uint64_t seed, const ModelLoadOptions& options)
-    : options_(options), engine_(&engine), model_(PagcnetRuntime::seeded(engine.context(), config, seed)) {
-  prepare();
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+  impl_->engine = &engine;
+  impl_->runtime = PagcnetRuntime::seeded(internal::context(engine), config, seed);
+  impl_->prepare();
 }
 
 Model::~Model() = default;
 
-void Model::prepare() {
+void Model::Impl::prepare() {
   ModelOptions mo;
-  mo.profile = options_.profile;
-  mo.fusion_options.mode = options_.mode;
-  mo.fusion_options.background = options_.background;
-  mo.fusion_options.decode = options_.decode;
-  if (options_.corner_threshold) {
-    const double t = *options_.corner_threshold;
+  mo.profile = options.profile;
+  mo.fusion_options.mode = options.mode;
+  mo.fusion_options.background = options.background;
+  mo.fusion_options.decode = options.decode;
+  if (options.corner_threshold) {
+    const double t = *options.corner_threshold;
     if (!(t >= 0 && t < 1))
       throw Error(ErrorKind::InvalidArgument, "corner threshold " + std::to_string(t) + " is not in [0, 1)");
-    corner_threshold_ = t;
-    corner_threshold_source_ = "option";
+    corner_threshold = t;
+    corner_threshold_source = "option";
   } else {
-    corner_threshold_ = options_.decode.min_peak_general;
-    corner_threshold_source_ = "default";
+    corner_threshold = options.decode.min_peak_general;
+    corner_threshold_source = "default";
   }
-  mo.fusion_options.decode.min_peak_general = corner_threshold_;
-  const ModelCalibration& cal = model_->calibration();
-  if (options_.fusion_weight_max) {
-    const double w = *options_.fusion_weight_max;
+  mo.fusion_options.decode.min_peak_general = corner_threshold;
+  const ModelCalibration& cal = runtime->calibration();
+  if (options.fusion_weight_max) {
+    const double w = *options.fusion_weight_max;
     if (!(w > 0 && w <= 1))
       throw Error(ErrorKind::InvalidArgument, "fusion weight max " + std::to_string(w) + " is not in (0, 1]");
-    fusion_weight_max_ = w;
-    fusion_weight_max_source_ = "option";
+    fusion_weight_max = w;
+    fusion_weight_max_source = "option";
   } else if (cal.fusion_weight_max) {
-    fusion_weight_max_ = *cal.fusion_weight_max;
-    fusion_weight_max_source_ = "model";
+    fusion_weight_max = *cal.fusion_weight_max;
+    fusion_weight_max_source = "model";
   } else {
-    fusion_weight_max_ = options_.background.w_max;
-    fusion_weight_max_source_ = "default";
+    fusion_weight_max = options.background.w_max;
+    fusion_weight_max_source = "default";
   }
-  mo.fusion_options.background.w_max = fusion_weight_max_;
-  model_->prepare(options_.input_height, mo);
+  mo.fusion_options.background.w_max = fusion_weight_max;
+  runtime->prepare(options.input_height, mo);
 }
 
-const ModelConfig& Model::config() const { return model_->config(); }
-int Model::input_height() const { return model_->input_height(); }
-uint64_t Model::flops() const { return model_->flops(); }
-uint64_t Model::device_bytes() const { return model_->device_bytes(); }
-const ModelCalibration& Model::calibration() const { return model_->calibration(); }
-uint64_t Model::parameters() const { return model_->host_weights().parameter_count(); }
+int Model::input_height() const { return impl_->runtime->input_height(); }
+uint64_t Model::flops() const { return impl_->runtime->flops(); }
+uint64_t Model::device_bytes() const { return impl_->runtime->device_bytes(); }
+uint64_t Model::parameters() const { return impl_->runtime->host_weights().parameter_count(); }
+const ModelLoadOptions& Model::options() const { return impl_->options; }
+const std::string& Model::path() const { return impl_->path; }
+double Model::corner_threshold() const { return impl_->corner_threshold; }
+const std::string& Model::corner_threshold_source() const { return impl_->corner_threshold_source; }
+double Model::fusion_weight_max() const { return impl_->fusion_weight_max; }
+const std::string& Model::fusion_weight_max_source() const { return impl_->fusion_weight_max_source; }
 
-Result Model::run(const std::string& image_path) { return run(load_panorama(image_path, options_.image)); }
+Result Model::run(const std::string& image_path) { return run(load_panorama(image_path, impl_->options.image)); }
+Result Model::run(const RgbImage& image) { return impl_->run(image); }
 
-Result Model::run(const RgbImage& image) {
-  std::lock_guard<std::mutex> lock(mutex_);  // one inference at a time per Model
+Result Model::Impl::run(const RgbImage& image) {
+  std::lock_guard<std::mutex> lock(mutex);  // one inference at a time per Model
   const auto t0 = Clock::now();
-  const int H = input_height(), W = 2 * H;
+  const int H = runtime->input_height(), W = 2 * H;
   if (image.width <= 0 || image.height <= 0 || image.rgb.size() != size_t(image.width) * image.height * 3)
     throw Error(ErrorKind::InvalidArgument, "image: " + std::to_string(image.width) + "x" +
                                                 std::to_string(image.height) + " with " +
                                                 std::to_string(image.rgb.size()) + " bytes is not 8-bit RGB");
   const RgbImage& sized = (image.width == W && image.height == H) ? image : resize_rgb(image, W, H);
-  const std::vector<float> input = normalise_rgb(sized, config().input_norm);
+  const std::vector<float> input = normalise_rgb(sized, runtime->config().input_norm);
   Result r;
   r.timings.preprocess_ms = ms_since(t0);
   const auto t1 = Clock::now();
-  NetworkOutputs out = model_->run(input);
+  NetworkOutputs out = runtime->run(input);
   const double run_ms = ms_since(t1);
   r.timings.gpu_ms = out.gpu_ms;
   if (out.fusion) r.timings.geometry_ms = out.fusion->second_pass_ms;
@@ -122,7 +177,7 @@ Result Model::run(const RgbImage& image) {
     l.corner_logit.assign(out.layout.begin(), out.layout.begin() + W);
     l.phi_ceil.assign(out.layout.begin() + W, out.layout.begin() + 2 * W);
     l.phi_floor.assign(out.layout.begin() + 2 * W, out.layout.end());
-    if (out.fusion) l.decoded = out.fusion->decoded;
+    if (out.fusion) l.decoded = internal::to_public(out.fusion->decoded);
     r.layout = std::move(l);
   }
   if (out.fusion) {
@@ -152,7 +207,7 @@ Result Model::run(const RgbImage& image) {
       r.ceiling_source = geometry::CeilingSource::Pose;
     }
   }
-  if (options_.profile) r.dispatches = model_->recording().records();
+  if (options.profile) r.dispatches = runtime->recording().records();
   r.timings.total_ms = ms_since(t0);
   return r;
 }

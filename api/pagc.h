@@ -4,29 +4,38 @@
 //   pagc::Engine engine;                                   // a Vulkan device
 //   pagc::Model model(engine, "pagcnet.safetensors");      // weights uploaded, graph recorded
 //   pagc::Result r = model.run(pagc::load_panorama("room.jpg"));
-//   r.fused_depth  // H×W metres;  r.camera_height, r.layout.corners, r.timings ...
+//   r.fused_depth  // H×W metres;  r.camera_height, r.layout->decoded.corners, r.timings ...
 //
 // Threads: an Engine may be shared by any number of Models and threads. A Model runs one
 // inference at a time: concurrent run() calls on one Model are serialised by its own lock (safe,
 // not parallel); use one Model per thread to run in parallel. Results are plain values.
 // Errors are pagc::Error (base/error.h) with one line naming the problem.
+//
+// This header and the few it includes are the installed public API (README, "Using the
+// library"): they need the C++ standard library only: no Vulkan, volk or Eigen. The engine and
+// the network stay behind Engine::Impl and Model::Impl; the library's own tools reach them through
+// api/internal/pagc_internal.h, which is not installed.
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "engine/context.h"
+#include "base/dispatch_record.h"
 #include "base/error.h"
-#include "panorama/geometry/layout_decode.h"
+#include "panorama/geometry/background_depth_options.h"
+#include "panorama/geometry/fusion_mode.h"
+#include "panorama/geometry/layout_decode_options.h"
 #include "panorama/image_input.h"
-#include "network/model_calibration.h"
-#include "network/model_config.h"
-#include "network/room_fusion.h"
 
 namespace pagc {
 
-class PagcnetRuntime;
+struct ModelConfig;  // network/model_config.h: only for the seeded-weights constructor
+namespace internal {
+struct Access;  // api/internal/pagc_internal.h
+}
 
 struct EngineOptions {
   std::string device;   // index or name substring; empty: $PAGC_DEVICE, else the best device
@@ -44,13 +53,20 @@ class Engine {
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
 
-  const DeviceCaps& device() const;
-  static std::vector<DeviceSummary> list_devices();
-  Context& context() { return *ctx_; }
+  const std::string& device_name() const;  // the chosen device, as its driver names it
+  bool validation_enabled() const;         // the Khronos validation layer is on
 
  private:
-  std::unique_ptr<Context> ctx_;
+  friend struct internal::Access;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
+
+// What the Khronos validation layer reported so far, process-wide (both 0 while it is off).
+struct ValidationCounts {
+  uint64_t errors = 0, warnings = 0;
+};
+ValidationCounts validation_counts();
 
 struct ModelLoadOptions {
   int input_height = 0;       // 0: the model's img_h (fixed when it has layout/pose decoders)
@@ -74,9 +90,45 @@ struct Timings {
   double total_ms = 0;
 };
 
+// The Manhattan layout decoding of one inference (panorama/geometry/layout_decode.h describes the
+// steps), as plain values; the library converts it from and to its own geometry types.
+struct RoomCorner {
+  double x = 0.0;        // column (pixel i's centre at i)
+  double y_ceil = 0.0;   // row of the ceiling corner
+  double y_floor = 0.0;  // row of the floor corner
+};
+struct RoomCorners {
+  int width = 1024, height = 512;   // the grid the columns and rows refer to
+  std::vector<RoomCorner> corners;  // HorizonNet cor_id order, min-x first
+};
+using FloorPlanPoint = std::array<double, 2>;  // (x_c, z_c), camera at the origin
+struct LayoutHeightRatio {
+  double z0 = 50.0;    // HorizonNet's ceiling plane
+  double z1 = 0.0;     // floor plane, < 0
+  double kappa = 0.0;  // h_u / h_c = z0 / |z1|
+};
+struct LayoutWall {
+  int type = 0;        // 0: x_pp = value, 1: y_pp = value
+  double value = 0.0;  // HorizonNet floor-plan units (ceiling at z0 = 50)
+  double score = 0.0;
+  int group = -1;      // column group it was voted from; −1 for an inferred wall
+};
+struct DecodedLayout {
+  bool valid = false;   // a simple polygon that contains the camera
+  bool cuboid = false;  // the cuboid path produced it (asked for or fallback)
+  std::string note;     // why a fallback happened, empty otherwise
+  LayoutHeightRatio ratio;
+  std::vector<int> peaks;         // peak columns used, sorted
+  std::vector<LayoutWall> walls;  // in the frame rotated by −yaw
+  double yaw = 0.0;               // the room's yaw α, radians; 0 without decode.align_yaw
+  RoomCorners corners;
+  std::vector<FloorPlanPoint> plan_pp;    // corners in (x_pp, y_pp) units
+  std::vector<FloorPlanPoint> plan_unit;  // (x_c, z_c) in units of the camera height h_c
+};
+
 struct LayoutResult {
   std::vector<float> corner_logit, phi_ceil, phi_floor;  // per column (W), radians
-  geometry::LayoutDecodeResult decoded;                  // corners (HorizonNet cor_id order), polygon
+  DecodedLayout decoded;                                 // corners, polygon
 };
 
 struct Result {
@@ -115,37 +167,26 @@ class Model {
   Result run(const RgbImage& image);
   Result run(const std::string& image_path);
 
-  const ModelConfig& config() const;
   int input_height() const;
   int input_width() const { return 2 * input_height(); }
   uint64_t flops() const;
   uint64_t parameters() const;
   uint64_t device_bytes() const;  // weights + planned activations
-  const ModelLoadOptions& options() const { return options_; }
-  const std::string& path() const { return path_; }  // the weights file; empty for seeded weights
-  const DeviceCaps& device() const { return engine_->device(); }
+  const ModelLoadOptions& options() const;
+  const std::string& path() const;  // the weights file; empty for seeded weights
   // The corner-peak threshold the layout decoding uses, and where it came from: "option"
   // (ModelLoadOptions::corner_threshold) or "default".
-  double corner_threshold() const { return corner_threshold_; }
-  const std::string& corner_threshold_source() const { return corner_threshold_source_; }
+  double corner_threshold() const;
+  const std::string& corner_threshold_source() const;
   // The fusion weight's cap w_max in use, and where it came from: "option"
   // (ModelLoadOptions::fusion_weight_max), "model" (the file's pagc.calibration) or "default".
-  double fusion_weight_max() const { return fusion_weight_max_; }
-  const std::string& fusion_weight_max_source() const { return fusion_weight_max_source_; }
-  // The file's pagc.calibration (empty for seeded weights and files without one).
-  const ModelCalibration& calibration() const;
+  double fusion_weight_max() const;
+  const std::string& fusion_weight_max_source() const;
 
  private:
-  void prepare();
-  ModelLoadOptions options_;
-  std::string path_;
-  const Engine* engine_;
-  double corner_threshold_ = 0;
-  std::string corner_threshold_source_;
-  double fusion_weight_max_ = 1;
-  std::string fusion_weight_max_source_;
-  std::unique_ptr<PagcnetRuntime> model_;
-  std::mutex mutex_;
+  friend struct internal::Access;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace pagc

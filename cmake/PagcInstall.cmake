@@ -1,21 +1,28 @@
-# cmake --install: the layers' static libraries (pagc links the ones below it), every header of
-# base/ engine/ ops/ panorama/ network/ api/ (under include/pagc/, so "api/pagc.h" resolves with include/pagc on the path), the pagc and
-# pagc-bench binaries, and a CMake package: find_package(pagc) then link pagc::pagc.
+# cmake --install: the layers' static libraries (pagc links the ones below it), the public headers
+# (under include/pagc/, so "api/pagc.h" resolves with include/pagc on the path), the pagc,
+# pagc-bench and pagc-synth binaries, and a CMake package: find_package(pagc) then link pagc::pagc.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(PAGC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pagc)
 
-# Headers keep their paths relative to the source root.
-file(GLOB_RECURSE PAGC_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}
-     base/*.h engine/*.h ops/*.h panorama/*.h network/*.h api/*.h)
+# The public API: api/pagc.h, api/metric_scale.h and the standard-library-only headers they
+# include. Nothing of engine/, ops/, network/ or api/internal/, and no header that needs Vulkan,
+# volk, Eigen, nlohmann_json or OpenCV (tests/test_install_consumer.cpp checks the installed tree).
+# Paths stay relative to the source root.
+set(PAGC_PUBLIC_HEADERS
+    api/pagc.h
+    api/metric_scale.h
+    base/dispatch_record.h
+    base/error.h
+    panorama/image_input.h
+    panorama/geometry/background_depth_options.h
+    panorama/geometry/fusion_mode.h
+    panorama/geometry/layout_decode_options.h)
 foreach(HDR ${PAGC_PUBLIC_HEADERS})
   get_filename_component(DIR ${HDR} DIRECTORY)
   install(FILES ${CMAKE_SOURCE_DIR}/${HDR} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/${DIR})
 endforeach()
-
-# The generated shader ids (engine/pipeline.h names shaders through them).
-install(FILES ${CMAKE_BINARY_DIR}/generated/shaders/shader_ids.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/shaders)
 
 install(TARGETS pagc_base pagc_engine pagc_ops pagc_panorama pagc_network pagc EXPORT pagcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

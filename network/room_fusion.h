@@ -17,10 +17,10 @@
 #include "network/background_depth_gpu.h"
 #include "panorama/geometry/layout_decode.h"
 #include "network/pagcnet_graph.h"
+#include "panorama/geometry/fusion_mode.h"
 
 namespace pagc {
 
-enum class FusionMode { Raw, Manhattan };
 const char* fusion_mode_name(FusionMode m);  // "raw" | "manhattan"
 
 struct RoomFusionOptions {

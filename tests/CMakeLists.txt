@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 # raised a validation message, plus helpers (random data, NaN fill, relative L2).
 file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(pagc_test_support STATIC ${SUPPORT_SOURCES})
-target_link_libraries(pagc_test_support PUBLIC pagc pagc_synthetic pagc_metrics GTest::gtest)
+target_link_libraries(pagc_test_support PUBLIC pagc pagc_network pagc_synthetic pagc_metrics GTest::gtest)
 target_include_directories(pagc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # One executable per tests/test_*.cpp (one test file per op or component), one CTest entry each.

@@ -17,7 +17,7 @@
 #include "panorama/align/pano_rotation.h"
 #include "panorama/align/panorama_alignment.h"
 #include "panorama/align/photo_layout.h"
-#include "api/pagc.h"
+#include "api/internal/pagc_internal.h"
 #include "panorama/geometry/conventions.h"
 #include "panorama/geometry/room_polygon.h"
 #include "synth/room_generator.h"

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "api/model_input.h"
-#include "api/pagc.h"
+#include "api/internal/pagc_internal.h"
 #include "network/pagcnet_runtime.h"
 #include "test_support.h"
 
@@ -76,7 +76,7 @@ TEST(Api, RunReturnsEveryOutputOfTheFullModel) {
   EXPECT_GE(r.timings.total_ms, r.timings.gpu_ms);
 
   // The same numbers as the lower layer, bit for bit.
-  auto low = PagcnetRuntime::from_file(engine().context(), tiny_dir() + "/weights.safetensors");
+  auto low = PagcnetRuntime::from_file(internal::context(engine()), tiny_dir() + "/weights.safetensors");
   low->prepare();
   const NetworkOutputs o = low->run(normalise_rgb(load_panorama(tiny_dir() + "/image.png"), InputNorm::ImageNet));
   EXPECT_TRUE(same_bits(r.predicted_depth, o.depth));
@@ -139,15 +139,15 @@ TEST(Api, LimitsProfileClampsTheDevice) {
   EngineOptions o;
   o.limits_profile = "vulkan-min";
   Engine min(o);
-  EXPECT_EQ(min.device().limits_profile, "vulkan-min");
-  EXPECT_LE(min.device().max_texel_buffer_elements, 65536u);
-  EXPECT_LE(min.device().max_compute_shared_memory, 16384u);
-  EXPECT_LE(min.device().max_workgroup_invocations, 128u);
-  EXPECT_GE(min.device().min_storage_buffer_offset_alignment, 256u);
-  EXPECT_FALSE(min.device().storage_16bit);
+  EXPECT_EQ(internal::device_caps(min).limits_profile, "vulkan-min");
+  EXPECT_LE(internal::device_caps(min).max_texel_buffer_elements, 65536u);
+  EXPECT_LE(internal::device_caps(min).max_compute_shared_memory, 16384u);
+  EXPECT_LE(internal::device_caps(min).max_workgroup_invocations, 128u);
+  EXPECT_GE(internal::device_caps(min).min_storage_buffer_offset_alignment, 256u);
+  EXPECT_FALSE(internal::device_caps(min).storage_16bit);
   o.limits_profile = "none";
   Engine none(o);
-  EXPECT_EQ(none.device().limits_profile, "");
+  EXPECT_EQ(internal::device_caps(none).limits_profile, "");
   o.limits_profile = "adreno";
   try {
     Engine bad(o);

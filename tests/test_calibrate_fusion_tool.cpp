@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/pagc.h"
+#include "api/internal/pagc_internal.h"
 #include "metrics/depth_metrics.h"
 #include "network/weights/safetensors.h"
 #include "synth/synth_sample.h"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "api/pagc.h"
+#include "api/internal/pagc_internal.h"
 #include "network/model_calibration.h"
 #include "network/weights/safetensors.h"
 #include "network/weights/safetensors_writer.h"
@@ -103,7 +103,7 @@ TEST(ModelCalibration, TheEngineFusesWithTheFilesWeightMaxUnlessAnOptionSaysOthe
   Model calibrated(engine(), path);
   EXPECT_EQ(calibrated.fusion_weight_max(), 0.5);
   EXPECT_EQ(calibrated.fusion_weight_max_source(), "model");
-  EXPECT_EQ(calibrated.calibration().tuning_set, "test");
+  EXPECT_EQ(internal::calibration(calibrated).tuning_set, "test");
   ModelLoadOptions one;
   one.fusion_weight_max = 1.0;
   Model overridden(engine(), path, one);

@@ -1,7 +1,7 @@
 file(GLOB PAGC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pagc/*.cpp)
 add_executable(pagc_cli ${PAGC_CLI_SOURCES})
 set_target_properties(pagc_cli PROPERTIES OUTPUT_NAME pagc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(pagc_cli PRIVATE pagc pagc_metrics CLI11::CLI11)
+target_link_libraries(pagc_cli PRIVATE pagc pagc_network pagc_metrics CLI11::CLI11)
 # `pagc view`: the page template, viewer.js and three.js (npm) in build/share/pagc/viewer.
 add_subdirectory(view)
 
@@ -9,7 +9,7 @@ file(GLOB PAGC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench
 if(PAGC_BENCH_SOURCES)
   add_executable(pagc_bench ${PAGC_BENCH_SOURCES})
   set_target_properties(pagc_bench PROPERTIES OUTPUT_NAME pagc-bench RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-  target_link_libraries(pagc_bench PRIVATE pagc pagc_synthetic pagc_metrics CLI11::CLI11)
+  target_link_libraries(pagc_bench PRIVATE pagc pagc_network pagc_synthetic pagc_metrics CLI11::CLI11)
   target_compile_definitions(pagc_bench PRIVATE PAGC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
@@ -17,5 +17,5 @@ file(GLOB PAGC_SYNTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/synth
 if(PAGC_SYNTH_SOURCES)
   add_executable(pagc_synth ${PAGC_SYNTH_SOURCES})
   set_target_properties(pagc_synth PROPERTIES OUTPUT_NAME pagc-synth RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-  target_link_libraries(pagc_synth PRIVATE pagc pagc_synthetic CLI11::CLI11)
+  target_link_libraries(pagc_synth PRIVATE pagc pagc_network pagc_synthetic CLI11::CLI11)
 endif()

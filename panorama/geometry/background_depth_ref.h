@@ -38,30 +38,11 @@
 #include <optional>
 #include <vector>
 
+#include "panorama/geometry/background_depth_options.h"
 #include "panorama/geometry/layout_decode.h"
 #include "panorama/geometry/prism_depth.h"
 
 namespace pagc::geometry {
-
-enum class HeightEstimator { BoundaryPixel /*E1, default*/, Horizon /*E2*/ };
-enum class HeightAggregate { Mean /*paper, default*/, TrimmedMean /*TM₂₅,₇₅*/ };
-enum class CeilingMode { Kappa /*default*/, DepthBased /*paper-literal*/, PerColumn /*HorizonNet eval*/ };
-enum class WallRangeSource { Ceiling /*default*/, Floor };
-
-enum class HeightSource { Fused, PoseOnly, GeometryOnly, None };
-enum class CeilingSource { Kappa, Depth, Pose, None };
-
-struct BackgroundDepthOptions {
-  HeightEstimator estimator = HeightEstimator::BoundaryPixel;
-  HeightAggregate aggregate = HeightAggregate::Mean;
-  int min_valid_columns = 16;  // N_min
-  CeilingMode ceiling = CeilingMode::Kappa;
-  WallRangeSource wall_range = WallRangeSource::Ceiling;  // raw mode only
-  double height_min = 0.3, height_max = 5.0;  // sanity clamp of h_c and h_u, metres
-  double rho_max = 50.0;                      // metres; beyond it the column is unusable
-  double depth_max = 20.0;                    // D_B_MAX, metres
-  double w_max = 1.0;                         // RGCNet's tester effectively uses 0.5
-};
 
 template <class T>
 struct BackgroundDepthInputs {

@@ -6,6 +6,8 @@ project(pagc_consumer LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# The compile line, for tests/test_install_consumer.cpp to check which include paths it has.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(pagc 0.1 REQUIRED)
 

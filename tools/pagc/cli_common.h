@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "api/pagc.h"
+#include "api/internal/pagc_internal.h"
 #include "base/elapsed.h"
 #include "tools/pagc/exit_codes.h"
 

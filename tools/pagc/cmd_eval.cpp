@@ -151,7 +151,7 @@ Row evaluate_one(Model& model, const EvalEntry& e, const EvalOptions& o) {
     if (!e.layout_prediction.empty())
       dt = prediction;
     else if (r.layout && r.layout->decoded.valid)
-      dt = r.layout->decoded.corners;  // invalid dt scores 0
+      dt = internal::to_geometry(r.layout->decoded.corners);  // invalid dt scores 0
     row.layout = metrics::evaluate_layout(dt, gt_layout);
     row.corners_dt = dt.corners.size();
     row.corners_gt = gt_layout.corners.size();

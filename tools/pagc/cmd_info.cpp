@@ -70,7 +70,7 @@ int run_info(const InfoOptions& o) {
   if (!o.model.empty()) require_readable_file(o.model, "model");
   std::vector<DeviceSummary> devices;
   try {
-    devices = Engine::list_devices();
+    devices = Context::list_devices();
   } catch (const Error& e) {
     throw CliError(kDevice, e.what());
   }
@@ -80,7 +80,7 @@ int run_info(const InfoOptions& o) {
     print_device(d.caps);
   }
   auto engine = open_engine(o.device);
-  const DeviceCaps& sel = engine->device();
+  const DeviceCaps& sel = internal::device_caps(*engine);
   int index = -1;
   for (const auto& d : devices)
     if (d.caps.device_id == sel.device_id && d.caps.vendor_id == sel.vendor_id && d.caps.name == sel.name) {
@@ -88,7 +88,7 @@ int run_info(const InfoOptions& o) {
       break;
     }
   std::printf("selected: [%d] %s\n", index, sel.name.c_str());
-  if (o.peaks) print_device_peaks(engine->context(), o.remeasure);
+  if (o.peaks) print_device_peaks(internal::context(*engine), o.remeasure);
   if (o.model.empty()) return kOk;
 
   ModelLoadOptions mo;
@@ -96,7 +96,7 @@ int run_info(const InfoOptions& o) {
   auto t0 = Clock::now();
   auto model = open_model(*engine, o.model, mo);
   const double load_ms = ms_since(t0);
-  const ModelConfig& c = model->config();
+  const ModelConfig& c = internal::config(*model);
   const auto file_bytes = std::filesystem::file_size(o.model);
   std::printf("\nmodel: %s\n", o.model.c_str());
   std::printf("  file: %.2f MiB\n", file_bytes / 1048576.0);
@@ -111,7 +111,7 @@ int run_info(const InfoOptions& o) {
   std::printf("  peak device memory: %.2f MiB (weights as uploaded + planned activations, %s mode)\n",
               model->device_bytes() / 1048576.0, o.mode.c_str());
   if (c.decoders.layout) {
-    const ModelCalibration& cal = model->calibration();
+    const ModelCalibration& cal = internal::calibration(*model);
     std::printf("  fusion weight max: %.3g (%s%s%s)\n", model->fusion_weight_max(),
                 model->fusion_weight_max_source() == "model" ? "the file's pagc.calibration" : "the paper's default",
                 cal.tuning_set.empty() ? "" : ", tuned on ", cal.tuning_set.c_str());

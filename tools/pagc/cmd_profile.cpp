@@ -132,7 +132,7 @@ int run_profile(const ProfileOptions& o) {
   for (const std::string* out : {&o.trace, &o.json, &o.svg})
     if (!out->empty()) prepare_output_dir(parent_or_dot(*out));
   auto engine = open_engine(o.device);
-  const DeviceCaps& caps = engine->device();
+  const DeviceCaps& caps = internal::device_caps(*engine);
   if (!caps.timestamps)
     throw CliError(kDevice, "device '" + caps.name + "' has no compute-queue timestamps; pagc profile needs them");
   ModelLoadOptions mo;
@@ -146,7 +146,7 @@ int run_profile(const ProfileOptions& o) {
   const RgbImage sized = (image.width == W && image.height == H) ? image : resize_rgb(image, W, H);
 
   std::printf("device: %s\n", caps.banner().c_str());
-  std::printf("model: %s (%s)\n", o.model.c_str(), describe(model->config()).c_str());
+  std::printf("model: %s (%s)\n", o.model.c_str(), describe(internal::config(*model)).c_str());
   std::printf("input: %dx%d %s, %s mode; %.3f GFLOP per inference; %.2f MiB device memory; load + prepare %.0f ms\n",
               W, H, o.image.empty() ? "synthetic test panorama" : o.image.c_str(), o.mode.c_str(),
               model->flops() * 1e-9, model->device_bytes() / 1048576.0, load_ms);
@@ -206,8 +206,8 @@ int run_profile(const ProfileOptions& o) {
   if (caps.pipeline_executable_info) {
     std::printf("\npipeline executables (the driver's statistics, its names)\n| shader | executable | statistics |\n|---|---|---|\n");
     size_t rows = 0;
-    for (const Pipeline* p : engine->context().pipelines())
-      for (const auto& pe : pipeline_executable_statistics(engine->context(), *p)) {
+    for (const Pipeline* p : internal::context(*engine).pipelines())
+      for (const auto& pe : pipeline_executable_statistics(internal::context(*engine), *p)) {
         std::string text;
         nlohmann::json values = nlohmann::json::object();
         for (const auto& st : pe.statistics) {
@@ -243,7 +243,7 @@ int run_profile(const ProfileOptions& o) {
   DevicePeaks peaks;
   if (roofline) {
     t0 = Clock::now();
-    peaks = load_or_measure_device_peaks(engine->context(), o.remeasure);
+    peaks = load_or_measure_device_peaks(internal::context(*engine), o.remeasure);
     std::printf("\ndevice peaks (%s):\n%s", peaks.from_cache ? "cached for this device, driver and build; --remeasure measures again"
                                                             : ("measured now in " + std::to_string(static_cast<int>(ms_since(t0))) + " ms").c_str(),
                 peaks.table_markdown().c_str());
@@ -282,7 +282,7 @@ int run_profile(const ProfileOptions& o) {
                            {"driver_info", caps.driver_info},
                            {"model", std::filesystem::path(o.model).filename().string()},
                            {"model_path", o.model},
-                           {"config", describe(model->config())},
+                           {"config", describe(internal::config(*model))},
                            {"input", std::to_string(W) + "x" + std::to_string(H)},
                            {"image", o.image.empty() ? std::string("synthetic test panorama") : o.image},
                            {"mode", o.mode},
