@@ -1,17 +1,26 @@
 // Packaging: `cmake --install` of this build into a temporary prefix, then tests/consumer (a
 // separate project: find_package(pagc REQUIRED), links pagc::pagc) configured, built against that
 // prefix and run on the tiny golden model with the validation layer on when it is installed.
+// The installed headers are the public API only (cmake/PagcInstall.cmake): the test checks that
+// the tree holds exactly those, that they include nothing but the standard library and each
+// other, that the consumer compiles with the installed include directory alone (no Eigen,
+// Vulkan or volk on its compile line) and that it computes what this build computes.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 
+#include "api/pagc.h"
 #include "child_process.h"
 
 namespace fs = std::filesystem;
@@ -49,6 +58,72 @@ bool under(const fs::path& p, const fs::path& dir) {
   return a.rfind(b + "/", 0) == 0;
 }
 
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The public API as cmake/PagcInstall.cmake installs it, relative to include/pagc.
+const std::set<std::string> kPublicHeaders = {
+    "api/pagc.h",
+    "api/metric_scale.h",
+    "base/dispatch_record.h",
+    "base/error.h",
+    "panorama/image_input.h",
+    "panorama/geometry/background_depth_options.h",
+    "panorama/geometry/fusion_mode.h",
+    "panorama/geometry/layout_decode_options.h",
+};
+
+// Every installed header: pagc includes ("...") must be installed too; system includes (<...>)
+// must be standard C++ headers, which have neither a '/' nor a '.' (<Eigen/Core>, <volk.h>,
+// <vulkan/vulkan.h>, <nlohmann/json.hpp> all fail).
+void expect_self_contained(const fs::path& include_dir) {
+  std::set<std::string> installed;
+  for (const auto& e : fs::recursive_directory_iterator(include_dir))
+    if (e.is_regular_file()) installed.insert(fs::relative(e.path(), include_dir).generic_string());
+  EXPECT_EQ(installed, kPublicHeaders) << "the installed headers are not the public API";
+  const std::regex include_re(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
+  for (const std::string& h : installed) {
+    std::istringstream text(read_text(include_dir / h));
+    std::string line;
+    while (std::getline(text, line)) {
+      std::smatch m;
+      if (!std::regex_search(line, m, include_re)) continue;
+      const std::string target = m[2];
+      if (m[1] == "\"")
+        EXPECT_TRUE(installed.count(target)) << h << " includes \"" << target << "\", which is not installed";
+      else
+        EXPECT_EQ(target.find_first_of("/."), std::string::npos)
+            << h << " includes <" << target << ">, not a standard C++ header";
+    }
+  }
+}
+
+// The -I/-isystem directories of the consumer's compile line (compile_commands.json).
+std::vector<std::string> include_dirs(const std::string& command) {
+  std::vector<std::string> dirs;
+  std::istringstream in(command);
+  std::string arg;
+  bool next = false;
+  while (in >> arg) {
+    if (next) dirs.push_back(arg), next = false;
+    else if (arg == "-I" || arg == "-isystem") next = true;
+    else if (arg.rfind("-I", 0) == 0) dirs.push_back(arg.substr(2));
+    else if (arg.rfind("-isystem", 0) == 0) dirs.push_back(arg.substr(8));
+  }
+  return dirs;
+}
+
+// "name: 1.25 m" style values the consumer prints; NaN when absent.
+double printed(const std::string& output, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(output, m, std::regex(pattern))) return NAN;
+  return std::stod(m[1]);
+}
+
 }  // namespace
 
 TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
@@ -64,10 +139,12 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   const Command install = run(shell_quote(cmake) + " --install " + shell_quote(bin) + " --prefix " +
                               shell_quote(prefix) + (config.empty() ? "" : " --config " + shell_quote(config)));
   ASSERT_EQ(install.exit_code, 0) << "cmake --install failed";
-  for (const char* f : {"include/pagc/api/pagc.h", "include/pagc/engine/context.h",
-                        "include/pagc/ops/gemm.h", "include/pagc/panorama/geometry/layout_decode.h",
-                        "bin/pagc", "bin/pagc-bench", "bin/pagc-synth"})
+  for (const char* f : {"include/pagc/api/pagc.h", "bin/pagc", "bin/pagc-bench", "bin/pagc-synth"})
     EXPECT_TRUE(fs::exists(prefix / f)) << "not installed: " << f;
+  for (const char* f : {"include/pagc/engine", "include/pagc/ops", "include/pagc/network", "include/pagc/api/internal",
+                        "include/pagc/shaders", "include/pagc/panorama/geometry/layout_decode.h"})
+    EXPECT_FALSE(fs::exists(prefix / f)) << "installed, but not public: " << f;
+  expect_self_contained(prefix / "include/pagc");
   fs::path lib, config_file;
   for (const auto& e : fs::recursive_directory_iterator(prefix)) {
     if (e.path().filename() == "libpagc.a") lib = e.path();
@@ -86,6 +163,21 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   ASSERT_EQ(configure.exit_code, 0) << "configuring tests/consumer failed";
   const std::string found = cache_value(build / "CMakeCache.txt", "pagc_DIR");
   EXPECT_TRUE(under(found, prefix)) << "find_package(pagc) used " << found << ", not the install in " << prefix;
+  // find_package(pagc) looked for none of the header-only dependencies.
+  for (const char* key : {"Eigen3_DIR", "Vulkan_INCLUDE_DIR", "nlohmann_json_DIR", "PAGC_VOLK_INCLUDE_DIR"})
+    EXPECT_EQ(cache_value(build / "CMakeCache.txt", key), "") << "the consumer's configure found " << key;
+
+  // Its compile line: the installed include directory and nothing else, no Vulkan define.
+  const nlohmann::json commands = nlohmann::json::parse(read_text(build / "compile_commands.json"));
+  ASSERT_EQ(commands.size(), 1u);
+  const std::string command = commands[0].at("command");
+  std::printf("consumer compile line: %s\n", command.c_str());
+  const std::vector<std::string> dirs = include_dirs(command);
+  ASSERT_FALSE(dirs.empty());
+  for (const std::string& d : dirs)
+    EXPECT_EQ(fs::weakly_canonical(d), fs::weakly_canonical(prefix / "include/pagc")) << "include path " << d;
+  for (const char* word : {"Eigen", "eigen3", "vulkan", "volk", "VK_NO_PROTOTYPES"})
+    EXPECT_EQ(command.find(word), std::string::npos) << "the consumer's compile line names " << word;
 
   const Command compile = run(shell_quote(cmake) + " --build " + shell_quote(build) +
                               (config.empty() ? "" : " --config " + shell_quote(config)));
@@ -103,6 +195,27 @@ TEST(InstallConsumer, InstalledPackageBuildsAndRunsAConsumer) {
   EXPECT_EQ(consumer.exit_code, 0);
   EXPECT_NE(consumer.output.find("fused depth: 64x128, 8192 values, 8192 finite"), std::string::npos);
   EXPECT_NE(consumer.output.find("consumer ok"), std::string::npos);
+
+  // The installed library computes what this build computes, on the same device.
+  {
+    pagc::Engine engine;
+    pagc::Model model(engine, data + "weights.safetensors");
+    const pagc::Result r = model.run(pagc::load_panorama(data + "image.png"));
+    double sum = 0;
+    for (float d : r.fused_depth) sum += d;
+    const double mean = sum / double(r.fused_depth.size());
+    const double consumer_mean = printed(consumer.output, R"(finite, mean ([-0-9.naif]+) m)");
+    const double consumer_h = printed(consumer.output, R"(camera height: ([-0-9.naif]+) m)");
+    EXPECT_GT(mean, 0.1);  // a room's depth, in metres
+    EXPECT_LT(mean, 20.0);
+    EXPECT_NEAR(consumer_mean, mean, 1e-5 + 1e-5 * mean) << "mean fused depth";
+    ASSERT_TRUE(std::isfinite(r.camera_height));
+    EXPECT_NEAR(consumer_h, r.camera_height, 1e-5 + 1e-5 * r.camera_height) << "camera height";
+    ASSERT_TRUE(r.layout.has_value());
+    const std::string layout = std::string("layout: ") + (r.layout->decoded.valid ? "valid" : "invalid") + ", " +
+                               std::to_string(r.layout->decoded.corners.corners.size()) + " corners";
+    EXPECT_NE(consumer.output.find(layout), std::string::npos) << "expected the line '" << layout << "'";
+  }
   const std::string clean = std::string("validation: ") + (validation ? "on" : "off") + ", 0 errors, 0 warnings";
   EXPECT_NE(consumer.output.find(clean), std::string::npos) << "expected the line '" << clean << "'";
 
