@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "ops/elementwise.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -14,17 +15,15 @@ TEST_P(ElementwiseTest, MatchesCpu) {
   auto [kind, act, n] = GetParam();
   auto& ctx = test::context();
   auto av = test::random_vector(n, 11, -4, 4), bv = test::random_vector(n, 12, -4, 4);
-  Tensor a = test::tensor_from({n}, av), b = test::tensor_from({n}, bv), o = test::nan_tensor({n});
+  test::OpCheck check;
+  const auto &a = check.input({n}, av), &b = check.input({n}, bv), &o = check.output({n});
   Elementwise::Params p{kind, act, 1.5f, -0.5f};
   Elementwise op(ctx, p);
-  Recording rec(ctx);
-  op.record(rec, a, b, o);
-  rec.submit();
   std::vector<float> ref;
   Elementwise::reference(p, av, bv, ref);
   // Tolerance: fp32 exact except GELU's erf fit (|err| ≤ 1.2e-7) and exp in sigmoid.
-  EXPECT_LE(test::max_abs_diff(download(ctx, o), ref), 1e-6);
-  for (auto t : {a, b, o}) test::release(t);
+  const auto r = check.run([&](Recording& rec) { op.record(rec, a, b, o); }, o, ref, test::Tolerance::max_abs(1e-6));
+  EXPECT_TRUE(test::passes(r));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -39,7 +38,7 @@ TEST(Elementwise, LargeCountUsesTwoDimensionalGrid) {
   const int n = 65535 * 64 + 1000;
   auto& ctx = test::context();
   auto av = test::random_vector(n, 13);
-  Tensor a = test::tensor_from({n}, av), o = test::nan_tensor({n});
+  auto a = test::upload({n}, av), o = test::nan_output({n});
   Elementwise op(ctx, {Elementwise::Kind::Affine, Activation::None, 2.0f, 1.0f});
   Recording rec(ctx);
   op.record(rec, a, a, o);
@@ -47,13 +46,11 @@ TEST(Elementwise, LargeCountUsesTwoDimensionalGrid) {
   auto ov = download(ctx, o);
   for (int i = 0; i < n; i += 997) ASSERT_FLOAT_EQ(ov[i], 2 * av[i] + 1) << i;
   ASSERT_FLOAT_EQ(ov[n - 1], 2 * av[n - 1] + 1);
-  test::release(a);
-  test::release(o);
 }
 
 TEST(Elementwise, MismatchedShapesAreAClearError) {
   auto& ctx = test::context();
-  Tensor a = test::nan_tensor({10}), b = test::nan_tensor({11});
+  auto a = test::nan_output({10}), b = test::nan_output({11});
   Elementwise op(ctx, {Elementwise::Kind::Add, Activation::None});
   Recording rec(ctx);
   try {
@@ -63,6 +60,4 @@ TEST(Elementwise, MismatchedShapesAreAClearError) {
     EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
     EXPECT_NE(std::string(e.what()).find("second input [11] differs from [10]"), std::string::npos) << e.what();
   }
-  test::release(a);
-  test::release(b);
 }
