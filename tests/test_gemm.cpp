@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "ops/gemm.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -37,24 +38,23 @@ void run_case(const Gemm::Params& p, uint32_t seed, double tol, GemmVariant vari
   auto av = test::random_vector(p.M * lda, seed), wv = test::random_vector(p.N * p.K, seed + 1);
   auto bv = test::random_vector(p.N, seed + 2), rv = test::random_vector(p.M * ldr, seed + 3);
   auto cv0 = test::random_vector(p.M * ldc, seed + 4);  // C's initial contents where they matter
-  Tensor a = test::tensor_from({p.M, lda}, av), w = test::tensor_from({p.N, p.K}, wv);
-  Tensor b = test::tensor_from({p.N}, bv);
-  Tensor r = test::tensor_from({p.M, ldr}, rv);
-  Tensor c = test::nan_tensor({p.M, ldc});
+  test::OpCheck check;
+  const auto &a = check.input({p.M, lda}, av), &w = check.input({p.N, p.K}, wv);
+  const auto& b = check.input({p.N}, bv);
+  const auto& r = check.input({p.M, ldr}, rv);
   std::vector<float> ref(p.M * ldc, std::numeric_limits<float>::quiet_NaN());
-  if (p.c_offset || ldc != p.N || in_place) {
-    // Columns outside the slice must stay untouched (and in place, C is the residual).
-    upload(ctx, c, cv0);
-    ref = cv0;
-  }
-  Recording rec(ctx);
-  op.record(rec, a, w, p.bias ? &b : nullptr, p.residual ? (in_place ? &c : &r) : nullptr, c);
-  rec.submit();
+  // Columns outside the slice must stay untouched (and in place, C is the residual).
+  const bool c_kept = p.c_offset || ldc != p.N || in_place;
+  if (c_kept) ref = cv0;
+  const auto& c = c_kept ? check.output({p.M, ldc}, cv0) : check.output({p.M, ldc});
   Gemm::reference(p, av, wv, &bv, in_place ? &cv0 : &rv, ref);
-  auto out = download(ctx, c);
-  EXPECT_LE(test::rel_l2(out, ref), tol) << "M=" << p.M << " N=" << p.N << " K=" << p.K << " variant "
-                                         << ops::to_string(op.variant());
-  for (auto t : {a, w, b, r, c}) test::release(t);
+  const auto report = check.run(
+      [&](Recording& rec) {
+        op.record(rec, a, w, p.bias ? b.ptr() : nullptr, p.residual ? (in_place ? c.ptr() : r.ptr()) : nullptr, c);
+      },
+      c, ref, test::Tolerance::rel_l2(tol));
+  EXPECT_TRUE(test::passes(report)) << "M=" << p.M << " N=" << p.N << " K=" << p.K << " variant "
+                      << ops::to_string(op.variant());
 }
 
 }  // namespace
@@ -102,16 +102,15 @@ TEST(Gemm, WrongWeightShapeIsAClearError) {
   p.N = 3;
   p.K = 2;
   Gemm op(ctx, p);
-  Tensor a = test::nan_tensor({4, 2}), w = test::nan_tensor({3, 3}), b = test::nan_tensor({3}),
-         c = test::nan_tensor({4, 3});
+  auto a = test::nan_output({4, 2}), w = test::nan_output({3, 3}), b = test::nan_output({3}),
+       c = test::nan_output({4, 3});
   Recording rec(ctx);
   try {
-    op.record(rec, a, w, &b, nullptr, c);
+    op.record(rec, a, w, b.ptr(), nullptr, c);
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("weight [3,3] is not [3,2]"), std::string::npos) << e.what();
   }
-  for (auto t : {a, w, b, c}) test::release(t);
 }
 
 // ---- Every kernel variant on the awkward shapes it must take itself ----
@@ -257,23 +256,21 @@ TEST(Gemm, BroadcastWithOffsetViews) {
   ASSERT_EQ(op.variant(), GemmVariant::Broadcast) << op.plan().why;
   auto av = test::random_vector(p.M * p.K + 68, 5), wv = test::random_vector(p.N * p.K + 68, 6);
   auto bv = test::random_vector(p.N, 7);
-  Tensor abuf = test::tensor_from({p.M * p.K + 68}, av), wbuf = test::tensor_from({p.N * p.K + 68}, wv);
-  Tensor b = test::tensor_from({p.N}, bv);
+  test::OpCheck check;
+  const auto &abuf = check.input({p.M * p.K + 68}, av), &wbuf = check.input({p.N * p.K + 68}, wv);
+  const auto& b = check.input({p.N}, bv);
   for (int64_t shift : {4, 68}) {  // floats: 16 and 272 bytes
-    Tensor a{abuf.range.sub(4 * shift, 4 * p.M * p.K), {p.M, p.K}};
-    Tensor w{wbuf.range.sub(4 * shift, 4 * p.N * p.K), {p.N, p.K}};
-    Tensor c = test::nan_tensor({p.M, p.N});
-    Recording rec(ctx);
-    op.record(rec, a, w, &b, nullptr, c);
-    rec.submit();
+    Tensor a{abuf->range.sub(4 * shift, 4 * p.M * p.K), {p.M, p.K}};
+    Tensor w{wbuf->range.sub(4 * shift, 4 * p.N * p.K), {p.N, p.K}};
+    const auto& c = check.output({p.M, p.N});
     std::vector<float> as(av.begin() + shift, av.begin() + shift + p.M * p.K);
     std::vector<float> ws(wv.begin() + shift, wv.begin() + shift + p.N * p.K);
     std::vector<float> ref;
     Gemm::reference(p, as, ws, &bv, nullptr, ref);
-    EXPECT_LE(test::rel_l2(download(ctx, c), ref), 1e-5) << "shift " << shift << " floats";
-    test::release(c);
+    const auto r = check.run([&](Recording& rec) { op.record(rec, a, w, b.ptr(), nullptr, c); }, c, ref,
+                             test::Tolerance::rel_l2(1e-5));
+    EXPECT_TRUE(test::passes(r)) << "shift " << shift << " floats";
   }
-  for (auto t : {abuf, wbuf, b}) test::release(t);
 }
 
 // The broadcast kernel's two builds: A of 8192×32 floats is 65,536 texels, past a 65,536-texel
