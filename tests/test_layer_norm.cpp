@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "ops/layer_norm.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -19,28 +20,25 @@ struct Case {
   int64_t N, C;
 };
 
-// Runs one LayerNorm and returns the relative L2 error against the reference.
-double run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t seed, float offset = 0.0f) {
+// Runs one LayerNorm and checks it against the reference: fp32 statistics against double,
+// relative L2 ≤ 1e-5.
+test::OpReport run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t seed, float offset = 0.0f) {
   auto& ctx = test::context();
   auto xv = test::random_vector(N * C, seed);
   for (float& v : xv) v += offset;
   auto gv = test::random_vector(C, seed + 1, 0.5f, 1.5f), bv = test::random_vector(C, seed + 2);
-  Tensor x = test::tensor_from({N, C}, xv), g = test::tensor_from({C}, gv), b = test::tensor_from({C}, bv);
-  Tensor y = test::nan_tensor({N, C});
+  test::OpCheck check;
+  const auto &x = check.input({N, C}, xv), &g = check.input({C}, gv), &b = check.input({C}, bv);
+  const auto& y = check.output({N, C});
   LayerNorm::Params p;
   p.N = N;
   p.C = C;
   p.variant = variant;
   LayerNorm op(ctx, p);
   EXPECT_EQ(op.variant(), variant);
-  Recording rec(ctx);
-  op.record(rec, x, g, b, y);
-  rec.submit();
   std::vector<float> ref;
   LayerNorm::reference(p, xv, gv, bv, ref);
-  const double err = test::rel_l2(download(ctx, y), ref);
-  for (auto t : {x, g, b, y}) test::release(t);
-  return err;
+  return check.run([&](Recording& rec) { op.record(rec, x, g, b, y); }, y, ref, test::Tolerance::rel_l2(1e-5));
 }
 
 }  // namespace
@@ -49,8 +47,8 @@ class LayerNormShapes : public testing::TestWithParam<std::tuple<Case, LayerNorm
 
 TEST_P(LayerNormShapes, MatchesReference) {
   const auto [k, variant] = GetParam();
-  // fp32 statistics against double: relative L2 ≤ 1e-5.
-  EXPECT_LE(run(k.N, k.C, variant, static_cast<uint32_t>(k.N * 13 + k.C)), 1e-5) << "N=" << k.N << " C=" << k.C;
+  const auto r = run(k.N, k.C, variant, static_cast<uint32_t>(k.N * 13 + k.C));
+  EXPECT_TRUE(test::passes(r)) << "N=" << k.N << " C=" << k.C;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -66,14 +64,14 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(LayerNorm, LargeCommonOffsetKeepsPrecision) {
   // x = 1000 + U(-1, 1): a one-pass E[x²] − E[x]² in fp32 would lose everything here.
   for (auto v : {LayerNorm::Variant::RowPerLane, LayerNorm::Variant::Cooperative}) {
-    EXPECT_LE(run(300, 64, v, 5, 1000.0f), 1e-5);
-    EXPECT_LE(run(40, 37, v, 6, 1000.0f), 1e-5);
+    EXPECT_TRUE(test::passes(run(300, 64, v, 5, 1000.0f)));
+    EXPECT_TRUE(test::passes(run(40, 37, v, 6, 1000.0f)));
   }
 }
 
 TEST(LayerNorm, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   // 4.2 M tokens of 2 channels: 65,538 workgroups of 64 rows, so the grid needs y > 1.
-  EXPECT_LE(run(65535ll * 64 + 130, 2, LayerNorm::Variant::RowPerLane, 7), 1e-5);
+  EXPECT_TRUE(test::passes(run(65535ll * 64 + 130, 2, LayerNorm::Variant::RowPerLane, 7)));
 }
 
 // Row-per-lane reads x as vec4s: through a texel buffer while N·C/4 fits maxTexelBufferElements,
@@ -87,7 +85,7 @@ TEST(LayerNorm, StorageReadsPastTheTexelLimit) {
   EXPECT_EQ(LayerNorm(ctx, p).storage_reads(), ctx.caps().max_texel_buffer_elements < 524288);
   p.N = 64;  // 512 texels: fits every device
   EXPECT_FALSE(LayerNorm(ctx, p).storage_reads());
-  EXPECT_LE(run(65536, 32, LayerNorm::Variant::RowPerLane, 21), 1e-5);
+  EXPECT_TRUE(test::passes(run(65536, 32, LayerNorm::Variant::RowPerLane, 21)));
 }
 
 TEST(LayerNorm, AutoPicksRowPerLaneOnCpuDrivers) {
@@ -99,9 +97,6 @@ TEST(LayerNorm, AutoPicksRowPerLaneOnCpuDrivers) {
   EXPECT_EQ(op.variant(), ctx.caps().is_cpu_driver() ? LayerNorm::Variant::RowPerLane
                                                      : LayerNorm::Variant::Cooperative);
 }
-
-namespace {
-}  // namespace
 
 TEST(LayerNorm, BadShapesAreClearErrors) {
   auto& ctx = test::context();
@@ -116,12 +111,11 @@ TEST(LayerNorm, BadShapesAreClearErrors) {
   EXPECT_EQ(error_of([&] { LayerNorm(ctx, p); }), "layer_norm: eps must be positive and finite");
   p.eps = 1e-5f;
   LayerNorm op(ctx, p);
-  Tensor x = test::nan_tensor({4, 8}), g = test::nan_tensor({8}), b = test::nan_tensor({7}), y = test::nan_tensor({4, 8});
-  Tensor x2 = test::nan_tensor({3, 8});
+  auto x = test::nan_output({4, 8}), g = test::nan_output({8}), b = test::nan_output({7}), y = test::nan_output({4, 8});
+  auto x2 = test::nan_output({3, 8});
   Recording rec(ctx);
   EXPECT_EQ(error_of([&] { op.record(rec, x, g, b, y); }), "layer_norm: beta [7] is not [8]");
   EXPECT_EQ(error_of([&] { op.record(rec, x2, g, g, y); }), "layer_norm: input [3,8] does not hold [4,8]");
   EXPECT_EQ(error_of([&] { op.record(rec, x, g, g, x); }),
             "layer_norm: input and output overlap (in-place is not supported)");
-  for (auto t : {x, g, b, y, x2}) test::release(t);
 }
