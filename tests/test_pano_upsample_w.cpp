@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "ops/pano_upsample_w.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -21,16 +22,12 @@ std::vector<float> run(const PanoUpsampleW::Params& p, const std::vector<float>&
   auto& ctx = test::context();
   PanoUpsampleW op(ctx, p);
   if (vec4) *vec4 = op.vec4();
-  Tensor xt = test::tensor_from({p.H, p.W, p.C}, x);
-  Tensor out = test::nan_tensor({p.H, op.out_width(), p.ldc ? p.ldc : p.C});
-  if (!init.empty()) upload(ctx, out, init);
-  Recording rec(ctx);
-  op.record(rec, xt, out);
-  rec.submit();
-  auto r = download(ctx, out);
-  test::release(xt);
-  test::release(out);
-  return r;
+  test::OpCheck check;
+  const auto& xt = check.input({p.H, p.W, p.C}, x);
+  const std::vector<int64_t> out_shape{p.H, op.out_width(), p.ldc ? p.ldc : p.C};
+  const auto& out = init.empty() ? check.output(out_shape) : check.output(out_shape, init);
+  check.run([&](Recording& rec) { op.record(rec, xt, out); });
+  return out.download();
 }
 
 std::vector<float> integers(size_t n, uint32_t seed) {
@@ -54,7 +51,7 @@ TEST_P(PanoUpsampleShapes, RandomMatchesReference) {
   std::vector<float> ref;
   PanoUpsampleW::reference(p, x, ref);
   // A two-term blend: fp32 products and sum vs double, at most an ulp or two per value.
-  EXPECT_LE(test::rel_l2(run(p, x), ref), 1e-6);
+  EXPECT_TRUE(test::passes(test::compare(run(p, x), ref, test::Tolerance::rel_l2(1e-6))));
 }
 
 TEST_P(PanoUpsampleShapes, IntegerDataIsBitExactForPowersOfTwo) {
@@ -118,7 +115,7 @@ TEST(PanoUpsampleW, ChannelSliceAndRowStride) {
     auto init = ref;
     PanoUpsampleW::reference(p, x, ref);
     auto got = run(p, x, nullptr, init);
-    EXPECT_LE(test::rel_l2(got, ref), 1e-6) << p.W << "x" << p.C << " s" << p.s << " ldc " << p.ldc;
+    EXPECT_TRUE(test::passes(test::compare(got, ref, test::Tolerance::rel_l2(1e-6)))) << p.W << "x" << p.C << " s" << p.s << " ldc " << p.ldc;
     if (p.s == 1) EXPECT_EQ(got, ref);
   }
 }
@@ -138,10 +135,9 @@ TEST(PanoUpsampleW, BadShapesAreClearErrors) {
   expect_error([&] { PanoUpsampleW(ctx, {1, 0, 2, 2, 0}); }, "H, W, C must be positive, got {1,0,2}");
   PanoUpsampleW op(ctx, {2, 4, 3, 2, 1});
   expect_error([&] { PanoUpsampleW(ctx, {1, 4, 4, 2, 0, 6, 3}); }, "output slice [3, +4) exceeds ldc 6");
-  Tensor x = test::nan_tensor({2, 4, 3}), bad = test::nan_tensor({2, 5, 3}), out = test::nan_tensor({2, 10, 3}),
-         small = test::nan_tensor({2, 8, 3});
+  auto x = test::nan_output({2, 4, 3}), bad = test::nan_output({2, 5, 3}), out = test::nan_output({2, 10, 3}),
+       small = test::nan_output({2, 8, 3});
   Recording rec(ctx);
   expect_error([&] { op.record(rec, bad, out); }, "input [2,5,3] is not {2,4,3}");
   expect_error([&] { op.record(rec, x, small); }, "output [2,8,3] is smaller than {2,10,3}");
-  for (auto t : {x, bad, out, small}) test::release(t);
 }

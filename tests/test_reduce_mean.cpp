@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "ops/reduce_mean.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -15,14 +16,10 @@ namespace {
 std::vector<float> run(const ReduceMean::Params& p, const std::vector<float>& x) {
   auto& ctx = test::context();
   ReduceMean op(ctx, p);
-  Tensor xt = test::tensor_from({p.outer, p.L, p.C}, x), y = test::nan_tensor({p.outer, p.C});
-  Recording rec(ctx);
-  op.record(rec, xt, y);
-  rec.submit();
-  auto r = download(ctx, y);
-  test::release(xt);
-  test::release(y);
-  return r;
+  test::OpCheck check;
+  const auto &xt = check.input({p.outer, p.L, p.C}, x), &y = check.output({p.outer, p.C});
+  check.run([&](Recording& rec) { op.record(rec, xt, y); });
+  return y.download();
 }
 
 }  // namespace
@@ -34,7 +31,7 @@ TEST_P(ReduceMeanShapes, MatchesReference) {
   auto x = test::random_vector(p.outer * p.L * p.C, static_cast<uint32_t>(p.outer + p.L * 3 + p.C * 7));
   std::vector<float> ref;
   ReduceMean::reference(p, x, ref);
-  EXPECT_LE(test::rel_l2(run(p, x), ref), 1e-6) << p.outer << "x" << p.L << "x" << p.C;  // compensated fp32
+  EXPECT_TRUE(test::passes(test::compare(run(p, x), ref, test::Tolerance::rel_l2(1e-6)))) << p.outer << "x" << p.L << "x" << p.C;  // compensated fp32
 }
 
 INSTANTIATE_TEST_SUITE_P(Awkward, ReduceMeanShapes,
@@ -65,10 +62,9 @@ TEST(ReduceMean, BadShapesAreClearErrors) {
   if (ctx.caps().quirks.loop_iteration_cap)
     expect_error([&] { ReduceMean(ctx, {1, 2000000, 1}); }, "L = 2000000 exceeds 1048320");
   ReduceMean op(ctx, {1, 6, 4});
-  Tensor x = test::nan_tensor({6, 4}), bad = test::nan_tensor({5, 4}), y = test::nan_tensor({4}),
-         bad_y = test::nan_tensor({6});
+  auto x = test::nan_output({6, 4}), bad = test::nan_output({5, 4}), y = test::nan_output({4}),
+       bad_y = test::nan_output({6});
   Recording rec(ctx);
   expect_error([&] { op.record(rec, bad, y); }, "input [5,4] does not hold {1,6,4} = 24 floats");
   expect_error([&] { op.record(rec, x, bad_y); }, "output [6] does not hold {1,4} = 4 floats");
-  for (auto t : {x, bad, y, bad_y}) test::release(t);
 }
