@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "ops/elementwise.h"
+#include "device_tensor.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -17,8 +18,8 @@ Elementwise::Params affine(float a, float b) { return {Elementwise::Kind::Affine
 
 TEST(Recording, WriteThenReadGetsExactlyOneBarrier) {
   auto& ctx = test::context();
-  Tensor x = test::tensor_from({100}, test::random_vector(100, 1));
-  Tensor y = test::nan_tensor({100}), z = test::nan_tensor({100});
+  auto x = test::upload({100}, test::random_vector(100, 1));
+  auto y = test::nan_output({100}), z = test::nan_output({100});
   Elementwise op(ctx, affine(2, 1));
   Recording rec(ctx);
   op.record(rec, x, x, y);  // writes y
@@ -27,13 +28,12 @@ TEST(Recording, WriteThenReadGetsExactlyOneBarrier) {
   rec.submit();
   auto xv = download(ctx, x), zv = download(ctx, z);
   for (int i = 0; i < 100; ++i) EXPECT_FLOAT_EQ(zv[i], 2 * (2 * xv[i] + 1) + 1);
-  for (auto t : {x, y, z}) test::release(t);
 }
 
 TEST(Recording, IndependentDispatchesGetNoBarrier) {
   auto& ctx = test::context();
-  Tensor x = test::tensor_from({64}, test::random_vector(64, 2));
-  Tensor y = test::nan_tensor({64}), z = test::nan_tensor({64});
+  auto x = test::upload({64}, test::random_vector(64, 2));
+  auto y = test::nan_output({64}), z = test::nan_output({64});
   Elementwise op(ctx, affine(3, 0));
   Recording rec(ctx);
   op.record(rec, x, x, y);
@@ -45,14 +45,13 @@ TEST(Recording, IndependentDispatchesGetNoBarrier) {
     EXPECT_FLOAT_EQ(yv[i], 3 * xv[i]);
     EXPECT_FLOAT_EQ(zv[i], 3 * xv[i]);
   }
-  for (auto t : {x, y, z}) test::release(t);
 }
 
 TEST(Recording, WriteAfterReadGetsOneBarrier) {
   auto& ctx = test::context();
-  Tensor x = test::tensor_from({64}, test::random_vector(64, 3));
-  Tensor y = test::nan_tensor({64});
-  Tensor c = test::tensor_from({64}, std::vector<float>(64, 5.0f));
+  auto x = test::upload({64}, test::random_vector(64, 3));
+  auto y = test::nan_output({64});
+  auto c = test::upload({64}, std::vector<float>(64, 5.0f));
   Elementwise op(ctx, affine(1, 1));
   Recording rec(ctx);
   op.record(rec, x, x, y);  // reads x
@@ -65,14 +64,13 @@ TEST(Recording, WriteAfterReadGetsOneBarrier) {
     EXPECT_FLOAT_EQ(yv[i], orig[i] + 1);
     EXPECT_FLOAT_EQ(xv[i], 6.0f);
   }
-  for (auto t : {x, y, c}) test::release(t);
 }
 
 TEST(Recording, DisjointSubRangesOfOneBufferAreIndependent) {
   auto& ctx = test::context();
-  Tensor big = test::nan_tensor({256});
-  Tensor lo{big.range.sub(0, 512), {128}}, hi{big.range.sub(512, 512), {128}};
-  Tensor src = test::tensor_from({128}, test::random_vector(128, 4));
+  auto big = test::nan_output({256});
+  Tensor lo{big->range.sub(0, 512), {128}}, hi{big->range.sub(512, 512), {128}};
+  auto src = test::upload({128}, test::random_vector(128, 4));
   Elementwise op(ctx, affine(1, 0));
   Recording rec(ctx);
   op.record(rec, src, src, lo);
@@ -82,8 +80,6 @@ TEST(Recording, DisjointSubRangesOfOneBufferAreIndependent) {
   EXPECT_EQ(rec.barrier_count(), 1u);
   rec.submit();
   EXPECT_EQ(download(ctx, hi), download(ctx, src));
-  test::release(big);
-  test::release(src);
 }
 
 TEST(Recording, ChainOfSixDependentDispatchesMatchesCpuAndResubmits) {
@@ -91,8 +87,8 @@ TEST(Recording, ChainOfSixDependentDispatchesMatchesCpuAndResubmits) {
   const int n = 1000;
   auto x0 = test::random_vector(n, 5);
   auto bv = test::random_vector(n, 6);
-  Tensor x = test::tensor_from({n}, x0), b = test::tensor_from({n}, bv);
-  Tensor t1 = test::nan_tensor({n}), t2 = test::nan_tensor({n});
+  auto x = test::upload({n}, x0), b = test::upload({n}, bv);
+  auto t1 = test::nan_output({n}), t2 = test::nan_output({n});
   Elementwise addop(ctx, add());
   Elementwise gelu(ctx, {Elementwise::Kind::Unary, ops::Activation::Gelu});
   Elementwise scale(ctx, affine(0.5f, -0.25f));
@@ -122,17 +118,15 @@ TEST(Recording, ChainOfSixDependentDispatchesMatchesCpuAndResubmits) {
   rec.submit();  // the same recording again
   auto second = download(ctx, t2);
   EXPECT_EQ(first, second);
-  for (auto t : {x, b, t1, t2}) test::release(t);
 }
 
 TEST(Recording, RejectsDispatchAfterFinish) {
   auto& ctx = test::context();
-  Tensor x = test::tensor_from({8}, std::vector<float>(8, 1.0f));
+  auto x = test::upload({8}, std::vector<float>(8, 1.0f));
   Elementwise op(ctx, affine(1, 0));
   Recording rec(ctx);
   rec.finish();
   EXPECT_THROW(op.record(rec, x, x, x), Error);
-  test::release(x);
 }
 
 TEST(Recording, ValidationCatchesAMissingBarrier) {
@@ -143,16 +137,14 @@ TEST(Recording, ValidationCatchesAMissingBarrier) {
   test::absorb_validation_messages();
   setenv("PAGC_DISABLE_BARRIERS", "1", 1);
   {
-    Tensor x = test::tensor_from({4096}, test::random_vector(4096, 8));
-    Tensor y = test::nan_tensor({4096});
+    auto x = test::upload({4096}, test::random_vector(4096, 8));
+    auto y = test::nan_output({4096});
     Elementwise op(ctx, affine(2, 0));
     Recording rec(ctx);
     op.record(rec, x, x, y);
     op.record(rec, y, y, x);
     EXPECT_EQ(rec.barrier_count(), 0u);
     rec.submit();
-    test::release(x);
-    test::release(y);
   }
   unsetenv("PAGC_DISABLE_BARRIERS");
   EXPECT_GE(test::absorb_validation_messages(), 1u) << "sync validation did not report the hazard";
