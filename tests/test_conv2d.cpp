@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "ops/conv2d.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -61,16 +62,14 @@ Result run(const Conv2d::Params& p, const Data& d) {
   for (int64_t i = 0; i < ho * wo; ++i)
     for (int64_t c = 0; c < ldc; ++c)
       if (c < p.c_offset || c >= p.c_offset + p.Cout) init[i * ldc + c] = static_cast<float>(c + 1);
-  Tensor x = test::tensor_from({p.H, p.W, ldi_of(p)}, d.x);
-  Tensor w = test::tensor_from(op.packed_weight_shape(), op.pack_weights(d.w));
-  Tensor b = test::tensor_from({p.Cout}, d.b);
-  Tensor y = test::tensor_from({ho, wo, ldc}, init);
-  Recording rec(ctx);
-  op.record(rec, x, w, p.bias ? &b : nullptr, y);
-  rec.submit();
-  Result r{download(ctx, y), init, op.plan_str()};
+  test::OpCheck check;
+  const auto& x = check.input({p.H, p.W, ldi_of(p)}, d.x);
+  const auto& w = check.input(op.packed_weight_shape(), op.pack_weights(d.w));
+  const auto& b = check.input({p.Cout}, d.b);
+  const auto& y = check.output({ho, wo, ldc}, init);
+  check.run([&](Recording& rec) { op.record(rec, x, w, p.bias ? b.ptr() : nullptr, y); });
+  Result r{y.download(), init, op.plan_str()};
   Conv2d::reference(p, d.x, d.w, &d.b, r.ref);
-  for (auto t : {x, w, b, y}) test::release(t);
   return r;
 }
 
@@ -170,7 +169,7 @@ TEST_P(ConvModel, RandomMatchesReference) {
   const Conv2d::Params& p = GetParam().p;
   Result r = run(p, random_conv_data(p, 17));
   // fp32 accumulation over Cin·kh·kw terms against double: relative L2 ≤ 1e-5.
-  EXPECT_LE(test::rel_l2(r.out, r.ref), 1e-5) << describe(p) << " plan " << r.plan;
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5)))) << describe(p) << " plan " << r.plan;
 }
 
 TEST_P(ConvModel, SmallIntegersAreExact) {
@@ -179,7 +178,7 @@ TEST_P(ConvModel, SmallIntegersAreExact) {
   Conv2d::Params p = GetParam().p;
   if (p.act == Activation::Gelu) p.act = Activation::None;
   Result r = run(p, int_data(p, 23));
-  EXPECT_EQ(test::max_abs_diff(r.out, r.ref), 0.0) << describe(p) << " plan " << r.plan;
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::max_abs(0)))) << describe(p) << " plan " << r.plan;
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvModel, testing::ValuesIn(model_cases()),
@@ -269,7 +268,7 @@ TEST(Conv2d, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   p.force_r = 1;
   p.force_ns = 4;
   Result r = run(p, random_conv_data(p, 3));
-  EXPECT_LE(test::rel_l2(r.out, r.ref), 1e-5) << r.plan;
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5)))) << r.plan;
 }
 
 // The dense kernels read the packed weights (and, in the texel build, the input) as vec4s:
@@ -282,7 +281,7 @@ TEST(Conv2d, StorageReadsPastTheTexelLimit) {
   EXPECT_TRUE(op.plan().texel) << op.plan_str();
   EXPECT_EQ(op.plan().storage_reads, ctx.caps().max_texel_buffer_elements < 262144) << op.plan_str();
   Result r = run(p, random_conv_data(p, 41));
-  EXPECT_LE(test::rel_l2(r.out, r.ref), 1e-5) << r.plan;
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5)))) << r.plan;
   // Small: every device takes the texel build.
   EXPECT_FALSE(Conv2d(ctx, conv(8, 16, 8, 8, 3, 1, 1, Z, O, Activation::None)).plan().storage_reads);
 }
@@ -315,19 +314,18 @@ TEST(Conv2d, BadShapesAreClearErrors) {
 
   p = conv(8, 8, 8, 8, 3, 1, 1, Z, O);
   Conv2d op(ctx, p);
-  Tensor x = test::nan_tensor({8, 8, 8}), w = test::nan_tensor({8, 8, 3, 3}), b = test::nan_tensor({8});
-  Tensor y = test::nan_tensor({8, 8, 8}), y2 = test::nan_tensor({8, 7, 8});
-  Tensor wp = test::tensor_from(op.packed_weight_shape(), op.pack_weights(std::vector<float>(8 * 8 * 9, 0.0f)));
+  auto x = test::nan_output({8, 8, 8}), w = test::nan_output({8, 8, 3, 3}), b = test::nan_output({8});
+  auto y = test::nan_output({8, 8, 8}), y2 = test::nan_output({8, 7, 8});
+  auto wp = test::upload(op.packed_weight_shape(), op.pack_weights(std::vector<float>(8 * 8 * 9, 0.0f)));
   Recording rec(ctx);
-  EXPECT_EQ(error_of([&] { op.record(rec, x, w, &b, y); }),
+  EXPECT_EQ(error_of([&] { op.record(rec, x, w, b.ptr(), y); }),
             "conv2d: weight [8,8,3,3] is not the packed layout " + shape_str(op.packed_weight_shape()) +
                 " (pass the tensor made by pack_weights)");
-  EXPECT_EQ(error_of([&] { op.record(rec, x, wp, &b, y2); }), "conv2d: output [8,7,8] does not hold [8,8,8]");
+  EXPECT_EQ(error_of([&] { op.record(rec, x, wp, b.ptr(), y2); }), "conv2d: output [8,7,8] does not hold [8,8,8]");
   EXPECT_EQ(error_of([&] { op.record(rec, x, wp, nullptr, y); }),
             "conv2d: bias must be a tensor of Cout = 8 elements");
-  EXPECT_EQ(error_of([&] { op.record(rec, x, wp, &b, x); }),
+  EXPECT_EQ(error_of([&] { op.record(rec, x, wp, b.ptr(), x); }),
             "conv2d: input and output overlap (in-place is not supported)");
   EXPECT_EQ(error_of([&] { op.pack_weights(std::vector<float>(10)); }),
             "conv2d: weight of 10 floats is not [8,8,3,3]");
-  for (auto t : {x, w, b, y, y2, wp}) test::release(t);
 }

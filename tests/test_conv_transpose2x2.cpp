@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "ops/conv_transpose2x2.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -27,19 +28,16 @@ std::vector<float> run(const ConvTranspose2x2::Params& p, const std::vector<floa
                        const std::vector<float>& b, const std::vector<float>& init) {
   auto& ctx = test::context();
   const int64_t ldc = p.ldc ? p.ldc : p.Cout;
-  Tensor xt = test::tensor_from({p.H, p.W, p.Cin}, x);
-  Tensor wt = test::tensor_from({4 * p.Cout, p.Cin}, ConvTranspose2x2::pack_weight(w, p.Cin, p.Cout));
-  Tensor bt = test::tensor_from({p.Cout}, b);
-  Tensor out = test::nan_tensor({2 * p.H, 2 * p.W, ldc});
-  if (!init.empty()) upload(ctx, out, init);
+  test::OpCheck check;
+  const auto& xt = check.input({p.H, p.W, p.Cin}, x);
+  const auto& wt = check.input({4 * p.Cout, p.Cin}, ConvTranspose2x2::pack_weight(w, p.Cin, p.Cout));
+  const auto& bt = check.input({p.Cout}, b);
+  const std::vector<int64_t> out_shape{2 * p.H, 2 * p.W, ldc};
+  const auto& out = init.empty() ? check.output(out_shape) : check.output(out_shape, init);
   ConvTranspose2x2 op(ctx, p);
-  Tensor scratch = test::nan_tensor({op.scratch_floats()});
-  Recording rec(ctx);
-  op.record(rec, xt, wt, p.bias ? &bt : nullptr, scratch, out);
-  rec.submit();
-  auto result = download(ctx, out);
-  for (auto t : {xt, wt, bt, out, scratch}) test::release(t);
-  return result;
+  const auto& scratch = check.output({op.scratch_floats()});
+  check.run([&](Recording& rec) { op.record(rec, xt, wt, p.bias ? bt.ptr() : nullptr, scratch, out); });
+  return out.download();
 }
 
 struct Case {
@@ -65,7 +63,7 @@ TEST_P(ConvTransposeShapes, MatchesReference) {
   ConvTranspose2x2::reference(p, x, w, &b, ref);
   auto got = run(p, x, w, b, init);
   // fp32 accumulation over Cin terms vs double.
-  EXPECT_LE(test::rel_l2(got, ref), 1e-5) << k.H << "x" << k.W << "x" << k.Cin << "->" << k.Cout;
+  EXPECT_TRUE(test::passes(test::compare(got, ref, test::Tolerance::rel_l2(1e-5)))) << k.H << "x" << k.W << "x" << k.Cin << "->" << k.Cout;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -126,15 +124,14 @@ TEST(ConvTranspose2x2, BadShapesAreClearErrors) {
   expect_error([&] { ConvTranspose2x2::pack_weight(std::vector<float>(10), 2, 2); },
                "pack_weight: weight holds 10 floats, expected [2,2,2,2]");
   ConvTranspose2x2 op(ctx, {2, 3, 4, 5, 0, 0, true, Activation::None});
-  Tensor x = test::nan_tensor({2, 3, 4}), w = test::nan_tensor({20, 4}), b = test::nan_tensor({5}),
-         out = test::nan_tensor({4, 6, 5}), bad_x = test::nan_tensor({3, 2, 5}), bad_w = test::nan_tensor({4, 5, 2, 2}),
-         small = test::nan_tensor({4, 6, 4}), scratch = test::nan_tensor({120}), small_scratch = test::nan_tensor({119});
+  auto x = test::nan_output({2, 3, 4}), w = test::nan_output({20, 4}), b = test::nan_output({5}),
+       out = test::nan_output({4, 6, 5}), bad_x = test::nan_output({3, 2, 5}), bad_w = test::nan_output({4, 5, 2, 2}),
+       small = test::nan_output({4, 6, 4}), scratch = test::nan_output({120}), small_scratch = test::nan_output({119});
   Recording rec(ctx);
-  expect_error([&] { op.record(rec, bad_x, w, &b, scratch, out); }, "input [3,2,5] is not {2,3,4}");
-  expect_error([&] { op.record(rec, x, bad_w, &b, scratch, out); }, "packed weight [4,5,2,2] is not [20,4]");
+  expect_error([&] { op.record(rec, bad_x, w, b.ptr(), scratch, out); }, "input [3,2,5] is not {2,3,4}");
+  expect_error([&] { op.record(rec, x, bad_w, b.ptr(), scratch, out); }, "packed weight [4,5,2,2] is not [20,4]");
   expect_error([&] { op.record(rec, x, w, nullptr, scratch, out); }, "bias must have Cout = 5 elements");
-  expect_error([&] { op.record(rec, x, w, &b, scratch, small); }, "output [4,6,4] is smaller than {4,6,5}");
-  expect_error([&] { op.record(rec, x, w, &b, small_scratch, out); }, "scratch holds 119 floats, needs 120");
+  expect_error([&] { op.record(rec, x, w, b.ptr(), scratch, small); }, "output [4,6,4] is smaller than {4,6,5}");
+  expect_error([&] { op.record(rec, x, w, b.ptr(), small_scratch, out); }, "scratch holds 119 floats, needs 120");
   EXPECT_EQ(rec.dispatch_count(), 0u);
-  for (auto t : {x, w, b, out, bad_x, bad_w, small, scratch, small_scratch}) test::release(t);
 }

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "ops/depthwise_conv3x3.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -27,17 +28,14 @@ std::vector<float> small_ints(size_t n, uint32_t seed, int lo, int hi) {
 std::pair<std::vector<float>, std::vector<float>> run(const DepthwiseConv3x3::Params& p, const std::vector<float>& xv,
                                                       const std::vector<float>& wv, const std::vector<float>& bv) {
   auto& ctx = test::context();
-  Tensor x = test::tensor_from({p.H, p.W, p.C}, xv), w = test::tensor_from({p.C, 1, 3, 3}, wv);
-  Tensor b = test::tensor_from({p.C}, bv), y = test::nan_tensor({p.H, p.W, p.C});
+  test::OpCheck check;
+  const auto &x = check.input({p.H, p.W, p.C}, xv), &w = check.input({p.C, 1, 3, 3}, wv);
+  const auto &b = check.input({p.C}, bv), &y = check.output({p.H, p.W, p.C});
   DepthwiseConv3x3 op(ctx, p);
-  Recording rec(ctx);
-  op.record(rec, x, w, p.bias ? &b : nullptr, y);
-  rec.submit();
+  check.run([&](Recording& rec) { op.record(rec, x, w, p.bias ? b.ptr() : nullptr, y); });
   std::vector<float> ref;
   DepthwiseConv3x3::reference(p, xv, wv, &bv, ref);
-  auto out = download(ctx, y);
-  for (auto t : {x, w, b, y}) test::release(t);
-  return {out, ref};
+  return {y.download(), ref};
 }
 
 struct Case {
@@ -57,7 +55,7 @@ TEST_P(DepthwiseShapes, MatchesReference) {
   auto [out, ref] = run(p, test::random_vector(k.H * k.W * k.C, seed), test::random_vector(9 * k.C, seed + 1),
                         test::random_vector(k.C, seed + 2));
   // fp32 accumulation of 9 products against double: relative L2 ≤ 1e-5.
-  EXPECT_LE(test::rel_l2(out, ref), 1e-5) << shape_str({k.H, k.W, k.C});
+  EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::rel_l2(1e-5)))) << shape_str({k.H, k.W, k.C});
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -79,7 +77,7 @@ TEST(DepthwiseConv3x3, SmallIntegersAreExact) {
     for (auto [H, W, C] : {std::tuple<int64_t, int64_t, int64_t>{6, 10, 8}, {5, 3, 12}, {1, 2, 4}, {9, 1, 4}}) {
       DepthwiseConv3x3::Params p{H, W, C, act, true};
       auto [out, ref] = run(p, small_ints(H * W * C, 11, -8, 8), small_ints(9 * C, 12, -3, 3), small_ints(C, 13, -5, 5));
-      EXPECT_EQ(test::max_abs_diff(out, ref), 0.0) << shape_str({H, W, C});
+      EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::max_abs(0)))) << shape_str({H, W, C});
     }
 }
 
@@ -112,7 +110,7 @@ TEST(DepthwiseConv3x3, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   DepthwiseConv3x3::Params p{1, 1048600, 16, Activation::Relu, true};
   auto [out, ref] = run(p, test::random_vector(p.H * p.W * p.C, 3), test::random_vector(9 * p.C, 4),
                         test::random_vector(p.C, 5));
-  EXPECT_LE(test::rel_l2(out, ref), 1e-5);
+  EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::rel_l2(1e-5))));
 }
 
 // x, w and bias through texel buffers while x fits maxTexelBufferElements, else (SwiftShader,
@@ -124,7 +122,7 @@ TEST(DepthwiseConv3x3, StorageReadsPastTheTexelLimit) {
   EXPECT_FALSE(DepthwiseConv3x3(ctx, {8, 16, 32, Activation::None, true}).storage_reads());
   auto [out, ref] = run(p, test::random_vector(p.H * p.W * p.C, 31), test::random_vector(9 * p.C, 32),
                         test::random_vector(p.C, 33));
-  EXPECT_LE(test::rel_l2(out, ref), 1e-5);
+  EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::rel_l2(1e-5))));
 }
 
 namespace {
@@ -137,12 +135,11 @@ TEST(DepthwiseConv3x3, BadShapesAreClearErrors) {
   EXPECT_EQ(error_of([&] { DepthwiseConv3x3(ctx, {0, 8, 8}); }),
             "depthwise_conv3x3: H, W, C must be positive, got [0,8,8]");
   DepthwiseConv3x3 op(ctx, {4, 8, 8});
-  Tensor x = test::nan_tensor({4, 8, 8}), w = test::nan_tensor({8, 1, 3, 2}), b = test::nan_tensor({8});
-  Tensor y = test::nan_tensor({4, 8, 8}), w2 = test::nan_tensor({8, 1, 3, 3}), y2 = test::nan_tensor({4, 7, 8});
+  auto x = test::nan_output({4, 8, 8}), w = test::nan_output({8, 1, 3, 2}), b = test::nan_output({8});
+  auto y = test::nan_output({4, 8, 8}), w2 = test::nan_output({8, 1, 3, 3}), y2 = test::nan_output({4, 7, 8});
   Recording rec(ctx);
-  EXPECT_EQ(error_of([&] { op.record(rec, x, w, &b, y); }), "depthwise_conv3x3: weight [8,1,3,2] is not [8,1,3,3]");
+  EXPECT_EQ(error_of([&] { op.record(rec, x, w, b.ptr(), y); }), "depthwise_conv3x3: weight [8,1,3,2] is not [8,1,3,3]");
   EXPECT_EQ(error_of([&] { op.record(rec, x, w2, nullptr, y); }),
             "depthwise_conv3x3: bias must be a tensor of C = 8 elements");
-  EXPECT_EQ(error_of([&] { op.record(rec, x, w2, &b, y2); }), "depthwise_conv3x3: output [4,7,8] does not hold [4,8,8]");
-  for (auto t : {x, w, b, y, w2, y2}) test::release(t);
+  EXPECT_EQ(error_of([&] { op.record(rec, x, w2, b.ptr(), y2); }), "depthwise_conv3x3: output [4,7,8] does not hold [4,8,8]");
 }
