@@ -8,6 +8,7 @@
 
 #include "ops/batchnorm_fold.h"
 #include "ops/conv2d.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -95,15 +96,14 @@ TEST(BatchNormFold, FoldedConvOnTheGpuMatches) {
   unbiased.bias = false;
   const auto truth = conv_then_bn(unbiased, x, w, nullptr, bn);
   Conv2d op(ctx, p);
-  Tensor tx = test::tensor_from({p.H, p.W, p.Cin}, x);
-  Tensor tw = test::tensor_from(op.packed_weight_shape(), op.pack_weights(f.weight));
-  Tensor tb = test::tensor_from({p.Cout}, f.bias);
-  Tensor ty = test::nan_tensor({op.out_h(), op.out_w(), p.Cout});
-  Recording rec(ctx);
-  op.record(rec, tx, tw, &tb, ty);
-  rec.submit();
-  EXPECT_LE(rel_l2(download(ctx, ty), truth), 1e-5);
-  for (auto t : {tx, tw, tb, ty}) test::release(t);
+  test::OpCheck check;
+  const auto& tx = check.input({p.H, p.W, p.Cin}, x);
+  const auto& tw = check.input(op.packed_weight_shape(), op.pack_weights(f.weight));
+  const auto& tb = check.input({p.Cout}, f.bias);
+  const auto& ty = check.output({op.out_h(), op.out_w(), p.Cout});
+  check.run([&](Recording& rec) { op.record(rec, tx, tw, tb.ptr(), ty); });
+  // Against the double-precision conv-then-BN (this file's rel_l2 over a double reference).
+  EXPECT_LE(rel_l2(ty.download(), truth), 1e-5);
 }
 
 TEST(BatchNormFold, KnownValues) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "ops/channel_copy.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -19,16 +20,15 @@ TEST(ChannelCopy, CopyAndAddIntoSlicesBitExact) {
     p.add = add;
     auto av = test::random_vector(p.rows * 40, 1), bv = test::random_vector(p.rows * 24, 2);
     auto dv = test::random_vector(p.rows * 64, 3);
-    Tensor a = test::tensor_from({p.rows, 40}, av), b = test::tensor_from({p.rows, 24}, bv);
-    Tensor d = test::tensor_from({p.rows, 64}, dv);
+    test::OpCheck check;
+    const auto &a = check.input({p.rows, 40}, av), &b = check.input({p.rows, 24}, bv);
+    const auto& d = check.output({p.rows, 64}, dv);
     ChannelCopy op(ctx, p);
-    Recording rec(ctx);
-    op.record(rec, a, &b, d);
-    rec.submit();
     std::vector<float> ref = dv;  // untouched channels keep their values
     ChannelCopy::reference(p, av, &bv, ref);
-    EXPECT_EQ(download(ctx, d), ref) << "add=" << add;
-    for (auto t : {a, b, d}) test::release(t);
+    const auto r = check.run([&](Recording& rec) { op.record(rec, a, b.ptr(), d); }, d, ref,
+                             test::Tolerance::max_abs(0));
+    EXPECT_TRUE(test::passes(r)) << "add=" << add;
   }
 }
 

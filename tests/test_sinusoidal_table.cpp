@@ -7,6 +7,7 @@
 
 #include "ops/elementwise.h"
 #include "ops/sinusoidal_table.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -54,14 +55,14 @@ TEST(SinusoidalTable, AddedToASequenceOnTheDevice) {
   auto& ctx = test::context();
   const int64_t L = 37, d = 64;
   auto x = test::random_vector(L * d, 3), pos = ops::sinusoidal_table_tokens(L, d);
-  Tensor xt = test::tensor_from({L, d}, x), pt = test::tensor_from({L, d}, pos), out = test::nan_tensor({L, d});
+  test::OpCheck check;
+  const auto &xt = check.input({L, d}, x), &pt = check.input({L, d}, pos), &out = check.output({L, d});
   ops::Elementwise add(ctx, {ops::Elementwise::Kind::Add});
-  Recording rec(ctx);
-  add.record(rec, xt, pt, out);
-  rec.submit();
-  auto got = download(ctx, out);
-  for (size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], x[i] + pos[i]) << i;  // one fp32 add: exact
-  for (auto t : {xt, pt, out}) test::release(t);
+  std::vector<float> want(x.size());
+  for (size_t i = 0; i < want.size(); ++i) want[i] = x[i] + pos[i];
+  // One fp32 add: exact.
+  EXPECT_TRUE(test::passes(check.run([&](Recording& rec) { add.record(rec, xt, pt, out); }, out, want,
+                                     test::Tolerance::max_abs(0))));
 }
 
 TEST(SinusoidalTable, BadSizesAreClearErrors) {
