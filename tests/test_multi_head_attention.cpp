@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "ops/multi_head_attention.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -20,7 +21,7 @@ struct Case {
   bool residual;
 };
 
-double run_case(const Case& k, float weight_scale) {
+test::OpReport run_case(const Case& k, float weight_scale, test::Tolerance tol) {
   auto& ctx = test::context();
   MultiHeadAttention::Params p{k.L, k.d, k.heads, k.residual};
   MultiHeadAttention op(ctx, p);
@@ -31,19 +32,16 @@ double run_case(const Case& k, float weight_scale) {
   auto wo = test::random_vector(k.d * k.d, seed + 3, -weight_scale, weight_scale);
   auto bo = test::random_vector(k.d, seed + 4, -0.5f, 0.5f);
   auto r = test::random_vector(k.L * k.d, seed + 5);
-  Tensor xt = test::tensor_from({k.L, k.d}, x);
-  MultiHeadAttention::Weights w{test::tensor_from({op.packed_in_proj_floats()}, op.pack_in_proj(wi, bi)),
-                                test::tensor_from({k.d, k.d}, wo), test::tensor_from({k.d}, bo)};
-  Tensor scratch = test::nan_tensor({op.scratch_floats()});
-  Tensor out = k.residual ? test::tensor_from({k.L, k.d}, r) : test::nan_tensor({k.L, k.d});  // in place: out += MHA
-  Recording rec(ctx);
-  op.record(rec, xt, w, scratch, k.residual ? &out : nullptr, out);
-  rec.submit();
+  test::OpCheck check;
+  const auto& xt = check.input({k.L, k.d}, x);
+  const MultiHeadAttention::Weights w{check.input({op.packed_in_proj_floats()}, op.pack_in_proj(wi, bi)),
+                                      check.input({k.d, k.d}, wo), check.input({k.d}, bo)};
+  const auto& scratch = check.output({op.scratch_floats()});
+  const auto& out = k.residual ? check.output({k.L, k.d}, r) : check.output({k.L, k.d});  // in place: out += MHA
   std::vector<float> ref;
   MultiHeadAttention::reference(p, x, wi, bi, wo, bo, k.residual ? &r : nullptr, ref);
-  const double err = test::rel_l2(download(ctx, out), ref);
-  for (auto t : {xt, w.in_proj, w.out_proj_weight, w.out_proj_bias, scratch, out}) test::release(t);
-  return err;
+  return check.run([&](Recording& rec) { op.record(rec, xt, w, scratch, k.residual ? out.ptr() : nullptr, out); },
+                   out, ref, tol);
 }
 
 }  // namespace
@@ -55,7 +53,7 @@ TEST_P(MhaShapes, MatchesReference) {
   // Weights ~ U(±1/√d) as nn.MultiheadAttention's init: logits of order 1. fp32 accumulation
   // over d (projections) and L (weighted sums) against double.
   const float ws = 1.0f / std::sqrt(static_cast<float>(k.d));
-  EXPECT_LE(run_case(k, ws), 1e-5) << "L=" << k.L << " d=" << k.d << " heads=" << k.heads;
+  EXPECT_TRUE(test::passes(run_case(k, ws, test::Tolerance::rel_l2(1e-5)))) << "L=" << k.L << " d=" << k.d << " heads=" << k.heads;
 }
 
 INSTANTIATE_TEST_SUITE_P(Awkward, MhaShapes,
@@ -66,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(Awkward, MhaShapes,
 TEST(MultiHeadAttention, PeakedSoftmaxStaysStable) {
   // Large weights make logits of order 100: without max-subtraction exp overflows fp32.
   // Peaked distributions also amplify fp32 rounding in the logits, hence the looser bound.
-  EXPECT_LE(run_case({20, 32, 4, false}, 3.0f), 1e-4);
+  EXPECT_TRUE(test::passes(run_case({20, 32, 4, false}, 3.0f, test::Tolerance::rel_l2(1e-4))));
 }
 
 TEST(MultiHeadAttention, BadShapesAreClearErrors) {
@@ -76,17 +74,16 @@ TEST(MultiHeadAttention, BadShapesAreClearErrors) {
   MultiHeadAttention op(ctx, {4, 16, 2});
   expect_error([&] { op.pack_in_proj(std::vector<float>(16 * 16 * 3 - 1), std::vector<float>(48)); },
                "in_proj_weight holds 767 floats, expected [48,16]");
-  Tensor x = test::nan_tensor({4, 16}), bad = test::nan_tensor({4, 15}), out = test::nan_tensor({4, 16});
-  MultiHeadAttention::Weights w{test::nan_tensor({op.packed_in_proj_floats()}), test::nan_tensor({16, 16}),
-                                test::nan_tensor({16})};
-  MultiHeadAttention::Weights raw{test::nan_tensor({48, 16}), w.out_proj_weight, w.out_proj_bias};
-  Tensor scratch = test::nan_tensor({op.scratch_floats()}), small = test::nan_tensor({op.scratch_floats() - 1});
+  test::OpCheck check;  // owns every tensor below
+  const auto &x = check.output({4, 16}), &bad = check.output({4, 15}), &out = check.output({4, 16});
+  MultiHeadAttention::Weights w{check.output({op.packed_in_proj_floats()}), check.output({16, 16}),
+                                check.output({16})};
+  MultiHeadAttention::Weights raw{check.output({48, 16}), w.out_proj_weight, w.out_proj_bias};
+  const auto &scratch = check.output({op.scratch_floats()}), &small = check.output({op.scratch_floats() - 1});
   Recording rec(ctx);
   expect_error([&] { op.record(rec, bad, w, scratch, nullptr, out); }, "input [4,15] is not {4,16}");
   expect_error([&] { op.record(rec, x, raw, scratch, nullptr, out); }, "(use pack_in_proj on in_proj_weight");
   expect_error([&] { op.record(rec, x, w, small, nullptr, out); }, "scratch holds");
   expect_error([&] { op.record(rec, x, w, scratch, nullptr, x); }, "input and output overlap");
   EXPECT_EQ(rec.dispatch_count(), 0u);
-  for (auto t : {x, bad, out, w.in_proj, w.out_proj_weight, w.out_proj_bias, raw.in_proj, scratch, small})
-    test::release(t);
 }

@@ -19,6 +19,7 @@
 #include "ops/pano_sampling_attention.h"
 #include "ops/reference_points.h"
 #include "network/weights/safetensors.h"
+#include "op_check.h"
 #include "test_support.h"
 
 // The expected values below are fp32 expressions that must round exactly as the shader's
@@ -49,19 +50,15 @@ std::vector<float> run_gpu(const Params& p, const Inputs& in, bool same_tensor,
   const int64_t tokens = p.H * p.W;
   PanoSamplingAttention op(ctx, p);
   const Params& n = op.params();
-  Tensor v = test::tensor_from({static_cast<int64_t>(in.v.size())}, in.v);
-  Tensor off = test::tensor_from({static_cast<int64_t>(in.off.size())}, in.off);
-  Tensor logit = same_tensor ? off : test::tensor_from({static_cast<int64_t>(in.logit.size())}, in.logit);
-  Tensor ref = test::tensor_from({p.H, p.W, 9, 2}, in.ref);
-  Tensor out = test::nan_tensor({tokens, n.out_ld});
-  if (!init.empty()) upload(ctx, out, init);
-  Recording rec(ctx);
-  op.record(rec, v, off, logit, ref, out, "test");
-  rec.submit();
-  auto result = download(ctx, out);
-  for (const Tensor& t : {v, off, ref, out}) test::release(t);
-  if (!same_tensor) test::release(logit);
-  return result;
+  test::OpCheck check;
+  const auto& v = check.input({static_cast<int64_t>(in.v.size())}, in.v);
+  const auto& off = check.input({static_cast<int64_t>(in.off.size())}, in.off);
+  const auto& logit = same_tensor ? off : check.input({static_cast<int64_t>(in.logit.size())}, in.logit);
+  const auto& ref = check.input({p.H, p.W, 9, 2}, in.ref);
+  const std::vector<int64_t> out_shape{tokens, n.out_ld};
+  const auto& out = init.empty() ? check.output(out_shape) : check.output(out_shape, init);
+  check.run([&](Recording& rec) { op.record(rec, v, off, logit, ref, out, "test"); });
+  return out.download();
 }
 
 std::vector<float> official_ref(int64_t H, int64_t W) { return ops::reference_points(H, W); }
@@ -105,7 +102,7 @@ void check_random(const Params& p, uint32_t seed, bool same_tensor, double tol =
     Params pg = p;
     pg.generic_path = generic;
     auto got = run_gpu(pg, in, same_tensor, init);
-    EXPECT_LE(test::rel_l2(got, want), tol)
+    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(tol))))
         << p.H << "x" << p.W << " C=" << p.C << " M=" << p.heads << (generic ? " generic" : " auto");
   }
 }
@@ -280,7 +277,7 @@ TEST(Psa, DegenerateLevelsUseMaxNMinus1) {
     auto got = run_gpu(p, in, false);
     std::vector<float> want;
     PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
-    EXPECT_LE(test::rel_l2(got, want), 1e-5) << H << "x" << W;
+    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(1e-5)))) << H << "x" << W;
   }
 }
 
@@ -294,12 +291,12 @@ TEST(Psa, HugeLogitsStayFinite) {
     auto got = run_gpu(p, in, false);
     std::vector<float> want;
     PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
-    EXPECT_LE(test::rel_l2(got, want), 1e-5) << scale;  // rel_l2 is infinite on any NaN/Inf
+    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(1e-5)))) << scale;  // rel_l2 is infinite on any NaN/Inf
     // All nine logits equal and huge: uniform weights, not 0/0.
     for (float& l : in.logit) l = scale;
     got = run_gpu(p, in, false);
     PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
-    EXPECT_LE(test::rel_l2(got, want), 1e-5) << "uniform " << scale;
+    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(1e-5)))) << "uniform " << scale;
   }
 }
 
@@ -605,8 +602,8 @@ TEST(Psa, BadTensorsAreClearErrors) {
   auto& ctx = test::context();
   const Params p = Params::concatenated(8, 16, 32, 1);
   PanoSamplingAttention op(ctx, p);
-  Tensor v = test::nan_tensor({8, 16, 32}), q = test::nan_tensor({8, 16, 27}), ref = test::nan_tensor({8, 16, 9, 2}),
-         out = test::nan_tensor({8, 16, 32}), small_ref = test::nan_tensor({8, 8, 9, 2});
+  auto v = test::nan_output({8, 16, 32}), q = test::nan_output({8, 16, 27}), ref = test::nan_output({8, 16, 9, 2}),
+       out = test::nan_output({8, 16, 32}), small_ref = test::nan_output({8, 8, 9, 2});
   Recording rec(ctx);
   EXPECT_NE(error_of([&] { op.record(rec, v, q, q, small_ref, out); }).find("reference points [8,8,9,2] are not [8,16,9,2]"),
             std::string::npos);
@@ -628,5 +625,4 @@ TEST(Psa, BadTensorsAreClearErrors) {
   EXPECT_NE(error_of([&] { op2.record(rec, v, exact, q, ref, out); })
                 .find("offsets hold 3447 floats: enough for the values, but the texel path reads whole 16-byte texels and needs 3448"),
             std::string::npos);
-  for (const Tensor& t : {v, q, ref, out, small_ref}) test::release(t);
 }

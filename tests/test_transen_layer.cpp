@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "ops/transen_layer.h"
+#include "op_check.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -39,32 +40,29 @@ TEST_P(TransEnShapes, MatchesReference) {
                                around_one(k.d),        rnd(k.d, 0.1f),          rnd(k.ffn * k.d, wd),
                                rnd(k.ffn, 0.1f),       rnd(k.d * k.ffn, wf),    rnd(k.d, 0.1f)};
   auto x = rnd(k.L * k.d, 1.0f);
+  test::OpCheck check;  // owns every tensor below (Weights only views them)
   TransEnLayer::Weights w;
-  w.norm1_weight = test::tensor_from({k.d}, hw.norm1_weight);
-  w.norm1_bias = test::tensor_from({k.d}, hw.norm1_bias);
-  w.attn.in_proj = test::tensor_from({op.attention().packed_in_proj_floats()},
-                                     op.attention().pack_in_proj(hw.in_proj_weight, hw.in_proj_bias));
-  w.attn.out_proj_weight = test::tensor_from({k.d, k.d}, hw.out_proj_weight);
-  w.attn.out_proj_bias = test::tensor_from({k.d}, hw.out_proj_bias);
-  w.norm2_weight = test::tensor_from({k.d}, hw.norm2_weight);
-  w.norm2_bias = test::tensor_from({k.d}, hw.norm2_bias);
-  w.linear1_weight = test::tensor_from({k.ffn, k.d}, hw.linear1_weight);
-  w.linear1_bias = test::tensor_from({k.ffn}, hw.linear1_bias);
-  w.linear2_weight = test::tensor_from({k.d, k.ffn}, hw.linear2_weight);
-  w.linear2_bias = test::tensor_from({k.d}, hw.linear2_bias);
-  Tensor xt = test::tensor_from({k.L, k.d}, x), scratch = test::nan_tensor({op.scratch_floats()});
-  Recording rec(ctx);
-  op.record(rec, xt, w, scratch);
-  rec.submit();
+  w.norm1_weight = check.input({k.d}, hw.norm1_weight);
+  w.norm1_bias = check.input({k.d}, hw.norm1_bias);
+  w.attn.in_proj = check.input({op.attention().packed_in_proj_floats()},
+                                op.attention().pack_in_proj(hw.in_proj_weight, hw.in_proj_bias));
+  w.attn.out_proj_weight = check.input({k.d, k.d}, hw.out_proj_weight);
+  w.attn.out_proj_bias = check.input({k.d}, hw.out_proj_bias);
+  w.norm2_weight = check.input({k.d}, hw.norm2_weight);
+  w.norm2_bias = check.input({k.d}, hw.norm2_bias);
+  w.linear1_weight = check.input({k.ffn, k.d}, hw.linear1_weight);
+  w.linear1_bias = check.input({k.ffn}, hw.linear1_bias);
+  w.linear2_weight = check.input({k.d, k.ffn}, hw.linear2_weight);
+  w.linear2_bias = check.input({k.d}, hw.linear2_bias);
+  // In place: x is the op's input and output.
+  const auto &xt = check.output({k.L, k.d}, x), &scratch = check.output({op.scratch_floats()});
   auto ref = x;
   TransEnLayer::reference(p, ref, hw);
   // fp32 through two LayerNorms, attention and a 2-layer FFN against double; the residual
   // stream keeps the output of order 1.
-  EXPECT_LE(test::rel_l2(download(ctx, xt), ref), 1e-5) << "L=" << k.L << " d=" << k.d << " ffn=" << k.ffn;
-  for (auto t : {w.norm1_weight, w.norm1_bias, w.attn.in_proj, w.attn.out_proj_weight, w.attn.out_proj_bias,
-                 w.norm2_weight, w.norm2_bias, w.linear1_weight, w.linear1_bias, w.linear2_weight, w.linear2_bias, xt,
-                 scratch})
-    test::release(t);
+  const auto r = check.run([&](Recording& rec) { op.record(rec, xt, w, scratch); }, xt, ref,
+                           test::Tolerance::rel_l2(1e-5));
+  EXPECT_TRUE(test::passes(r)) << "L=" << k.L << " d=" << k.d << " ffn=" << k.ffn;
 }
 
 INSTANTIATE_TEST_SUITE_P(Awkward, TransEnShapes,
