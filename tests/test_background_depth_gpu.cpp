@@ -21,6 +21,8 @@
 // pagc-portability: the PA-BDR kernels against their reference, on every device configuration
 #include <gtest/gtest.h>
 
+#include <deque>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -37,6 +39,7 @@
 #include "panorama/geometry/layout_corners.h"
 #include "panorama/geometry/layout_decode.h"
 #include "panorama/geometry/room_polygon.h"
+#include "device_tensor.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -88,31 +91,25 @@ struct GpuResult {
 struct CaseTensors {
   GeometryInputs in;
   GeometryOutputs out;
-  std::vector<Tensor> all;
+  std::deque<test::DeviceTensor> all;  // owns what in and out view (released with the case)
 
   CaseTensors(const HostCase& c, BackgroundDepthGpu& geo) {
     const int64_t H = c.H, W = c.W;
-    auto keep = [&](Tensor t) {
-      all.push_back(t);
-      return t;
-    };
-    in.layout = keep(test::tensor_from({W, 3}, c.layout));
-    in.depth = keep(test::tensor_from({H, W}, c.depth));
-    if (c.z_bg) in.z_bg = keep(test::tensor_from({H, W}, *c.z_bg));
-    if (c.z_ir) in.z_ir = keep(test::tensor_from({H, W}, *c.z_ir));
-    if (c.pose) in.pose = keep(test::tensor_from({2}, {(*c.pose)[0], (*c.pose)[1]}));
+    auto keep = [&](test::DeviceTensor t) { return all.emplace_back(std::move(t)).tensor(); };
+    in.layout = keep(test::upload({W, 3}, c.layout));
+    in.depth = keep(test::upload({H, W}, c.depth));
+    if (c.z_bg) in.z_bg = keep(test::upload({H, W}, *c.z_bg));
+    if (c.z_ir) in.z_ir = keep(test::upload({H, W}, *c.z_ir));
+    if (c.pose) in.pose = keep(test::upload({2}, {(*c.pose)[0], (*c.pose)[1]}));
     if (c.wall) {
-      in.host_wall = keep(test::nan_tensor({BackgroundDepthGpu::host_wall_floats(c.W)}));
+      in.host_wall = keep(test::nan_output({BackgroundDepthGpu::host_wall_floats(c.W)}));
       geo.upload_host_wall(test::context(), *in.host_wall, *c.wall);
     }
-    out.background_depth = keep(test::nan_tensor({H, W}));
-    out.weight = keep(test::nan_tensor({H, W}));
-    out.fused_depth = keep(test::nan_tensor({H, W}));
-    out.valid = keep(test::nan_tensor({H, W}));
-    out.scalars = keep(test::nan_tensor({BackgroundDepthGpu::scalars_floats(c.W)}));
-  }
-  ~CaseTensors() {
-    for (const Tensor& t : all) test::release(t);
+    out.background_depth = keep(test::nan_output({H, W}));
+    out.weight = keep(test::nan_output({H, W}));
+    out.fused_depth = keep(test::nan_output({H, W}));
+    out.valid = keep(test::nan_output({H, W}));
+    out.scalars = keep(test::nan_output({BackgroundDepthGpu::scalars_floats(c.W)}));
   }
   // NaN into every output, so a skipped element shows.
   void refill_nan() const {
@@ -833,7 +830,7 @@ TEST(BackgroundDepthGpu, RecordsIntoOneRecordingAfterAProducer) {
   for (size_t i = 0; i < half.size(); ++i) half[i] = c.depth[i] * 0.5f;
   CaseTensors t(c, geo);
   upload(ctx, t.in.depth, std::vector<float>(c.depth.size(), kNaN));
-  Tensor src = test::tensor_from({c.H, c.W}, half);
+  const auto src = test::upload({c.H, c.W}, half);
   ops::Elementwise::Params ep;
   ep.kind = ops::Elementwise::Kind::Affine;
   ep.alpha = 2.0f;
@@ -858,7 +855,6 @@ TEST(BackgroundDepthGpu, RecordsIntoOneRecordingAfterAProducer) {
     EXPECT_EQ(g.s.h_c, direct.s.h_c);
     EXPECT_EQ(g.s.valid_columns, direct.s.valid_columns);
   }
-  test::release(src);
 }
 
 TEST(BackgroundDepthGpu, RejectsBadSizesAndTensors) {

@@ -12,6 +12,7 @@
 #include "engine/device_peaks_cache.h"
 #include "ops/gemm.h"
 #include "temp_dir.h"
+#include "device_tensor.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -24,19 +25,18 @@ double best_gemm_gflops(Context& ctx) {
   gp.M = 1024;
   gp.N = 256;
   gp.K = 256;
-  Tensor a = test::tensor_from({1024, 256}, test::random_vector(1024 * 256, 1));
-  Tensor w = test::tensor_from({256, 256}, test::random_vector(256 * 256, 2));
-  Tensor b = test::tensor_from({256}, test::random_vector(256, 3));
-  Tensor c = test::nan_tensor({1024, 256});
+  auto a = test::upload({1024, 256}, test::random_vector(1024 * 256, 1));
+  auto w = test::upload({256, 256}, test::random_vector(256 * 256, 2));
+  auto b = test::upload({256}, test::random_vector(256, 3));
+  auto c = test::nan_output({1024, 256});
   ops::Gemm gemm(ctx, gp);
   Recording rec(ctx, {true});
-  gemm.record(rec, a, w, &b, nullptr, c, "peak_check");
+  gemm.record(rec, a, w, b.ptr(), nullptr, c, "peak_check");
   double best = 0;
   for (int i = 0; i < 5; ++i) {
     rec.submit();
     for (const auto& r : rec.records()) best = std::max(best, r.flops / (r.gpu_ms * 1e6));
   }
-  for (auto t : {a, w, b, c}) test::release(t);
   return best;
 }
 

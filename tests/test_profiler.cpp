@@ -15,6 +15,7 @@
 #include "engine/spirv_local_size.h"
 #include "ops/elementwise.h"
 #include "ops/gemm.h"
+#include "device_tensor.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -23,10 +24,10 @@ TEST(Profiler, TraceHasOneEventPerDispatchWithTimes) {
   auto& ctx = test::context();
   if (!ctx.caps().timestamps) GTEST_SKIP() << "device has no timestamps";
   const int n = 256;
-  Tensor x = test::tensor_from({n, 32}, test::random_vector(n * 32, 1));
-  Tensor w = test::tensor_from({32, 32}, test::random_vector(32 * 32, 2));
-  Tensor b = test::tensor_from({32}, test::random_vector(32, 3));
-  Tensor y = test::nan_tensor({n, 32});
+  auto x = test::upload({n, 32}, test::random_vector(n * 32, 1));
+  auto w = test::upload({32, 32}, test::random_vector(32 * 32, 2));
+  auto b = test::upload({32}, test::random_vector(32, 3));
+  auto y = test::nan_output({n, 32});
   ops::Gemm::Params gp;
   gp.M = n;
   gp.N = 32;
@@ -34,9 +35,9 @@ TEST(Profiler, TraceHasOneEventPerDispatchWithTimes) {
   ops::Gemm gemm(ctx, gp);
   ops::Elementwise gelu(ctx, {ops::Elementwise::Kind::Unary, ops::Activation::Gelu});
   Recording rec(ctx, {true});
-  gemm.record(rec, x, w, &b, nullptr, y, "block0.fc1");
+  gemm.record(rec, x, w, b.ptr(), nullptr, y, "block0.fc1");
   gelu.record(rec, y, y, y, "block0.act");
-  gemm.record(rec, y, w, &b, nullptr, x, "block0.fc2");
+  gemm.record(rec, y, w, b.ptr(), nullptr, x, "block0.fc2");
   rec.submit();
   ASSERT_EQ(rec.records().size(), 3u);
   for (const auto& r : rec.records()) {
@@ -84,19 +85,17 @@ TEST(Profiler, TraceHasOneEventPerDispatchWithTimes) {
   ASSERT_EQ(by_top.size(), 1u);
   EXPECT_EQ(by_top[0].name, "block0");
   EXPECT_EQ(by_top[0].dispatches, 3);
-  for (auto t : {x, w, b, y}) test::release(t);
 }
 
 TEST(Profiler, OffByDefaultRecordsNoTimes) {
   auto& ctx = test::context();
-  Tensor x = test::tensor_from({16}, std::vector<float>(16, 1.0f));
+  auto x = test::upload({16}, std::vector<float>(16, 1.0f));
   ops::Elementwise op(ctx, {ops::Elementwise::Kind::Affine, ops::Activation::None, 1.0f, 1.0f});
   Recording rec(ctx);
   op.record(rec, x, x, x);
   rec.submit();
   ASSERT_EQ(rec.records().size(), 1u);
   EXPECT_EQ(rec.records()[0].gpu_ms, -1.0);
-  test::release(x);
 }
 
 // The workgroup size each pipeline declares, read from its SPIR-V after specialisation: a fixed
@@ -119,9 +118,9 @@ TEST(Profiler, PipelineStatisticsAgreeWithEachDispatchsInvocationCount) {
   auto& ctx = test::context();
   if (!ctx.caps().timestamps) GTEST_SKIP() << "device has no timestamps";
   const int n = 1000;  // not a multiple of 64: the last workgroup has idle invocations, still counted
-  Tensor x = test::tensor_from({n, 32}, test::random_vector(n * 32, 1));
-  Tensor w = test::tensor_from({32, 32}, test::random_vector(32 * 32, 2));
-  Tensor y = test::nan_tensor({n, 32});
+  auto x = test::upload({n, 32}, test::random_vector(n * 32, 1));
+  auto w = test::upload({32, 32}, test::random_vector(32 * 32, 2));
+  auto y = test::nan_output({n, 32});
   ops::Gemm::Params gp;
   gp.M = n;
   gp.N = 32;
@@ -141,7 +140,6 @@ TEST(Profiler, PipelineStatisticsAgreeWithEachDispatchsInvocationCount) {
   if (!ctx.caps().pipeline_statistics) {
     EXPECT_FALSE(rec.counts_invocations());
     for (const auto& r : rec.records()) EXPECT_EQ(r.invocations, -1);
-    for (auto t : {x, w, y}) test::release(t);
     GTEST_SKIP() << "device '" << ctx.caps().name << "' has no pipelineStatisticsQuery: nothing to check against";
   }
   EXPECT_TRUE(rec.counts_invocations());
@@ -158,7 +156,6 @@ TEST(Profiler, PipelineStatisticsAgreeWithEachDispatchsInvocationCount) {
   plain.submit();
   EXPECT_FALSE(plain.counts_invocations());
   EXPECT_EQ(plain.records()[0].invocations, -1);
-  for (auto t : {x, w, y}) test::release(t);
 }
 
 // VK_KHR_pipeline_executable_properties: where the driver has it, every pipeline reports at least
