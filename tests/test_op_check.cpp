@@ -70,6 +70,25 @@ TEST(OpCheck, ReportsAWrongResultAtItsIndex) {
   EXPECT_NE(r.describe().find("first bad [5]"), std::string::npos) << r;
 }
 
+TEST(OpCheck, ReportsAKernelComputingAnotherFunction) {
+  // The device runs Add+ReLU; the reference is plain Add: every negative sum differs.
+  const int n = 512;
+  auto av = test::random_vector(n, 7), bv = test::random_vector(n, 8);
+  test::OpCheck check;
+  const auto &a = check.input({n}, av), &b = check.input({n}, bv), &o = check.output({n});
+  Elementwise relu_add(test::context(), {Elementwise::Kind::Add, Activation::Relu});
+  std::vector<float> ref;
+  Elementwise::reference({Elementwise::Kind::Add, Activation::None}, av, bv, ref);
+  size_t first_negative = 0;
+  while (ref[first_negative] >= 0) ++first_negative;
+  const auto r = check.run([&](Recording& rec) { relu_add.record(rec, a, b, o); }, o, ref,
+                           test::Tolerance::rel_l2(1e-5));
+  EXPECT_FALSE(r) << r;
+  EXPECT_GT(r.rel_l2, 0.1);
+  EXPECT_EQ(r.first_bad, static_cast<int64_t>(first_negative)) << r;
+  EXPECT_EQ(r.non_finite, 0);
+}
+
 TEST(OpCheck, ReportsAnOutputLeftNaN) {
   const int n = 300;
   auto av = test::random_vector(n, 3);

@@ -18,6 +18,9 @@ Context& context();
 // An arena on that context for test tensors.
 Arena& arena();
 
+// The plain-Tensor helpers that device_tensor.h builds on; each result is released by hand with
+// release(). Tests use test::upload / test::nan_output (released by their destructors) or
+// test::OpCheck instead: a failing ASSERT between these and release() leaks.
 // A tensor from the test arena, filled with NaN so a kernel that skips an element is caught.
 Tensor nan_tensor(std::vector<int64_t> shape);
 // A tensor from the test arena holding `data`.
