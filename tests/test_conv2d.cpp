@@ -169,7 +169,8 @@ TEST_P(ConvModel, RandomMatchesReference) {
   const Conv2d::Params& p = GetParam().p;
   Result r = run(p, random_conv_data(p, 17));
   // fp32 accumulation over Cin·kh·kw terms against double: relative L2 ≤ 1e-5.
-  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5)))) << describe(p) << " plan " << r.plan;
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5))))
+      << describe(p) << " plan " << r.plan;
 }
 
 TEST_P(ConvModel, SmallIntegersAreExact) {
@@ -178,7 +179,8 @@ TEST_P(ConvModel, SmallIntegersAreExact) {
   Conv2d::Params p = GetParam().p;
   if (p.act == Activation::Gelu) p.act = Activation::None;
   Result r = run(p, int_data(p, 23));
-  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::max_abs(0)))) << describe(p) << " plan " << r.plan;
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::max_abs(0))))
+      << describe(p) << " plan " << r.plan;
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvModel, testing::ValuesIn(model_cases()),

@@ -63,7 +63,8 @@ TEST_P(ConvTransposeShapes, MatchesReference) {
   ConvTranspose2x2::reference(p, x, w, &b, ref);
   auto got = run(p, x, w, b, init);
   // fp32 accumulation over Cin terms vs double.
-  EXPECT_TRUE(test::passes(test::compare(got, ref, test::Tolerance::rel_l2(1e-5)))) << k.H << "x" << k.W << "x" << k.Cin << "->" << k.Cout;
+  EXPECT_TRUE(test::passes(test::compare(got, ref, test::Tolerance::rel_l2(1e-5))))
+      << k.H << "x" << k.W << "x" << k.Cin << "->" << k.Cout;
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -138,8 +138,10 @@ TEST(DepthwiseConv3x3, BadShapesAreClearErrors) {
   auto x = test::nan_output({4, 8, 8}), w = test::nan_output({8, 1, 3, 2}), b = test::nan_output({8});
   auto y = test::nan_output({4, 8, 8}), w2 = test::nan_output({8, 1, 3, 3}), y2 = test::nan_output({4, 7, 8});
   Recording rec(ctx);
-  EXPECT_EQ(error_of([&] { op.record(rec, x, w, b.ptr(), y); }), "depthwise_conv3x3: weight [8,1,3,2] is not [8,1,3,3]");
+  EXPECT_EQ(error_of([&] { op.record(rec, x, w, b.ptr(), y); }),
+            "depthwise_conv3x3: weight [8,1,3,2] is not [8,1,3,3]");
   EXPECT_EQ(error_of([&] { op.record(rec, x, w2, nullptr, y); }),
             "depthwise_conv3x3: bias must be a tensor of C = 8 elements");
-  EXPECT_EQ(error_of([&] { op.record(rec, x, w2, b.ptr(), y2); }), "depthwise_conv3x3: output [4,7,8] does not hold [4,8,8]");
+  EXPECT_EQ(error_of([&] { op.record(rec, x, w2, b.ptr(), y2); }),
+            "depthwise_conv3x3: output [4,7,8] does not hold [4,8,8]");
 }

@@ -53,7 +53,8 @@ TEST_P(MhaShapes, MatchesReference) {
   // Weights ~ U(±1/√d) as nn.MultiheadAttention's init: logits of order 1. fp32 accumulation
   // over d (projections) and L (weighted sums) against double.
   const float ws = 1.0f / std::sqrt(static_cast<float>(k.d));
-  EXPECT_TRUE(test::passes(run_case(k, ws, test::Tolerance::rel_l2(1e-5)))) << "L=" << k.L << " d=" << k.d << " heads=" << k.heads;
+  EXPECT_TRUE(test::passes(run_case(k, ws, test::Tolerance::rel_l2(1e-5))))
+      << "L=" << k.L << " d=" << k.d << " heads=" << k.heads;
 }
 
 INSTANTIATE_TEST_SUITE_P(Awkward, MhaShapes,

@@ -291,7 +291,8 @@ TEST(Psa, HugeLogitsStayFinite) {
     auto got = run_gpu(p, in, false);
     std::vector<float> want;
     PanoSamplingAttention::reference(p, in.v, in.off, in.logit, in.ref, want);
-    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(1e-5)))) << scale;  // rel_l2 is infinite on any NaN/Inf
+    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(1e-5))))
+        << scale;  // rel_l2 is infinite on any NaN/Inf
     // All nine logits equal and huge: uniform weights, not 0/0.
     for (float& l : in.logit) l = scale;
     got = run_gpu(p, in, false);

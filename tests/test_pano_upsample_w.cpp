@@ -115,7 +115,8 @@ TEST(PanoUpsampleW, ChannelSliceAndRowStride) {
     auto init = ref;
     PanoUpsampleW::reference(p, x, ref);
     auto got = run(p, x, nullptr, init);
-    EXPECT_TRUE(test::passes(test::compare(got, ref, test::Tolerance::rel_l2(1e-6)))) << p.W << "x" << p.C << " s" << p.s << " ldc " << p.ldc;
+    EXPECT_TRUE(test::passes(test::compare(got, ref, test::Tolerance::rel_l2(1e-6))))
+        << p.W << "x" << p.C << " s" << p.s << " ldc " << p.ldc;
     if (p.s == 1) EXPECT_EQ(got, ref);
   }
 }

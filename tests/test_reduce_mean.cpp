@@ -31,7 +31,8 @@ TEST_P(ReduceMeanShapes, MatchesReference) {
   auto x = test::random_vector(p.outer * p.L * p.C, static_cast<uint32_t>(p.outer + p.L * 3 + p.C * 7));
   std::vector<float> ref;
   ReduceMean::reference(p, x, ref);
-  EXPECT_TRUE(test::passes(test::compare(run(p, x), ref, test::Tolerance::rel_l2(1e-6)))) << p.outer << "x" << p.L << "x" << p.C;  // compensated fp32
+  EXPECT_TRUE(test::passes(test::compare(run(p, x), ref, test::Tolerance::rel_l2(1e-6))))
+      << p.outer << "x" << p.L << "x" << p.C;  // compensated fp32
 }
 
 INSTANTIATE_TEST_SUITE_P(Awkward, ReduceMeanShapes,
