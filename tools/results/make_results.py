@@ -885,54 +885,14 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
     A(f"- h_c in `summary.json` vs pagc eval's: max |diff| {w['h_c']:.1e} m.")
     A("")
 
-    # Real data.
-    A("## Real panoramas (`../shared/data`), no tuning")
+    # Real data: tools/results/real_panoramas.py writes its own marked section (kept below).
+    A("## Real panoramas")
     A("")
-    if "skipped" in real:
-        A(f"Skipped: {real['skipped']}.")
-    else:
-        A("Through the same engine and model (trained on synthetic rooms only), each image resized by the CLI "
-          f"to {2 * args.height}×{args.height}. Their GT allows: the metric camera height on ZInD "
-          "(camera_height × scale × metres per coordinate of `zind_data.json`), layout IoU on the "
-          "MatterportLayout rooms (`layout_gt_cor.txt`; pagc eval, as above). There is no GT depth for these "
-          "RGB panoramas (pagc eval is given an all-invalid depth map, so only layout and height are scored). "
-          "ZInD layout IoU is not reported: its layouts are not in a format pagc eval reads (they would need "
-          "converting to HorizonNet corners), and the Manhattan decode assumes walls aligned with the image axes, "
-          "which the column 'wall yaw' (largest angle between a `layout_raw` wall and the nearest image axis) "
-          "shows is not always so.")
-        A("")
-        ents = real["entries"]
-        z = [x for x in ents if x["dataset"] == "ZInD"]
-        if z:
-            A("| ZInD panorama | size | wall yaw | h_GT (m) | h_pose | h_geo | h_c | abs error h_c | valid columns |")
-            A("|---|---|---|---|---|---|---|---|---|")
-            for x in z:
-                err = abs(x["h_c"] - x["h_gt"]) if x.get("h_c") is not None else None
-                A(f"| {x['name']} | {x.get('image_size', '?')} | {f4(x.get('wall_yaw_deg'), 1)}° | {f4(x['h_gt'], 3)} | {f4(x.get('h_pose'), 3)} | "
-                  f"{f4(x.get('h_geo'), 3)} | {f4(x.get('h_c'), 3)} | {f4(err, 3)} | {x.get('h_valid_columns')} |")
-            errs = [abs(x["h_c"] - x["h_gt"]) for x in z if x.get("h_c") is not None]
-            perrs = [abs(x["h_pose"] - x["h_gt"]) for x in z if x.get("h_pose") is not None]
-            A("")
-            A(f"ZInD camera height MAE: h_c {f4(float(np.mean(errs)) if errs else None, 3)} m, h_pose "
-              f"{f4(float(np.mean(perrs)) if perrs else None, 3)} m over {len(errs)} panoramas.")
-            A("")
-        mp = [x for x in ents if x["layout"]]
-        if mp:
-            A("| Matterport room | size | GT corners | 2D IoU | 3D IoU |")
-            A("|---|---|---|---|---|")
-            for x in mp:
-                A(f"| {x['name']} | {x.get('image_size', '?')} | {x['gt_corners']} | {f4(x.get('iou2d'))} | "
-                  f"{f4(x.get('iou3d'))} |")
-            ious = [x["iou3d"] for x in mp if x.get("iou3d") is not None]
-            ious2 = [x["iou2d"] for x in mp if x.get("iou2d") is not None]
-            A("")
-            A(f"Matterport mean 2D IoU {f4(float(np.mean(ious2)) if ious2 else None)}, 3D IoU "
-              f"{f4(float(np.mean(ious)) if ious else None)} over {len(ious)} rooms.")
-            A("")
-        for n in real.get("notes", []):
-            A(f"- {n}")
-        if real.get("notes"):
-            A("")
+    A("The real-photo validation set is scored by `tools/results/real_panoramas.py` (pagc eval, with a fixed-box "
+      "and a constant-height baseline) in the section \"Real panoramas (issue 17)\" at the end, which this "
+      f"script keeps as it is. This run's own pass over them (camera height, Matterport IoU) is in "
+      f"`{shown_path(out)}/real_per_image.csv`.")
+    A("")
     A("## Files")
     A("")
     A(f"Per-image CSV (not committed): `{shown_path(out / 'per_image.csv')}` (one row per panorama: every "
@@ -940,6 +900,10 @@ def write_results(args, model, meta, synth, real, out, argv, wall_s):
       "(`synth_infer/`, `synth_eval.csv`, `synth_eval.log`, `real/`).")
     text = "\n".join(L) + "\n"
     res = resolve(args.results)
+    begin, end = "<!-- real-panoramas:begin", "<!-- real-panoramas:end -->"
+    old = res.read_text() if res.exists() else ""
+    if begin in old and end in old:  # real_panoramas.py's section survives a rerun
+        text += "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
     res.parent.mkdir(parents=True, exist_ok=True)
     tmp = res.with_suffix(res.suffix + ".tmp")
     tmp.write_text(text)
