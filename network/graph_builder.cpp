@@ -13,6 +13,11 @@ GraphBuilder::GraphBuilder(Context& ctx, Graph& graph, const HostWeights& host, 
                            bool keep_stages, std::map<std::string, Id>& stages)
     : ctx_(ctx), graph_(graph), host_(host), device_(device), keep_stages_(keep_stages), stages_(stages) {}
 
+void GraphBuilder::add_op(const std::string& name, const std::string& op_kind, const NodeIo& io,
+                          Graph::RecordFn record, NodeCheck::Expected expected) {
+  graph_.add_node(name, node_uses(io), std::move(record), node_check(op_kind, io, std::move(expected)));
+}
+
 const Tensor& GraphBuilder::weight(const std::string& name) {
   if (device_.has(name)) return device_.get(name);
   return device_.add(name, host_.get(name));
@@ -80,16 +85,15 @@ void GraphBuilder::gemm(const std::string& name, Id x, Id y, const GemmShape& sh
   const bool has_bias = t.bias != nullptr;
   const Tensor bt = has_bias ? *t.bias : Tensor{};
   const Tensor rt = t.residual ? *t.residual : Tensor{};
-  std::vector<Id> uses = {x, y};
-  if (residual >= 0) uses.push_back(residual);
-  NodeCheck check;
+  NodeIo io;
+  io.inputs = {x};
+  if (residual >= 0) io.inputs.push_back(residual);
+  io.outputs = {{y, o.out.ld ? o.out.ld : Nout, o.out.offset, Nout, rows}};
+  // Checked only where every weight it reads has a host copy (derived GEMMs may not).
+  NodeCheck::Expected expected;
   if (t.host_weight && (!has_bias || t.host_bias) && (!t.residual || t.host_residual)) {
-    check.op = "gemm";
-    check.inputs = {x};
-    if (residual >= 0) check.inputs.push_back(residual);
-    check.outputs = {{y, o.out.ld ? o.out.ld : Nout, o.out.offset, Nout, rows}};
-    check.expected = [p, residual, host_w = t.host_weight, host_b = t.host_bias, host_r = t.host_residual](
-                         const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+    expected = [p, residual, host_w = t.host_weight, host_b = t.host_bias, host_r = t.host_residual](
+                   const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
       const std::vector<float> w = host_w(), b = host_b ? host_b() : std::vector<float>{};
       const std::vector<float> r = host_r ? host_r() : std::vector<float>{};
       const std::vector<float>* res = residual >= 0 ? &in[1] : (host_r ? &r : nullptr);
@@ -97,10 +101,10 @@ void GraphBuilder::gemm(const std::string& name, Id x, Id y, const GemmShape& sh
     };
   }
   Graph& g = graph_;
-  node(name, uses, [&g, op, wt, bt, has_bias, rt, x, y, residual, name](Recording& rec) {
+  add_op(name, "gemm", io, [&g, op, wt, bt, has_bias, rt, x, y, residual, name](Recording& rec) {
     const Tensor* r = residual >= 0 ? &g.tensor(residual) : (rt.range.valid() ? &rt : nullptr);
     op.record(rec, g.tensor(x), wt, has_bias ? &bt : nullptr, r, g.tensor(y), name);
-  }, std::move(check));
+  }, std::move(expected));
 }
 
 void GraphBuilder::linear(const std::string& prefix, Id x, Id y, const GemmShape& shape, const GemmOptions& o) {
@@ -137,18 +141,13 @@ void GraphBuilder::layer_norm(const std::string& prefix, Id x, Id y, int64_t row
   ops::LayerNorm op(ctx_, {rows, C});
   flops_ += op.flops();
   const Tensor gamma = weight(prefix + ".weight"), beta = weight(prefix + ".bias");
-  NodeCheck check;
-  check.op = "layer_norm";
-  check.inputs = {x};
-  check.outputs = {{y}};
-  check.expected = [p = op.params(), hg = host_fn(prefix + ".weight"), hb = host_fn(prefix + ".bias")](
-                       const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
-    ops::LayerNorm::reference(p, in[0], hg(), hb(), out[0]);
-  };
   Graph& g = graph_;
-  node(prefix, {x, y}, [&g, op, gamma, beta, x, y, prefix](Recording& rec) {
+  add_op(prefix, "layer_norm", {{x}, {{y}}}, [&g, op, gamma, beta, x, y, prefix](Recording& rec) {
     op.record(rec, g.tensor(x), gamma, beta, g.tensor(y), prefix);
-  }, std::move(check));
+  }, [p = op.params(), hg = host_fn(prefix + ".weight"), hb = host_fn(prefix + ".bias")](
+         const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+    ops::LayerNorm::reference(p, in[0], hg(), hb(), out[0]);
+  });
 }
 
 void GraphBuilder::sampling_attention(const std::string& prefix, Id v, Id oa, Id out, int64_t H, int64_t W,
@@ -157,17 +156,12 @@ void GraphBuilder::sampling_attention(const std::string& prefix, Id v, Id oa, Id
   const Tensor ref = derived(ref_name, {H, W, 9, 2}, [&] { return ops::reference_points(H, W); });
   ops::PanoSamplingAttention op(ctx_, ops::PanoSamplingAttention::Params::concatenated(H, W, C, heads));
   flops_ += 2 * op.sample_channels() * 4;  // 4 taps mul-add per sample and channel
-  NodeCheck check;
-  check.op = "pano_sampling_attention";
-  check.inputs = {v, oa};
-  check.outputs = {{out}};
-  check.expected = [p = op.params(), H, W](const NodeCheck::Buffers& in, NodeCheck::Buffers& o) {
-    ops::PanoSamplingAttention::reference(p, in[0], in[1], in[1], ops::reference_points(H, W), o[0]);
-  };
   Graph& g = graph_;
-  node(prefix, {v, oa, out}, [&g, op, ref, v, oa, out, prefix](Recording& rec) {
+  add_op(prefix, "pano_sampling_attention", {{v, oa}, {{out}}}, [&g, op, ref, v, oa, out, prefix](Recording& rec) {
     op.record(rec, g.tensor(v), g.tensor(oa), g.tensor(oa), ref, g.tensor(out), prefix);
-  }, std::move(check));
+  }, [p = op.params(), H, W](const NodeCheck::Buffers& in, NodeCheck::Buffers& o) {
+    ops::PanoSamplingAttention::reference(p, in[0], in[1], in[1], ops::reference_points(H, W), o[0]);
+  });
 }
 
 void GraphBuilder::add(const std::string& name, Id a, Id b, Id out, int64_t out_ldc, int64_t out_offset) {
@@ -178,17 +172,13 @@ void GraphBuilder::add(const std::string& name, Id a, Id b, Id out, int64_t out_
   p.add = true;
   p.dst = {out_ldc ? out_ldc : p.channels, out_offset};
   ops::ChannelCopy op(ctx_, p);
-  NodeCheck check;
-  check.op = "channel_add";
-  check.inputs = {a, b};
-  check.outputs = {{out, p.dst.ld, p.dst.offset, p.channels, p.rows}};
-  check.expected = [p](const NodeCheck::Buffers& in, NodeCheck::Buffers& o) {
-    ops::ChannelCopy::reference(p, in[0], &in[1], o[0]);
-  };
+  const NodeIo io{{a, b}, {{out, p.dst.ld, p.dst.offset, p.channels, p.rows}}};
   Graph& g = graph_;
-  node(name, {a, b, out}, [&g, op, a, b, out, name](Recording& rec) {
+  add_op(name, "channel_add", io, [&g, op, a, b, out, name](Recording& rec) {
     op.record(rec, g.tensor(a), &g.tensor(b), g.tensor(out), name);
-  }, std::move(check));
+  }, [p](const NodeCheck::Buffers& in, NodeCheck::Buffers& o) {
+    ops::ChannelCopy::reference(p, in[0], &in[1], o[0]);
+  });
 }
 
 void GraphBuilder::copy_channels(const std::string& name, Id src, Id dst, int64_t rows, int64_t channels,
@@ -199,18 +189,15 @@ void GraphBuilder::copy_channels(const std::string& name, Id src, Id dst, int64_
   p.a = {src_ld, src_offset};
   p.dst = {dst_ld, dst_offset};
   ops::ChannelCopy op(ctx_, p);
-  NodeCheck check;
-  check.op = "channel_copy";
-  check.inputs = {src};
-  check.outputs = {{dst, dst_ld, dst_offset, channels, rows}};
-  check.expected = [p](const NodeCheck::Buffers& in, NodeCheck::Buffers& o) {
-    ops::ChannelCopy::reference(p, in[0], nullptr, o[0]);
-  };
+  const NodeIo io{{src}, {{dst, dst_ld, dst_offset, channels, rows}}};
   Graph& g = graph_;
-  node(name, {src, dst}, [&g, op, src, dst, name](Recording& rec) {
+  add_op(name, "channel_copy", io, [&g, op, src, dst, name](Recording& rec) {
     op.record(rec, g.tensor(src), nullptr, g.tensor(dst), name);
-  }, std::move(check));
+  }, [p](const NodeCheck::Buffers& in, NodeCheck::Buffers& o) {
+    ops::ChannelCopy::reference(p, in[0], nullptr, o[0]);
+  });
 }
+
 
 }  // namespace pagc
 
@@ -230,19 +217,14 @@ void GraphBuilder::depthwise3x3(const std::string& prefix, Id x, Id y, int64_t H
   flops_ += op.flops();
   const Tensor w = weight(prefix + ".weight");
   const Tensor bias = p.bias ? weight(prefix + ".bias") : Tensor{};
-  NodeCheck check;
-  check.op = "depthwise_conv3x3";
-  check.inputs = {x};
-  check.outputs = {{y}};
-  check.expected = [p, hw = host_fn(prefix + ".weight"), hb = p.bias ? host_fn(prefix + ".bias") : HostFn{}](
-                       const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+  Graph& g = graph_;
+  add_op(prefix, "depthwise_conv3x3", {{x}, {{y}}}, [&g, op, w, bias, x, y, prefix](Recording& rec) {
+    op.record(rec, g.tensor(x), w, bias.range.valid() ? &bias : nullptr, g.tensor(y), prefix);
+  }, [p, hw = host_fn(prefix + ".weight"), hb = p.bias ? host_fn(prefix + ".bias") : HostFn{}](
+         const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
     const std::vector<float> b = hb ? hb() : std::vector<float>{};
     ops::DepthwiseConv3x3::reference(p, in[0], hw(), p.bias ? &b : nullptr, out[0]);
-  };
-  Graph& g = graph_;
-  node(prefix, {x, y}, [&g, op, w, bias, x, y, prefix](Recording& rec) {
-    op.record(rec, g.tensor(x), w, bias.range.valid() ? &bias : nullptr, g.tensor(y), prefix);
-  }, std::move(check));
+  });
 }
 
 }  // namespace pagc

@@ -1,11 +1,13 @@
 #pragma once
 // Appends op nodes to a Graph by weight-name prefix: looks the weights up, derives what the
 // kernels want (BatchNorm folded, projections concatenated, layouts repacked), uploads each once,
-// creates the op and adds a node that records it, with a check (network/node_check.h): the op's
-// CPU reference on the host weights in PyTorch layout (BatchNorm folded again on the host where
-// the device has it folded), so check mode also verifies the derived and repacked uploads. The
-// checks read the HostWeights given here when they run: those must outlive the graph. The PAGCNet
-// graph and its decoders are written in terms of these calls.
+// creates the op and adds its node with add_op: one call that names the op kind, the tensors the
+// node reads and the regions it writes (NodeIo, network/node_io.h), the record lambda and the
+// op's CPU reference, and derives from them the graph's uses and the node's check
+// (network/node_check.h). The references run on the host weights in PyTorch layout (BatchNorm
+// folded again on the host where the device has it folded), so check mode also verifies the
+// derived and repacked uploads. The checks read the HostWeights given here when they run: those
+// must outlive the graph. The PAGCNet graph and its decoders are written in terms of these calls.
 #include <functional>
 #include <map>
 #include <string>
@@ -15,6 +17,7 @@
 #include "ops/op_util.h"
 #include "network/graph.h"
 #include "network/graph_node_specs.h"
+#include "network/node_io.h"
 #include "network/weights/weight_store.h"
 
 namespace pagc {
@@ -93,11 +96,12 @@ class GraphBuilder {
                       int64_t K);
 
   void add_flops(uint64_t f) { flops_ += f; }
-  // A node whose recording is `fn`; `uses` and `check` as in Graph::add_node. Every op node the
-  // builder adds comes with a check.
-  void node(const std::string& name, std::vector<Id> uses, Graph::RecordFn fn, NodeCheck check = {}) {
-    graph_.add_node(name, std::move(uses), std::move(fn), std::move(check));
-  }
+  // A node `name` of op kind `op_kind` over the tensors in `io`, recorded by `record`: its uses
+  // and its check's inputs and outputs all come from `io`. `expected`: the op's CPU reference
+  // (in: io.inputs, out: io.outputs' tensors, as NodeCheck::Expected); without one the node is
+  // unchecked.
+  void add_op(const std::string& name, const std::string& op_kind, const NodeIo& io, Graph::RecordFn record,
+              NodeCheck::Expected expected = {});
 
  private:
   Context& ctx_;

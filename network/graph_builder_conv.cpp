@@ -81,12 +81,8 @@ static void add_conv_node(GraphBuilder& b, const std::string& name, const std::s
   const Tensor packed = pw;
   // The check: Conv2d::reference on the PyTorch-layout weight (folded again on the host), so the
   // packing and the fold on the device side are verified too.
-  NodeCheck check;
-  check.op = s.groups > 1 ? "conv2d_depthwise" : "conv2d";
-  check.inputs = {x};
-  check.outputs = {{y, s.ldc ? s.ldc : s.Cout, s.c_offset, s.Cout, op.out_h() * op.out_w()}};
-  check.expected = [p = op.params(), h = &host, prefix, bn_prefix, conv_bias, Cout = s.Cout](
-                       const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+  auto expected = [p = op.params(), h = &host, prefix, bn_prefix, conv_bias, Cout = s.Cout](
+                      const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
     const std::vector<float>& w = h->get(prefix + ".weight").data;
     const std::vector<float>* cb = conv_bias ? &h->get(prefix + ".bias").data : nullptr;
     if (bn_prefix.empty()) {
@@ -96,10 +92,13 @@ static void add_conv_node(GraphBuilder& b, const std::string& name, const std::s
       ops::Conv2d::reference(p, in[0], f.weight, &f.bias, out[0]);
     }
   };
+  const NodeIo io{{x}, {{y, s.ldc ? s.ldc : s.Cout, s.c_offset, s.Cout, op.out_h() * op.out_w()}}};
   Graph& g = b.graph();
-  b.node(name, {x, y}, [&g, op, packed, bias, has_bias, x, y, name](Recording& rec) {
-    op.record(rec, g.tensor(x), packed, has_bias ? &bias : nullptr, g.tensor(y), name);
-  }, std::move(check));
+  b.add_op(name, s.groups > 1 ? "conv2d_depthwise" : "conv2d", io,
+           [&g, op, packed, bias, has_bias, x, y, name](Recording& rec) {
+             op.record(rec, g.tensor(x), packed, has_bias ? &bias : nullptr, g.tensor(y), name);
+           },
+           std::move(expected));
 }
 
 namespace {
@@ -159,19 +158,16 @@ void GraphBuilder::conv_transpose(const std::string& prefix, Id x, Id y, int64_t
   });
   const Tensor bias = p.bias ? weight(prefix + ".bias") : Tensor{};
   const Id scratch = graph_.add_tensor(prefix + ".scratch", {op.scratch_floats()});
-  NodeCheck check;  // against the PyTorch [Cin, Cout, 2, 2] weight: verifies pack_weight too
-  check.op = "conv_transpose2x2";
-  check.inputs = {x};
-  check.outputs = {{y, ldc ? ldc : Cout, c_offset, Cout, 4 * H * W}};
-  check.expected = [p, hw = host_fn(prefix + ".weight"), hb = p.bias ? host_fn(prefix + ".bias") : HostFn{}](
-                       const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+  const NodeIo io{{x}, {{y, ldc ? ldc : Cout, c_offset, Cout, 4 * H * W}}, {scratch}};
+  // The check: against the PyTorch [Cin, Cout, 2, 2] weight, so pack_weight is verified too.
+  Graph& g = graph_;
+  add_op(prefix, "conv_transpose2x2", io, [&g, op, w, bias, x, scratch, y, prefix](Recording& rec) {
+    op.record(rec, g.tensor(x), w, bias.range.valid() ? &bias : nullptr, g.tensor(scratch), g.tensor(y), prefix);
+  }, [p, hw = host_fn(prefix + ".weight"), hb = p.bias ? host_fn(prefix + ".bias") : HostFn{}](
+         const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
     const std::vector<float> b = hb ? hb() : std::vector<float>{};
     ops::ConvTranspose2x2::reference(p, in[0], hw(), p.bias ? &b : nullptr, out[0]);
-  };
-  Graph& g = graph_;
-  node(prefix, {x, scratch, y}, [&g, op, w, bias, x, scratch, y, prefix](Recording& rec) {
-    op.record(rec, g.tensor(x), w, bias.range.valid() ? &bias : nullptr, g.tensor(scratch), g.tensor(y), prefix);
-  }, std::move(check));
+  });
 }
 
 }  // namespace pagc

@@ -15,16 +15,12 @@ void GraphBuilder::pano_upsample_w(const std::string& name, Id x, Id y, int64_t 
   p.C = C;
   p.s = s;
   ops::PanoUpsampleW op(ctx_, p);
-  NodeCheck check;
-  check.op = "pano_upsample_w";
-  check.inputs = {x};
-  check.outputs = {{y}};
-  check.expected = [p](const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
-    ops::PanoUpsampleW::reference(p, in[0], out[0]);
-  };
   Graph& g = graph_;
-  node(name, {x, y}, [&g, op, x, y, name](Recording& rec) { op.record(rec, g.tensor(x), g.tensor(y), name); },
-       std::move(check));
+  add_op(name, "pano_upsample_w", {{x}, {{y}}},
+         [&g, op, x, y, name](Recording& rec) { op.record(rec, g.tensor(x), g.tensor(y), name); },
+         [p](const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+           ops::PanoUpsampleW::reference(p, in[0], out[0]);
+         });
 }
 
 void GraphBuilder::transen_layer(const std::string& prefix, Id x, int64_t L, int64_t d, int64_t heads, int64_t ffn) {
@@ -57,11 +53,7 @@ void GraphBuilder::transen_layer(const std::string& prefix, Id x, int64_t L, int
   w.attn.out_proj_bias = weight(prefix + ".self_attn.out_proj.bias");
   const Id scratch = graph_.add_tensor(prefix + ".scratch", {op.scratch_floats()});
   // The check runs the whole layer's reference (in place on x) on the PyTorch-layout weights.
-  NodeCheck check;
-  check.op = "transen_layer";
-  check.inputs = {x};
-  check.outputs = {{x}};
-  check.expected = [p, h = &host_, prefix](const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+  auto expected = [p, h = &host_, prefix](const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
     auto get = [&](const std::string& n) { return h->get(prefix + n).data; };
     ops::TransEnLayer::HostWeights hw;
     hw.norm1_weight = get(".norm1.weight");
@@ -80,23 +72,19 @@ void GraphBuilder::transen_layer(const std::string& prefix, Id x, int64_t L, int
     ops::TransEnLayer::reference(p, out[0], hw);
   };
   Graph& g = graph_;
-  node(prefix, {x, scratch}, [&g, op, w, x, scratch, prefix](Recording& rec) {
+  add_op(prefix, "transen_layer", {{x}, {{x}}, {scratch}}, [&g, op, w, x, scratch, prefix](Recording& rec) {
     op.record(rec, g.tensor(x), w, g.tensor(scratch), prefix);
-  }, std::move(check));
+  }, std::move(expected));
 }
 
 void GraphBuilder::mean_rows(const std::string& name, Id x, Id y, int64_t L, int64_t C) {
   ops::ReduceMean op(ctx_, {1, L, C});
-  NodeCheck check;
-  check.op = "reduce_mean";
-  check.inputs = {x};
-  check.outputs = {{y}};
-  check.expected = [p = op.params()](const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
-    ops::ReduceMean::reference(p, in[0], out[0]);
-  };
   Graph& g = graph_;
-  node(name, {x, y}, [&g, op, x, y, name](Recording& rec) { op.record(rec, g.tensor(x), g.tensor(y), name); },
-       std::move(check));
+  add_op(name, "reduce_mean", {{x}, {{y}}},
+         [&g, op, x, y, name](Recording& rec) { op.record(rec, g.tensor(x), g.tensor(y), name); },
+         [p = op.params()](const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+           ops::ReduceMean::reference(p, in[0], out[0]);
+         });
 }
 
 void GraphBuilder::linear_bn(const std::string& prefix, const std::string& bn_prefix, Id x, Id y, int64_t rows,
