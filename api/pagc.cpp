@@ -69,12 +69,14 @@ Engine::Engine(const EngineOptions& options) {
   co.validation = options.validation;
   co.quiet = options.quiet;
   co.limits_profile = options.limits_profile;
+  co.kernels = options.kernels;
   impl_ = std::make_unique<Impl>();
   impl_->ctx = std::make_unique<Context>(co);
 }
 Engine::~Engine() = default;
 const std::string& Engine::device_name() const { return impl_->ctx->caps().name; }
 bool Engine::validation_enabled() const { return impl_->ctx->validation_enabled(); }
+std::string Engine::kernels() const { return to_string(impl_->ctx->kernel_preference()); }
 
 Model::Model(Engine& engine, const std::string& path, const ModelLoadOptions& options) : impl_(std::make_unique<Impl>()) {
   impl_->options = options;

@@ -44,6 +44,10 @@ struct EngineOptions {
   // Clamp the device's limits to a profile ("vulkan-min", docs/PORTABILITY.md); empty:
   // $PAGC_DEVICE_LIMITS, "none": the driver's own limits.
   std::string limits_profile;
+  // Kernel family where an op has two: "fast-start" (rolled, shared pipelines: little compile)
+  // or "fast-run" (unrolled per layer shape); empty: $PAGC_KERNELS, else fast-start on CPU
+  // drivers and fast-run on GPUs (docs/PERFORMANCE.md has the trade-off measured).
+  std::string kernels;
 };
 
 class Engine {
@@ -55,6 +59,7 @@ class Engine {
 
   const std::string& device_name() const;  // the chosen device, as its driver names it
   bool validation_enabled() const;         // the Khronos validation layer is on
+  std::string kernels() const;             // the kernel family in use: "fast-run" or "fast-start"
 
  private:
   friend struct internal::Access;

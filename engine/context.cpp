@@ -118,6 +118,8 @@ DeviceCaps query_caps(VkPhysicalDevice pd) {
   c.subgroup_size = subgroup.subgroupSize;
   c.subgroup_arithmetic = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
                           (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+  c.subgroup_shuffle = (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+                       (subgroup.supportedOperations & VK_SUBGROUP_FEATURE_SHUFFLE_BIT);
 
   VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
   VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &m3};
@@ -194,6 +196,7 @@ Context::Context(const ContextOptions& options) {
   ensure_loader();
   const bool want_validation =
       options.validation < 0 ? env_flag("PAGC_VALIDATION", false) : options.validation == 1;
+  requested_kernel_preference(options.kernels, false);  // a bad name fails before any Vulkan work
   try {
     create_instance(want_validation);
     std::string selector = options.device;
@@ -201,6 +204,7 @@ Context::Context(const ContextOptions& options) {
       if (const char* e = std::getenv("PAGC_DEVICE")) selector = e;
     pick_device(selector, requested_limits_profile(options.limits_profile));
     fill_caps();
+    kernels_ = requested_kernel_preference(options.kernels, caps_.is_cpu_driver());
     create_device();
     load_pipeline_cache(options.cache_dir);
   } catch (...) {

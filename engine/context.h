@@ -12,6 +12,7 @@
 
 #include "engine/buffer.h"
 #include "engine/device_caps.h"
+#include "engine/kernel_preference.h"
 #include "engine/pipeline.h"
 
 namespace pagc {
@@ -28,6 +29,9 @@ struct ContextOptions {
   // Clamp the device's limits to a named profile (engine/limits_profile.h); empty =
   // $PAGC_DEVICE_LIMITS, "none" = as reported.
   std::string limits_profile;
+  // Kernel family where an op has two (engine/kernel_preference.h): "fast-run" or "fast-start";
+  // empty = $PAGC_KERNELS, else fast-start on CPU drivers and fast-run elsewhere.
+  std::string kernels;
 };
 
 // "device 'X' lacks Vulkan 1.1 (it has 1.0.0), a compute queue (it has none)": the message a
@@ -51,6 +55,7 @@ class Context {
   static std::vector<DeviceSummary> list_devices(const std::string& limits_profile = "");
 
   const DeviceCaps& caps() const { return caps_; }
+  KernelPreference kernel_preference() const { return kernels_; }
   VkInstance instance() const { return instance_; }
   VkPhysicalDevice physical_device() const { return physical_; }
   VkDevice device() const { return device_; }
@@ -104,6 +109,7 @@ class Context {
   VkPipelineCache cache_ = VK_NULL_HANDLE;
   VkPhysicalDeviceMemoryProperties mem_props_{};
   DeviceCaps caps_;
+  KernelPreference kernels_ = KernelPreference::FastRun;
   bool validation_ = false;
   bool cache_loaded_ = false;
   std::string cache_path_;

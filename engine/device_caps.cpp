@@ -62,7 +62,10 @@ std::string DeviceCaps::banner() const {
     << "." << VK_API_VERSION_PATCH(api_version);
   s << " | maxStorageBufferRange " << (max_storage_buffer_range >> 20) << " MiB";
   s << " | shared " << (max_compute_shared_memory >> 10) << " KiB";
-  s << " | subgroup " << subgroup_size << (subgroup_arithmetic ? " (arith)" : "");
+  s << " | subgroup " << subgroup_size;
+  if (subgroup_arithmetic || subgroup_shuffle)
+    s << " (" << (subgroup_arithmetic ? "arith" : "") << (subgroup_arithmetic && subgroup_shuffle ? ", " : "")
+      << (subgroup_shuffle ? "shuffle" : "") << ")";
   s << " | fp16 " << (fp16_arithmetic ? "yes" : "no") << " int8 " << (int8_arithmetic ? "yes" : "no")
     << " 16bit-storage " << (storage_16bit ? "yes" : "no");
   s << " | push-descriptors " << (push_descriptors ? "yes" : "no");
@@ -88,7 +91,8 @@ std::string DeviceCaps::limits_report() const {
   s << "maxComputeWorkGroupCount: " << max_workgroup_count[0] << " " << max_workgroup_count[1] << " "
     << max_workgroup_count[2] << "\n";
   s << "maxPushConstantsSize: " << max_push_constants_size << "\n";
-  s << "subgroupSize: " << subgroup_size << " (arithmetic " << yes(subgroup_arithmetic) << ")\n";
+  s << "subgroupSize: " << subgroup_size << " (arithmetic " << yes(subgroup_arithmetic) << ", shuffle "
+    << yes(subgroup_shuffle) << ")\n";
   s << "shaderFloat16: " << yes(fp16_arithmetic) << ", shaderInt8: " << yes(int8_arithmetic) << "\n";
   s << "storageBuffer16BitAccess: " << yes(storage_16bit) << ", storageBuffer8BitAccess: " << yes(storage_8bit)
     << "\n";

@@ -49,6 +49,7 @@ struct DeviceCaps {
   // Subgroups (never assumed by shaders; used to pick variants)
   uint32_t subgroup_size = 0;
   bool subgroup_arithmetic = false;
+  bool subgroup_shuffle = false;  // subgroupShuffle in compute shaders
 
   // Storage / arithmetic types
   bool fp16_arithmetic = false;

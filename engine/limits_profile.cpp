@@ -30,7 +30,7 @@ void vulkan_min(DeviceCaps& c) {
   clamp_down(c.max_push_constants_size, 128);
   clamp_up(c.min_storage_buffer_offset_alignment, 256);
   clamp_up(c.min_texel_buffer_offset_alignment, 256);
-  c.subgroup_arithmetic = false;
+  c.subgroup_arithmetic = c.subgroup_shuffle = false;
   c.fp16_arithmetic = c.int8_arithmetic = false;
   c.storage_16bit = c.storage_8bit = false;
   c.push_descriptors = false;

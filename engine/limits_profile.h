@@ -9,7 +9,7 @@
 //                maxComputeSharedMemorySize 16384, maxComputeWorkGroupInvocations 128,
 //                maxComputeWorkGroupSize 128×128×64, maxComputeWorkGroupCount 65535³,
 //                maxPushConstantsSize 128, min{Storage,Texel}BufferOffsetAlignment 256 (the
-//                largest a driver may require), no subgroup arithmetic, no 8/16-bit types,
+//                largest a driver may require), no subgroup arithmetic or shuffle, no 8/16-bit types,
 //                no push descriptors. Timestamps stay as reported (they choose no kernel).
 //
 // Selected by ContextOptions::limits_profile, else $PAGC_DEVICE_LIMITS; empty or "none": off.

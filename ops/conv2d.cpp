@@ -104,14 +104,37 @@ bool pix_vec(const Conv2d::Params& p, const Conv2dPlan& c, int64_t wo) {
   return p.Cout == 1 && p.ldc == 1 && p.c_offset == 0 && c.ns == 1 && c.r % 4 == 0 && wo % 4 == 0;
 }
 
+// Why the rolled kernel cannot take this dense conv here ("" = it can).
+std::string rolled_blocker(const Conv2d::Params& p, const DeviceCaps& caps) {
+  if (!caps.subgroup_shuffle) return "no subgroup shuffle";
+  if (caps.subgroup_size < 4 || caps.subgroup_size > 128) return "subgroup size outside [4, 128]";
+  if (p.Cin % 4 != 0 || p.ldi % 4 != 0 || p.in_offset % 4 != 0) return "Cin, ldi or in_offset % 4 != 0";
+  if (std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]) < std::max<uint32_t>(64, caps.subgroup_size))
+    return "workgroup limits";
+  return "";
+}
+
+bool vec_out_rolled(const Conv2d::Params& p) { return p.ldc % 4 == 0 && p.c_offset % 4 == 0 && p.Cout % 4 == 0; }
+
 }  // namespace
 
-Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps) {
+Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps, KernelPreference preference) {
   const Params p = normalised(params);
   const auto [ho, wo] = output_size(p);
   Conv2dPlan best;
   if (p.groups == p.Cin && p.Cin > 1) {
     best.kind = Conv2dPlan::Kind::Depthwise;
+    return best;
+  }
+  // A forced tiling (tests) is a request for the unrolled kernel.
+  const bool forced = p.force_ns || p.force_r || p.force_kyc || p.force_cc;
+  const bool want_rolled = p.kernel == Params::Kernel::Rolled ||
+                           (p.kernel == Params::Kernel::Auto && !forced && preference == KernelPreference::FastStart);
+  if (want_rolled && rolled_blocker(p, caps).empty()) {
+    best.rolled = best.texel = true;
+    best.kb = std::min<uint32_t>(8, caps.subgroup_size);
+    best.wg = std::max<uint32_t>(64, caps.subgroup_size);
+    best.ns = static_cast<uint32_t>(std::min<int64_t>(16, round_up(p.Cout, 4)));
     return best;
   }
   // Dense: search the plan space under the hardware limits, keep the cheapest estimate.
@@ -159,8 +182,19 @@ Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps) {
 Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params)) {
   const Params& p = params_;
   std::tie(ho_, wo_) = output_size(p);
-  plan_ = choose_plan(p, ctx.caps());
+  plan_ = choose_plan(p, ctx.caps(), ctx.kernel_preference());
   PipelineDesc desc;
+  if (plan_.rolled) {
+    desc.shader = ShaderId::conv2d_rolled;
+    desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage, BindKind::Storage};
+    desc.push_size = 19 * 4;
+    desc.constant(0, plan_.wg).constant(1, plan_.ns).constant(2, plan_.kb).constant(3, uint32_t(p.act));
+    desc.constant(4, p.bias ? 1u : 0u).constant(5, vec_out_rolled(p) ? 1u : 0u);
+    plan_.storage_reads = !ctx.caps().texel_binding_fits(4ull * p.Cout * p.kh * p.kw * p.Cin) ||
+                          !ctx.caps().texel_binding_fits(4ull * p.H * p.W * p.ldi);
+    pipeline_ = &ctx.pipeline(plan_.storage_reads ? with_storage_reads(desc) : desc);
+    return;
+  }
   desc.bindings = {BindKind::Storage, BindKind::UniformTexel, BindKind::Storage, BindKind::Storage};
   desc.push_size = 20;
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) {
@@ -195,6 +229,9 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
 
 std::string Conv2d::plan_str() const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return "depthwise";
+  if (plan_.rolled)
+    return std::string("dense rolled") + (plan_.storage_reads ? " storage-reads" : "") + " ns" +
+           std::to_string(plan_.ns) + " kb" + std::to_string(plan_.kb);
   return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (plan_.storage_reads ? " storage-reads" : "") +
          (pix_vec(params_, plan_, wo_) ? " pixvec" : "") +
          " ns" + std::to_string(plan_.ns) + " r" + std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) +
@@ -204,6 +241,7 @@ std::string Conv2d::plan_str() const {
 std::vector<int64_t> Conv2d::packed_weight_shape() const {
   const Params& p = params_;
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return {p.kh * p.kw, p.Cout};
+  if (plan_.rolled) return {p.Cout, p.kh * p.kw * p.Cin};
   return {plan_.chunks, round_up(p.Cout, plan_.ns), plan_.kyc * p.kw * round_up(plan_.cc, 4)};
 }
 
@@ -220,6 +258,14 @@ std::vector<float> Conv2d::pack_weights(const std::vector<float>& w) const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) {
     for (int64_t c = 0; c < p.Cout; ++c)
       for (int64_t t = 0; t < p.kh * p.kw; ++t) out[t * p.Cout + c] = w[c * p.kh * p.kw + t];
+    return out;
+  }
+  if (plan_.rolled) {
+    for (int64_t n = 0; n < p.Cout; ++n)
+      for (int64_t ky = 0; ky < p.kh; ++ky)
+        for (int64_t kx = 0; kx < p.kw; ++kx)
+          for (int64_t c = 0; c < p.Cin; ++c)
+            out[((n * p.kh + ky) * p.kw + kx) * p.Cin + c] = w[((n * p.Cin + c) * p.kh + ky) * p.kw + kx];
     return out;
   }
   const int64_t ccp = round_up(plan_.cc, 4), kcp = shape[2], cout_pad = shape[1];
@@ -275,6 +321,7 @@ void Conv2d::record(Recording& rec, const Tensor& x, const Tensor& packed_w, con
     rec.dispatch(d);
     return;
   }
+  if (plan_.rolled) return record_rolled(rec, x_r, w_r, b_r, y_r, stage);
 
   const int64_t cblocks = p.Cin / plan_.cc;
   const uint64_t lanes = static_cast<uint64_t>(ho_) * ((wo_ + plan_.r - 1) / plan_.r);
@@ -296,6 +343,28 @@ void Conv2d::record(Recording& rec, const Tensor& x, const Tensor& packed_w, con
     d.bytes = 4ull * (p.H * p.W * plan_.cc + cout_pad * kcp + ho_ * wo_ * p.Cout * (first ? 1 : 2));
     rec.dispatch(d);
   }
+}
+
+void Conv2d::record_rolled(Recording& rec, const BufferRange& x, const BufferRange& w, const BufferRange& b,
+                           const BufferRange& y, const std::string& stage) const {
+  const Params& p = params_;
+  const uint32_t push[19] = {uint32_t(p.H),         uint32_t(p.W),        uint32_t(p.ldi / 4), uint32_t(p.in_offset / 4),
+                             uint32_t(ho_),         uint32_t(wo_),        uint32_t(p.kh),      uint32_t(p.kw),
+                             uint32_t(p.sh),        uint32_t(p.sw),       uint32_t(p.ph),      uint32_t(p.pw),
+                             uint32_t(p.upsample),  uint32_t(p.Cin / 4),  uint32_t(p.Cout),    uint32_t(p.ldc),
+                             uint32_t(p.c_offset),  0u,
+                             (p.pad_h == Padding::Circular ? 1u : 0u) | (p.pad_w == Padding::Circular ? 2u : 0u)};
+  Dispatch d;
+  d.pipeline = pipeline_;
+  d.op = kOp;
+  d.stage = stage;
+  d.bindings = {{x, Access::Read}, {w, Access::Read}, {b, Access::Read}, {y, Access::Write}};
+  set_groups_xz(d, div_up(static_cast<uint64_t>(ho_) * wo_, plan_.wg));
+  d.groups[1] = div_up(p.Cout, plan_.ns);
+  d.push_constants(push);
+  d.flops = flops();
+  d.bytes = 4ull * (p.H * p.W * p.Cin + p.Cout * p.kh * p.kw * p.Cin + ho_ * wo_ * p.Cout);
+  rec.dispatch(d);
 }
 
 void Conv2d::reference(const Params& params, const std::vector<float>& x, const std::vector<float>& w,

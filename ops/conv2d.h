@@ -17,9 +17,16 @@
 // a single-channel map); other slices fall back to scalar stores, which lavapipe runs several
 // times slower. The plan (R, NS, chunking) comes from a cost model of lavapipe and can be forced
 // for tests. Real GPUs run the same kernel (correct, not tuned for them).
+//
+// The fast-start variant (conv2d_rolled.comp, under the fast-start kernel preference): the same
+// implicit GEMM with rolled loops over the kernel taps and input-channel blocks, the weights
+// handed to every lane by subgroupShuffle, and all sizes as push constants, so layers with the
+// same epilogue share one pipeline and no layer pays its own JIT. Needs subgroup shuffle and
+// Cin, ldi, in_offset % 4 == 0; one dispatch, no chunks.
 #include <vector>
 
 #include "engine/context.h"
+#include "engine/kernel_preference.h"
 #include "engine/recording.h"
 #include "engine/tensor.h"
 #include "ops/op_util.h"
@@ -31,6 +38,8 @@ enum class Padding : uint32_t { Zero = 0, Circular = 1 };
 struct Conv2dPlan {
   enum class Kind : uint32_t { Dense = 0, Depthwise = 1 };
   Kind kind = Kind::Dense;
+  bool rolled = false;  // Dense: conv2d_rolled.comp (ns channels per workgroup, K blocks of kb vec4s)
+  uint32_t kb = 8;
   bool texel = false;   // Dense: input read as vec4 texels
   bool storage_reads = false;  // Dense: a texel binding exceeds maxTexelBufferElements: the .storage build
   uint32_t wg = 64;     // invocations per workgroup
@@ -56,11 +65,16 @@ class Conv2d {
     int64_t ldc = 0, c_offset = 0;   // output pixel stride (0 = Cout) and channel offset
     // Plan overrides for tests (0 = the cost model's choice): see Conv2dPlan.
     uint32_t force_ns = 0, force_r = 0, force_kyc = 0, force_cc = 0;
+    // Dense kernel: Auto follows the context's kernel preference (a forced tiling above means
+    // the unrolled kernel); Rolled where the device and shape allow it (else the unrolled
+    // kernel); Unrolled never the rolled one.
+    enum class Kernel { Auto, Unrolled, Rolled } kernel = Kernel::Auto;
   };
 
   Conv2d(Context& ctx, const Params& params);
   // The plan the constructor would use on a device with these capabilities (validates params).
-  static Conv2dPlan choose_plan(const Params& params, const DeviceCaps& caps);
+  static Conv2dPlan choose_plan(const Params& params, const DeviceCaps& caps,
+                                KernelPreference preference = KernelPreference::FastRun);
 
   int64_t out_h() const { return ho_; }
   int64_t out_w() const { return wo_; }
@@ -70,7 +84,7 @@ class Conv2d {
 
   // Host repacking at load: PyTorch weight [Cout, Cin/groups, kh, kw] → the layout record()
   // reads, of shape packed_weight_shape(). Dense: [chunk][Cout padded to NS][kyc][kw][cc padded
-  // to 4], zeros in the padding. Depthwise: [kh·kw][C].
+  // to 4], zeros in the padding; rolled: [Cout][kh][kw][Cin]. Depthwise: [kh·kw][C].
   std::vector<float> pack_weights(const std::vector<float>& weight) const;
   std::vector<int64_t> packed_weight_shape() const;
 
@@ -88,6 +102,9 @@ class Conv2d {
                         const std::vector<float>* bias, std::vector<float>& y);
 
  private:
+  void record_rolled(Recording& rec, const BufferRange& x, const BufferRange& w, const BufferRange& b,
+                     const BufferRange& y, const std::string& stage) const;
+
   Params params_;
   int64_t ho_ = 0, wo_ = 0;
   Conv2dPlan plan_;

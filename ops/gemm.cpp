@@ -41,6 +41,19 @@ PipelineDesc broadcast_desc(const Gemm::Params& p, const GemmPlan& plan, uint32_
   return desc;
 }
 
+// gemm_rolled.comp: sizes, strides and offsets are push constants, so layers with the same
+// tiles and epilogue share the pipeline.
+PipelineDesc rolled_desc(const Gemm::Params& p, const GemmPlan& plan) {
+  PipelineDesc desc;
+  desc.shader = ShaderId::gemm_rolled;
+  desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage, BindKind::Storage,
+                   BindKind::Storage};
+  desc.push_size = 40;
+  desc.constant(0, plan.wg).constant(1, plan.ns).constant(2, plan.kb).constant(3, static_cast<uint32_t>(p.act));
+  desc.constant(4, p.bias).constant(5, p.residual).constant(6, plan.c_vec).constant(7, plan.r_vec);
+  return plan.storage_reads ? with_storage_reads(desc) : desc;
+}
+
 // The range from `r`'s start as a vec4 view (texel or storage buffer): rebased down to the
 // device's offset alignment for both (the shader adds the difference back), `bytes` long (0 =
 // just check). Invalid when the start is not 16-byte aligned.
@@ -69,7 +82,7 @@ Gemm::Gemm(Context& ctx, const Params& params, GemmVariant variant) : ctx_(&ctx)
   generic_desc_ = generic_desc(p, ShaderId::gemm);
 
   GemmLayout layout{p.M, p.N, p.K, p.lda, p.a_offset, p.ldc, p.c_offset, p.ldr, p.r_offset, p.residual};
-  plan_ = plan_gemm(ctx.caps(), layout, variant);
+  plan_ = plan_gemm(ctx.caps(), layout, variant, ctx.kernel_preference());
   switch (plan_.variant) {
     case GemmVariant::Broadcast: {
       auto desc = [&](uint32_t ns) {
@@ -80,6 +93,7 @@ Gemm::Gemm(Context& ctx, const Params& params, GemmVariant variant) : ctx_(&ctx)
       if (plan_.tail_ns) tail_pipeline_ = &ctx.pipeline(desc(plan_.tail_ns));
       break;
     }
+    case GemmVariant::Rolled: pipeline_ = &ctx.pipeline(rolled_desc(p, plan_)); break;
     case GemmVariant::Tiled: pipeline_ = &ctx.pipeline(generic_desc(p, ShaderId::gemm_tiled)); break;
     default: pipeline_ = &ctx.pipeline(generic_desc_); break;
   }
@@ -98,10 +112,13 @@ void Gemm::record(Recording& rec, const Tensor& a, const Tensor& w, const Tensor
   require(!p.residual || residual, "gemm", "residual tensor missing");
   if (p.residual) require_size(*residual, (p.M - 1) * p.ldr + p.r_offset + p.N, "gemm", "residual");
 
+  const bool vec4_views = texel_view(a.range, 0, ctx_->caps()).valid() && texel_view(w.range, 0, ctx_->caps()).valid();
   switch (plan_.variant) {
+    case GemmVariant::Rolled:
+      if (vec4_views) return record_rolled(rec, a, w, bias, residual, c, stage);
+      return record_simple(rec, ctx_->pipeline(generic_desc_), 64, 8, a, w, bias, residual, c, stage);
     case GemmVariant::Broadcast:
-      if (texel_view(a.range, 0, ctx_->caps()).valid() && texel_view(w.range, 0, ctx_->caps()).valid())
-        return record_broadcast(rec, a, w, bias, residual, c, stage);
+      if (vec4_views) return record_broadcast(rec, a, w, bias, residual, c, stage);
       // A view that is not 16-byte aligned cannot be a texel buffer: run the generic kernel.
       return record_simple(rec, ctx_->pipeline(generic_desc_), 64, 8, a, w, bias, residual, c, stage);
     case GemmVariant::Tiled: return record_simple(rec, *pipeline_, 64, 64, a, w, bias, residual, c, stage);
@@ -169,6 +186,42 @@ void Gemm::record_broadcast(Recording& rec, const Tensor& a, const Tensor& w, co
   };
   one(*pipeline_, 0, plan_.ns, plan_.slices);
   if (tail_pipeline_) one(*tail_pipeline_, plan_.ns * plan_.slices, plan_.tail_ns, 1);
+}
+
+void Gemm::record_rolled(Recording& rec, const Tensor& a, const Tensor& w, const Tensor* bias,
+                         const Tensor* residual, const Tensor& c, const std::string& stage) const {
+  const Params& p = params_;
+  const DeviceCaps& caps = ctx_->caps();
+  const uint64_t a_bytes = 4ull * ((p.M - 1) * p.lda + p.a_offset + p.K);
+  const BufferRange ta = texel_view(a.range, a_bytes, caps), tw = texel_view(w.range, w.bytes(), caps);
+  const BufferRange c_r = c.range;  // unused bindings point at C (declared as reads)
+  struct {
+    uint32_t M, N, K4, lda4, a_off4, w_off4, ldc, c_off, ldr, r_off;
+  } push{u32(p.M),
+         u32(p.N),
+         u32(p.K / 4),
+         u32(p.lda / 4),
+         static_cast<uint32_t>((a.range.offset - ta.offset) / 16 + p.a_offset / 4),
+         static_cast<uint32_t>((w.range.offset - tw.offset) / 16),
+         u32(p.ldc),
+         u32(p.c_offset),
+         u32(p.ldr),
+         u32(p.r_offset)};
+  Dispatch d;
+  d.pipeline = pipeline_;
+  d.bindings = {{ta, Access::Read},
+                {tw, Access::Read},
+                {p.bias ? bias->range.sub(0, bias->bytes()) : c_r, Access::Read},
+                {p.residual ? residual->range : c_r, Access::Read},
+                {c_r, Access::ReadWrite}};
+  set_groups_xz(d, div_up(p.M, plan_.wg));
+  d.groups[1] = plan_.n_groups;
+  d.push_constants(push);
+  d.op = "gemm";
+  d.stage = stage;
+  d.flops = flops();
+  d.bytes = 4ull * (p.M * p.K + p.N * p.K + p.M * p.N * (p.residual ? 2 : 1));
+  rec.dispatch(d);
 }
 
 void Gemm::reference(const Params& params, const std::vector<float>& a, const std::vector<float>& w,

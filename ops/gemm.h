@@ -6,7 +6,8 @@
 //
 // The kernel is chosen per device and shape when the op is built (ops/gemm_plan.h): a fully
 // unrolled shared-broadcast kernel on CPU drivers, a shared-memory tiled kernel on GPUs, and the
-// generic kernel for whatever those cannot take. $PAGC_GEMM=generic|fast|broadcast|tiled forces one.
+// generic kernel for whatever those cannot take; a rolled, fast-compiling CPU-driver kernel on
+// request. $PAGC_GEMM=generic|fast|broadcast|rolled|tiled forces one.
 #include <string>
 #include <vector>
 
@@ -40,7 +41,7 @@ class Gemm {
 
   uint64_t flops() const { return 2ull * params_.M * params_.N * params_.K; }
   const Params& params() const { return params_; }
-  // The kernel that runs (Generic, Broadcast or Tiled) and its tile sizes.
+  // The kernel that runs (Generic, Broadcast, Rolled or Tiled) and its tile sizes.
   GemmVariant variant() const { return plan_.variant; }
   const GemmPlan& plan() const { return plan_; }
 
@@ -52,6 +53,8 @@ class Gemm {
  private:
   void record_broadcast(Recording& rec, const Tensor& a, const Tensor& w, const Tensor* bias,
                         const Tensor* residual, const Tensor& c, const std::string& stage) const;
+  void record_rolled(Recording& rec, const Tensor& a, const Tensor& w, const Tensor* bias,
+                     const Tensor* residual, const Tensor& c, const std::string& stage) const;
   void record_simple(Recording& rec, const Pipeline& pipeline, uint32_t tile_m, uint32_t tile_n,
                      const Tensor& a, const Tensor& w, const Tensor* bias, const Tensor* residual,
                      const Tensor& c, const std::string& stage) const;

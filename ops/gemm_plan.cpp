@@ -35,6 +35,18 @@ std::string broadcast_blocker(const DeviceCaps& caps, const GemmLayout& l) {
   return "";
 }
 
+// Why the rolled kernel cannot take this shape ("" = it can).
+std::string rolled_blocker(const DeviceCaps& caps, const GemmLayout& l) {
+  if (!caps.subgroup_shuffle) return "no subgroup shuffle in compute shaders";
+  if (caps.subgroup_size < 4 || caps.subgroup_size > 128) return "subgroup size outside [4, 128]";
+  if (!is4(l.K)) return "K % 4 != 0";
+  if (!is4(l.lda) || !is4(l.a_offset)) return "lda or a_offset % 4 != 0";
+  const uint32_t wg = std::max<uint32_t>(64, caps.subgroup_size);
+  if (std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]) < wg)
+    return "maxComputeWorkGroupInvocations or maxComputeWorkGroupSize.x < " + std::to_string(wg);
+  return "";
+}
+
 std::string tiled_blocker(const DeviceCaps& caps) {
   if (caps.max_workgroup_invocations < kTiledInvocations) return "maxComputeWorkGroupInvocations < 256";
   if (caps.max_workgroup_size[0] < kTiledInvocations) return "maxComputeWorkGroupSize.x < 256";
@@ -42,7 +54,7 @@ std::string tiled_blocker(const DeviceCaps& caps) {
   return "";
 }
 
-void apply_tune(GemmPlan& plan) {
+void apply_tune(GemmPlan& plan, bool rolled = false) {
   const char* env = std::getenv("PAGC_GEMM_TUNE");
   if (!env || !*env) return;
   std::stringstream s(env);
@@ -56,7 +68,10 @@ void apply_tune(GemmPlan& plan) {
     else if (key == "nc") plan.nc = v;
     else if (key == "wg") plan.wg = v;
     else if (key == "order") plan.order = v;
-    else throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: unknown key '" + key + "' (ns, nc, wg, order)");
+    else if (key == "kb" && rolled) plan.kb = v;
+    else if (!rolled || (key != "nc" && key != "order"))
+      throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: unknown key '" + key + "' (" +
+                                                  (rolled ? "ns, kb, wg" : "ns, nc, wg, order") + ")");
   }
 }
 
@@ -101,6 +116,35 @@ void size_broadcast(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan)
   plan.r_vec = l.residual && aligned_slices && is4(l.ldr) && is4(l.r_offset);
 }
 
+// A or W exceeds one texel binding. A texel view may start up to one alignment unit before
+// the data (Gemm rebases it).
+bool needs_storage_reads(const DeviceCaps& caps, const GemmLayout& l) {
+  const uint64_t a_bytes = 4ull * static_cast<uint64_t>((l.M - 1) * l.lda + l.a_offset + l.K);
+  const uint64_t w_bytes = 4ull * static_cast<uint64_t>(l.N * l.K);
+  return !caps.texel_binding_fits(std::max(a_bytes, w_bytes) + caps.read_binding_alignment());
+}
+
+// Tiles of the rolled kernel: NS columns per workgroup (accumulators per lane), K blocks of
+// KB = min(8, subgroup size) vec4s (8 = lavapipe's subgroup, where it was measured).
+void size_rolled(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan) {
+  plan.ns = 16;
+  plan.kb = std::min<uint32_t>(8, caps.subgroup_size);
+  plan.wg = std::max<uint32_t>(64, caps.subgroup_size);
+  apply_tune(plan, true);
+  if (plan.ns < 4 || plan.ns > 64 || plan.ns % 4 != 0)
+    throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: ns must be a multiple of 4 in [4, 64] for the rolled kernel");
+  if (plan.kb < 1 || plan.kb > caps.subgroup_size)
+    throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: kb must be in [1, the subgroup size " +
+                                                std::to_string(caps.subgroup_size) + "]");
+  if (plan.wg % caps.subgroup_size != 0 || plan.wg > std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]))
+    throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: wg must be a multiple of the subgroup size within "
+                                            "maxComputeWorkGroupInvocations");
+  if (l.N < plan.ns) plan.ns = static_cast<uint32_t>((l.N + 3) & ~int64_t(3));
+  plan.n_groups = static_cast<uint32_t>((l.N + plan.ns - 1) / plan.ns);
+  plan.c_vec = is4(l.ldc) && is4(l.c_offset);
+  plan.r_vec = l.residual && is4(l.ldr) && is4(l.r_offset);
+}
+
 }  // namespace
 
 const char* to_string(GemmVariant v) {
@@ -109,6 +153,7 @@ const char* to_string(GemmVariant v) {
     case GemmVariant::Generic: return "generic";
     case GemmVariant::Fast: return "fast";
     case GemmVariant::Broadcast: return "broadcast";
+    case GemmVariant::Rolled: return "rolled";
     case GemmVariant::Tiled: return "tiled";
   }
   return "?";
@@ -116,19 +161,28 @@ const char* to_string(GemmVariant v) {
 
 GemmVariant parse_gemm_variant(const std::string& name) {
   for (GemmVariant v : {GemmVariant::Auto, GemmVariant::Generic, GemmVariant::Fast, GemmVariant::Broadcast,
-                        GemmVariant::Tiled})
+                        GemmVariant::Rolled, GemmVariant::Tiled})
     if (name == to_string(v)) return v;
   throw Error(ErrorKind::InvalidArgument,
-              "unknown GEMM variant '" + name + "' (expected auto, generic, fast, broadcast or tiled)");
+              "unknown GEMM variant '" + name + "' (expected auto, generic, fast, broadcast, rolled or tiled)");
 }
 
-GemmPlan plan_gemm(const DeviceCaps& caps, const GemmLayout& l, GemmVariant requested) {
+GemmPlan plan_gemm(const DeviceCaps& caps, const GemmLayout& l, GemmVariant requested, KernelPreference preference) {
   GemmVariant want = requested;
   if (want == GemmVariant::Auto) {
     const char* env = std::getenv("PAGC_GEMM");
     if (env && *env) want = parse_gemm_variant(env);
   }
   const bool heuristics = want == GemmVariant::Auto;
+  // Fast start: the rolled kernel wherever it fits (its pipelines are shared across shapes, so
+  // even small layers cost no compile of their own), also for a request of the device's fast
+  // kernel (multi_head_attention); else the usual choice.
+  if ((heuristics || requested == GemmVariant::Fast) && preference == KernelPreference::FastStart &&
+      rolled_blocker(caps, l).empty()) {
+    GemmPlan plan = plan_gemm(caps, l, GemmVariant::Rolled);
+    plan.why = "fast start";
+    return plan;
+  }
   if (want == GemmVariant::Auto || want == GemmVariant::Fast)
     want = caps.is_cpu_driver() ? GemmVariant::Broadcast : GemmVariant::Tiled;
 
@@ -148,11 +202,20 @@ GemmPlan plan_gemm(const DeviceCaps& caps, const GemmLayout& l, GemmVariant requ
     }
     plan.variant = GemmVariant::Broadcast;
     size_broadcast(caps, l, plan);
-    // A texel view may start up to one alignment unit before the data (Gemm rebases it).
-    const uint64_t a_bytes = 4ull * static_cast<uint64_t>((l.M - 1) * l.lda + l.a_offset + l.K);
-    const uint64_t w_bytes = 4ull * static_cast<uint64_t>(l.N * l.K);
-    plan.storage_reads = !caps.texel_binding_fits(std::max(a_bytes, w_bytes) + caps.read_binding_alignment());
+    plan.storage_reads = needs_storage_reads(caps, l);
     plan.why = heuristics ? "cpu driver" : "requested";
+    return plan;
+  }
+  if (want == GemmVariant::Rolled) {
+    const std::string blocker = rolled_blocker(caps, l);
+    if (!blocker.empty()) {
+      plan.why = "rolled: " + blocker;
+      return plan;
+    }
+    plan.variant = GemmVariant::Rolled;
+    size_rolled(caps, l, plan);
+    plan.storage_reads = needs_storage_reads(caps, l);
+    plan.why = "requested";
     return plan;
   }
   std::string blocker = tiled_blocker(caps);

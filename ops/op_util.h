@@ -34,6 +34,16 @@ inline void set_groups_1d(Dispatch& d, uint64_t groups) {
   d.groups[2] = 1;
 }
 
+// `groups` workgroups along x, continued along z past 65,535 (the spec's minimum
+// maxComputeWorkGroupCount, valid everywhere); y is left to the caller. The shader's linear
+// index is gl_WorkGroupID.x + gl_NumWorkGroups.x · gl_WorkGroupID.z.
+inline void set_groups_xz(Dispatch& d, uint64_t groups) {
+  if (groups == 0) groups = 1;
+  const uint64_t x = groups < 65535 ? groups : 65535;
+  d.groups[0] = static_cast<uint32_t>(x);
+  d.groups[2] = static_cast<uint32_t>((groups + x - 1) / x);
+}
+
 enum class Activation : uint32_t { None = 0, Relu = 1, Gelu = 2, Sigmoid = 3 };
 
 const char* to_string(Activation a);

@@ -61,6 +61,15 @@ foreach(SRC ${TEST_SOURCES})
     set_tests_properties(${NAME}@vulkan-min PROPERTIES LABELS "portability;vulkan-min" TIMEOUT 1800
       ENVIRONMENT "${PAGC_TEST_ENV};PAGC_DEVICE_LIMITS=vulkan-min;PAGC_EXPECT_DEVICE=llvmpipe")
   endif()
+  # A file with a line `// pagc-fast-run: <why>` also runs as `<name>@fast-run` with
+  # PAGC_KERNELS=fast-run: lavapipe's default is the fast-start kernels, so whole networks on the
+  # unrolled ones are run here (the op tests request every variant themselves).
+  file(STRINGS ${SRC} FAST_RUN REGEX "^// pagc-fast-run: ")
+  if(FAST_RUN AND TEST ${NAME})
+    add_test(NAME ${NAME}@fast-run COMMAND ${NAME} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${NAME}@fast-run PROPERTIES LABELS "fast-run" TIMEOUT 1800
+      ENVIRONMENT "${PAGC_TEST_ENV};PAGC_KERNELS=fast-run")
+  endif()
 endforeach()
 
 # The training code's Python tests (tools/train/tests/test_*.py), one CTest entry each

@@ -165,8 +165,14 @@ std::vector<Named> model_cases() {
 
 class ConvModel : public testing::TestWithParam<Named> {};
 
+// ConvModel: the unrolled kernel (the plan search, forced tilings); ConvRolled below: the rolled one.
+Conv2d::Params unrolled(Conv2d::Params p) {
+  p.kernel = Conv2d::Params::Kernel::Unrolled;
+  return p;
+}
+
 TEST_P(ConvModel, RandomMatchesReference) {
-  const Conv2d::Params& p = GetParam().p;
+  const Conv2d::Params p = unrolled(GetParam().p);
   Result r = run(p, random_conv_data(p, 17));
   // fp32 accumulation over Cin·kh·kw terms against double: relative L2 ≤ 1e-5.
   EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5))))
@@ -176,7 +182,7 @@ TEST_P(ConvModel, RandomMatchesReference) {
 TEST_P(ConvModel, SmallIntegersAreExact) {
   // Integer data: every partial sum is an exactly representable integer, so the result must equal
   // the reference bit for bit whatever the summation order (GELU is not exact, so it is dropped).
-  Conv2d::Params p = GetParam().p;
+  Conv2d::Params p = unrolled(GetParam().p);
   if (p.act == Activation::Gelu) p.act = Activation::None;
   Result r = run(p, int_data(p, 23));
   EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::max_abs(0))))
@@ -184,6 +190,46 @@ TEST_P(ConvModel, SmallIntegersAreExact) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ConvModel, testing::ValuesIn(model_cases()),
+                         [](const testing::TestParamInfo<Named>& i) { return i.param.name; });
+
+// The same convs on the fast-start kernel (conv2d_rolled.comp). It runs where the device has
+// subgroup shuffle and the input is vec4-aligned (Cin, ldi, in_offset % 4 == 0), dense only;
+// elsewhere the unrolled kernel runs, and the test says so.
+class ConvRolled : public testing::TestWithParam<Named> {
+ protected:
+  static Conv2d::Params rolled(Conv2d::Params p) {
+    p.kernel = Conv2d::Params::Kernel::Rolled;
+    return p;
+  }
+  static bool expect_rolled(const Conv2d::Params& p) {
+    const int64_t ldi = p.ldi ? p.ldi : p.Cin;
+    return test::context().caps().subgroup_shuffle && p.groups == 1 && p.Cin % 4 == 0 && ldi % 4 == 0 &&
+           p.in_offset % 4 == 0;
+  }
+  static void check_plan(const Conv2d::Params& p, const Result& r) {
+    EXPECT_EQ(r.plan.find("rolled") != std::string::npos, expect_rolled(p)) << describe(p) << " plan " << r.plan;
+    if (!expect_rolled(p)) std::printf("[conv2d] %s: not rolled here (plan %s)\n", describe(p).c_str(), r.plan.c_str());
+  }
+};
+
+TEST_P(ConvRolled, RandomMatchesReference) {
+  const Conv2d::Params p = rolled(GetParam().p);
+  Result r = run(p, random_conv_data(p, 17));
+  check_plan(p, r);
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5))))
+      << describe(p) << " plan " << r.plan;
+}
+
+TEST_P(ConvRolled, SmallIntegersAreExact) {
+  Conv2d::Params p = rolled(GetParam().p);
+  if (p.act == Activation::Gelu) p.act = Activation::None;
+  Result r = run(p, int_data(p, 23));
+  check_plan(p, r);
+  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::max_abs(0))))
+      << describe(p) << " plan " << r.plan;
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, ConvRolled, testing::ValuesIn(model_cases()),
                          [](const testing::TestParamInfo<Named>& i) { return i.param.name; });
 
 namespace {
@@ -231,13 +277,16 @@ TEST(Conv2d, OneHotTapsFollowThePaddingRules) {
       for (int64_t kx = 0; kx < p.kw; ++kx) {
         d.w.assign(p.Cout * cpg * p.kh * p.kw, 0.0f);
         for (int64_t o = 0; o < p.Cout; ++o) d.w[((o * cpg + (p.groups == 1 ? o : 0)) * p.kh + ky) * p.kw + kx] = 1.0f;
-        Conv2d::Params q = p;
-        q.bias = false;
-        Result r = run(q, d);
-        Conv2d op(test::context(), q);
-        const auto expect = one_hot_expect(q, op.out_h(), op.out_w(), d.x, ky, kx);
-        EXPECT_EQ(r.out, expect) << n.name << " tap " << ky << "," << kx << " plan " << r.plan;
-        EXPECT_EQ(r.ref, expect) << n.name << " reference, tap " << ky << "," << kx;
+        for (auto kernel : {Conv2d::Params::Kernel::Unrolled, Conv2d::Params::Kernel::Rolled}) {
+          Conv2d::Params q = p;
+          q.bias = false;
+          q.kernel = kernel;
+          Result r = run(q, d);
+          Conv2d op(test::context(), q);
+          const auto expect = one_hot_expect(q, op.out_h(), op.out_w(), d.x, ky, kx);
+          EXPECT_EQ(r.out, expect) << n.name << " tap " << ky << "," << kx << " plan " << r.plan;
+          EXPECT_EQ(r.ref, expect) << n.name << " reference, tap " << ky << "," << kx;
+        }
       }
   }
 }
@@ -258,19 +307,24 @@ TEST(Conv2d, PanoFormerOutputSizes) {
   EXPECT_EQ(c.out_w(), 256);
   EXPECT_EQ(c.plan().kind, ops::Conv2dPlan::Kind::Depthwise);
   EXPECT_EQ(in.flops(), 2ull * 256 * 512 * 32 * 3 * 9);
-  // Single-channel outputs are stored 4 pixels per vec4.
+  // The unrolled kernel stores single-channel outputs 4 pixels per vec4.
   Conv2d::Params out = conv(256, 512, 64, 1, 3, 1, 1, Z, Z);
   out.upsample = 2;
+  out.kernel = Conv2d::Params::Kernel::Unrolled;
   EXPECT_NE(Conv2d(ctx, out).plan_str().find("pixvec"), std::string::npos);
 }
 
 TEST(Conv2d, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   // 1×1 conv over 4,194,340 pixels, one pixel per invocation: 65,537 workgroups of 64.
+  // Both kernels: the unrolled one over x and y, the rolled one over x and z.
   Conv2d::Params p = conv(1, 65535 * 64 + 100, 4, 4, 1, 1, 0, Z, Z, Activation::Relu);
   p.force_r = 1;
   p.force_ns = 4;
-  Result r = run(p, random_conv_data(p, 3));
-  EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5)))) << r.plan;
+  for (auto kernel : {Conv2d::Params::Kernel::Unrolled, Conv2d::Params::Kernel::Rolled}) {
+    p.kernel = kernel;
+    Result r = run(p, random_conv_data(p, 3));
+    EXPECT_TRUE(test::passes(test::compare(r.out, r.ref, test::Tolerance::rel_l2(1e-5)))) << r.plan;
+  }
 }
 
 // The dense kernels read the packed weights (and, in the texel build, the input) as vec4s:

@@ -143,6 +143,7 @@ std::vector<VariantCase> variant_cases() {
     v.push_back(c);
   }
   v.push_back(vc("K1024", 70, 24, 1024));  // 8-column slices
+  v.push_back(vc("K100_PartialKBlock", 150, 36, 100));  // rolled: 3 blocks of 8 vec4s + 1
   {
     auto c = vc("K2048_NoBias", 40, 8, 2048);  // 4-column slices
     c.bias = false;
@@ -227,7 +228,8 @@ TEST_P(GemmVariants, MatchesEigen) {
   GemmVariant expect = variant;
   if (plan.variant != variant) {
     const bool limit = plan.why.find("maxCompute") != std::string::npos ||
-                       plan.why.find("shared memory") != std::string::npos;
+                       plan.why.find("shared memory") != std::string::npos ||
+                       plan.why.find("subgroup") != std::string::npos;
     EXPECT_TRUE(limit) << "fell back for a reason that is no device limit: " << plan.why;
     std::printf("[gemm] %s on %s: %s, so generic runs\n", k.name, ops::to_string(variant), plan.why.c_str());
     expect = GemmVariant::Generic;
@@ -237,7 +239,7 @@ TEST_P(GemmVariants, MatchesEigen) {
 
 INSTANTIATE_TEST_SUITE_P(All, GemmVariants,
                          testing::Combine(testing::Values(GemmVariant::Generic, GemmVariant::Broadcast,
-                                                          GemmVariant::Tiled),
+                                                          GemmVariant::Rolled, GemmVariant::Tiled),
                                           testing::ValuesIn(variant_cases())),
                          [](const testing::TestParamInfo<VariantParam>& info) {
                            return std::string(ops::to_string(std::get<0>(info.param))) + "_" +
@@ -376,6 +378,44 @@ TEST(GemmPlan, FallsBackToGenericWithAReason) {
   EXPECT_EQ(plan.variant, GemmVariant::Generic);
   EXPECT_NE(plan.why.find("FLOP"), std::string::npos) << plan.why;
   EXPECT_EQ(ops::plan_gemm(cpu, layout(2048, 32, 32), GemmVariant::Fast).variant, GemmVariant::Broadcast);
+}
+
+// The rolled kernel: K blocks of min(8, subgroup size) vec4s, workgroups a multiple of the
+// subgroup, one ragged workgroup along N; without subgroup shuffle (PAGC_DEVICE_LIMITS=vulkan-min)
+// it is unavailable and generic runs, saying why.
+TEST(GemmPlan, RolledFollowsTheSubgroup) {
+  ScopedEnv clear("PAGC_GEMM", "");
+  DeviceCaps cpu = synthetic_caps(VK_PHYSICAL_DEVICE_TYPE_CPU);
+  cpu.subgroup_size = 8;
+  cpu.subgroup_shuffle = true;
+  auto plan = ops::plan_gemm(cpu, layout(4096, 70, 100), GemmVariant::Rolled);
+  ASSERT_EQ(plan.variant, GemmVariant::Rolled) << plan.why;
+  EXPECT_EQ(plan.kb, 8u);
+  EXPECT_EQ(plan.ns, 16u);
+  EXPECT_EQ(plan.n_groups, 5u);  // 4 × 16 + 6
+  EXPECT_EQ(plan.wg % 8, 0u);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 6, 32), GemmVariant::Rolled).ns, 8u);  // N rounded up to 4
+  cpu.subgroup_size = 4;  // SwiftShader
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Rolled).kb, 4u);
+  cpu.subgroup_size = 64;
+  plan = ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Rolled);
+  EXPECT_EQ(plan.kb, 8u);
+  EXPECT_EQ(plan.wg, 64u);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 30), GemmVariant::Rolled).variant, GemmVariant::Generic);
+  cpu.subgroup_shuffle = false;
+  plan = ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Rolled);
+  EXPECT_EQ(plan.variant, GemmVariant::Generic);
+  EXPECT_NE(plan.why.find("shuffle"), std::string::npos) << plan.why;
+  // The unrolled kernel is faster warm, so it stays the default; the fast-start preference takes
+  // the rolled one for every shape it fits, small ones and requests of the fast kernel included.
+  cpu.subgroup_shuffle = true;
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 256, 256), GemmVariant::Auto).variant, GemmVariant::Broadcast);
+  const auto start = KernelPreference::FastStart;
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 256, 256), GemmVariant::Auto, start).variant, GemmVariant::Rolled);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Auto, start).variant, GemmVariant::Rolled);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(7, 64, 32), GemmVariant::Fast, start).variant, GemmVariant::Rolled);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 32), GemmVariant::Broadcast, start).variant, GemmVariant::Broadcast);
+  EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 64, 30), GemmVariant::Auto, start).variant, GemmVariant::Generic);
 }
 
 TEST(GemmPlan, GpuTakesTiled) {

@@ -3,6 +3,7 @@
 // tiny: every stage in full, weights from the file. small: seeded weights regenerated here
 // (digest checked), the two finest levels as 8×8-pooled fingerprints.
 // pagc-portability: the tiny and small official-module goldens, on every device configuration
+// pagc-fast-run: the whole network also on the unrolled (fast-run) kernels lavapipe no longer defaults to
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 // GEMM at PAGCNet's shapes for a 512×1024 input (M = tokens, N = out, K = in), each with the
-// generic kernel (the baseline) and the device's fast kernel, back to back.
+// generic kernel (the baseline), the device's fast kernel and the rolled kernel, back to back.
 #include "ops/gemm.h"
 #include "tools/bench/bench_registry.h"
 
@@ -14,6 +14,8 @@ struct Shape {
 
 std::string plan_text(const ops::Gemm& op) {
   const ops::GemmPlan& p = op.plan();
+  if (p.variant == ops::GemmVariant::Rolled)
+    return "rolled ns" + std::to_string(p.ns) + " kb" + std::to_string(p.kb) + " wg" + std::to_string(p.wg);
   if (p.variant != ops::GemmVariant::Broadcast) return ops::to_string(p.variant);
   std::string s = "broadcast ns" + std::to_string(p.ns) + " nc" + std::to_string(p.nc) + " wg" +
                   std::to_string(p.wg) + " o" + std::to_string(p.order);
@@ -46,7 +48,7 @@ const Registrar cases([](Registry& r) {
       {256, 3072, 1024, A::None, false},
   };
   for (const Shape& s : shapes)
-    for (ops::GemmVariant v : {ops::GemmVariant::Generic, ops::GemmVariant::Fast})
+    for (ops::GemmVariant v : {ops::GemmVariant::Generic, ops::GemmVariant::Fast, ops::GemmVariant::Rolled})
       r.add(std::string("gemm/") + ops::to_string(v), dims_str({s.M, s.N, s.K}), [s, v](Bench& b) {
         ops::Gemm::Params p;
         p.M = s.M;

@@ -23,8 +23,13 @@ void add_mode_option(CLI::App& sub, std::string& mode) {
       ->capture_default_str();
 }
 
-void add_device_option(CLI::App& sub, std::string& device) {
-  sub.add_option("--device", device, "Vulkan device index or name substring (default: $PAGC_DEVICE, else the best)");
+void add_device_option(CLI::App& sub, DeviceFlags& flags) {
+  sub.add_option("--device", flags.device, "Vulkan device index or name substring (default: $PAGC_DEVICE, else the best)");
+  sub.add_option("--kernels", flags.kernels,
+                 "kernel family where an op has two: 'fast-start' (rolled loops, a few shared pipelines: seconds "
+                 "of compile instead of minutes on CPU drivers) or 'fast-run' (unrolled per layer shape: faster "
+                 "once compiled); default $PAGC_KERNELS, else fast-start on CPU drivers, fast-run on GPUs")
+      ->check(CLI::IsMember({"fast-run", "fast-start"}));
 }
 
 void add_corner_threshold_option(CLI::App& sub, double& threshold) {
@@ -172,10 +177,11 @@ void write_output(const std::function<void()>& writer) {
   }
 }
 
-std::unique_ptr<Engine> open_engine(const std::string& device) {
+std::unique_ptr<Engine> open_engine(const DeviceFlags& flags) {
   try {
     EngineOptions o;
-    o.device = device;
+    o.device = flags.device;
+    o.kernels = flags.kernels;
     return std::make_unique<Engine>(o);
   } catch (const Error& e) {
     throw CliError(kDevice, e.what());

@@ -31,7 +31,12 @@ Command add_align_command(CLI::App& app);
 
 // `--mode raw|manhattan` and `--device N` as every model command declares them.
 void add_mode_option(CLI::App& sub, std::string& mode);
-void add_device_option(CLI::App& sub, std::string& device);
+// The device and the kernel family (--kernels), as every command that opens the device declares them.
+struct DeviceFlags {
+  std::string device;
+  std::string kernels;  // "fast-run", "fast-start", or empty: the engine's default
+};
+void add_device_option(CLI::App& sub, DeviceFlags& flags);
 // `--corner-threshold P`: the layout decoder's corner-peak threshold (HorizonNet's --min_v). NaN
 // (the default) keeps HorizonNet's 0.05 (ModelLoadOptions::corner_threshold).
 void add_corner_threshold_option(CLI::App& sub, double& threshold);
@@ -69,7 +74,7 @@ void prepare_output_dir(const std::string& dir);
 void write_output(const std::function<void()>& writer);
 
 // The device (CliError(kDevice) on any failure, including a --device that matches nothing).
-std::unique_ptr<Engine> open_engine(const std::string& device);
+std::unique_ptr<Engine> open_engine(const DeviceFlags& flags);
 // The model (file checked first; kBadInput for a bad file, kDevice for device-side failures).
 std::unique_ptr<Model> open_model(Engine& engine, const std::string& path, const ModelLoadOptions& options);
 

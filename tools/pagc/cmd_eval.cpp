@@ -31,7 +31,7 @@ struct EvalOptions {
   std::string layout_shape = "general";
   std::string layout_yaw = "none";
   double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
-  std::string device;
+  DeviceFlags devices;
   double depth_scale = 1000.0;
   double min_depth = 0.0, max_depth = 10.0;
   bool force_resize = false;
@@ -223,7 +223,7 @@ int run_eval(const EvalOptions& o) {
   const auto entries = read_eval_list(o.list, o.root);
   const fs::path csv_dir = fs::path(o.csv).parent_path();
   prepare_output_dir(csv_dir.empty() ? std::string(".") : csv_dir.string());
-  auto engine = open_engine(o.device);
+  auto engine = open_engine(o.devices);
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_option(o.corner_threshold);
@@ -287,7 +287,7 @@ Command add_eval_command(CLI::App& app) {
   add_layout_shape_option(*sub, o->layout_shape);
   add_layout_yaw_option(*sub, o->layout_yaw);
   add_fusion_weight_max_option(*sub, o->fusion_weight_max);
-  add_device_option(*sub, o->device);
+  add_device_option(*sub, o->devices);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1");
   sub->add_flag("--progress", o->progress, "show the progress bar also when stderr is not a terminal");
   sub->footer(

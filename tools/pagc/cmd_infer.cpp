@@ -27,7 +27,7 @@ struct InferOptions {
   std::string layout_shape = "general";
   std::string layout_yaw = "none";
   double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
-  std::string device;
+  DeviceFlags devices;
   bool progress = false;
   std::string output_size = "original";  // "original" | "model": photo.original_size
   PhotoOptions photo;
@@ -76,7 +76,7 @@ int run_infer(InferOptions o) {
                            "stretched image has no true vertical)");
   require_readable_file(o.model, "model");
   prepare_output_dir(o.plan.directory);
-  auto engine = open_engine(o.device);
+  auto engine = open_engine(o.devices);
   ModelLoadOptions mo;
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_option(o.corner_threshold);
@@ -135,7 +135,7 @@ Command add_infer_command(CLI::App& app) {
   add_layout_shape_option(*sub, o->layout_shape);
   add_layout_yaw_option(*sub, o->layout_yaw);
   add_fusion_weight_max_option(*sub, o->fusion_weight_max);
-  add_device_option(*sub, o->device);
+  add_device_option(*sub, o->devices);
   sub->add_flag("--force-resize", o->photo.force_resize, "accept images that are not 2:1 (stretched to the input)");
   sub->add_option("--output-size", o->output_size,
                   "grid of the per-pixel files: 'original' (the image's size; depth upsampled edge-aware, guided by "

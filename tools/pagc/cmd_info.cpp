@@ -11,7 +11,7 @@ namespace {
 
 struct InfoOptions {
   std::string model;
-  std::string device;
+  DeviceFlags devices;
   std::string mode = "raw";
   bool peaks = false;
   bool remeasure = false;
@@ -79,7 +79,7 @@ int run_info(const InfoOptions& o) {
     std::printf("  [%u] %s\n", d.index, d.caps.banner().c_str());
     print_device(d.caps);
   }
-  auto engine = open_engine(o.device);
+  auto engine = open_engine(o.devices);
   const DeviceCaps& sel = internal::device_caps(*engine);
   int index = -1;
   for (const auto& d : devices)
@@ -87,7 +87,7 @@ int run_info(const InfoOptions& o) {
       index = static_cast<int>(d.index);
       break;
     }
-  std::printf("selected: [%d] %s\n", index, sel.name.c_str());
+  std::printf("selected: [%d] %s; kernels %s\n", index, sel.name.c_str(), engine->kernels().c_str());
   if (o.peaks) print_device_peaks(internal::context(*engine), o.remeasure);
   if (o.model.empty()) return kOk;
 
@@ -126,7 +126,7 @@ Command add_info_command(CLI::App& app) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* sub = app.add_subcommand("info", "list Vulkan devices and their capabilities; describe a model");
   sub->add_option("MODEL", o->model, "a PAGCNet .safetensors file: decoders, parameters, FLOPs, device memory");
-  add_device_option(*sub, o->device);
+  add_device_option(*sub, o->devices);
   add_mode_option(*sub, o->mode);
   sub->add_flag("--peaks", o->peaks, "measure the device's peaks (arithmetic, bandwidth, dispatch cost; cached)");
   sub->add_flag("--remeasure", o->remeasure, "with --peaks: ignore the cached peaks and measure again");

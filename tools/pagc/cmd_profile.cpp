@@ -31,7 +31,7 @@ struct ProfileOptions {
   std::vector<std::string> compare;
   std::string from;
   std::string mode = "raw";
-  std::string device;
+  DeviceFlags devices;
   int runs = 5;
   int warmup = 1;
   int top = 25;
@@ -131,7 +131,7 @@ int run_profile(const ProfileOptions& o) {
   }
   for (const std::string* out : {&o.trace, &o.json, &o.svg})
     if (!out->empty()) prepare_output_dir(parent_or_dot(*out));
-  auto engine = open_engine(o.device);
+  auto engine = open_engine(o.devices);
   const DeviceCaps& caps = internal::device_caps(*engine);
   if (!caps.timestamps)
     throw CliError(kDevice, "device '" + caps.name + "' has no compute-queue timestamps; pagc profile needs them");
@@ -335,7 +335,7 @@ Command add_profile_command(CLI::App& app) {
   sub->add_flag("--force-resize", o->force_resize, "accept an --image that is not 2:1");
   sub->add_option("--top", o->top, "rows per table")->check(positive_number())->capture_default_str();
   add_mode_option(*sub, o->mode);
-  add_device_option(*sub, o->device);
+  add_device_option(*sub, o->devices);
   sub->footer(std::string("See docs/PROFILING.md.\n\n") + exit_code_help());
   return {sub, [o] { return run_profile(*o); }};
 }

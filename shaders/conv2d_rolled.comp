@@ -1,0 +1,111 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+// Dense Conv2d that compiles fast: the implicit GEMM of conv2d_body.glsl with its reduction as
+// rolled loops (kernel rows, kernel columns, blocks of KB input-channel vec4s) and every size,
+// stride, padding and offset a push constant, so one pipeline serves every layer with the same
+// epilogue (docs/spec/LAVAPIPE.md §9; the same weight hand-off as gemm_rolled.comp).
+// Lane = one output pixel × NS output channels (workgroup y = channel block). Per block and
+// channel, lane l fetches the weight texel at block + l % KB and subgroupShuffle hands texel kk
+// to every lane. Needs KB ≤ the subgroup size, WG a multiple of it, and every lane active: idle
+// lanes of the last workgroup compute a clamped pixel and store nothing. Cin, ldi and the input
+// offset are multiples of 4 (input vec4s through a texel buffer, or the .storage build).
+#include "activation.glsl"
+#include "read4.glsl"
+layout(local_size_x_id = 0) in;
+layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 1) const uint NS = 16;      // output channels per workgroup (accumulators)
+layout(constant_id = 2) const uint KB = 8;       // input-channel vec4s per block, ≤ the subgroup size
+layout(constant_id = 3) const uint ACT = 0;
+layout(constant_id = 4) const uint HAS_BIAS = 0;
+layout(constant_id = 5) const uint VEC_OUT = 0;  // ldc, c_off, Cout multiples of 4: vec4 stores
+
+READ4_BUFFER(0, X);
+READ4_BUFFER(1, Wt);  // [Cout][kh][kw][Cin] (Conv2d::pack_weights, rolled)
+layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
+layout(std430, binding = 3) writeonly buffer Y_ { float Y[]; };
+layout(std430, binding = 3) writeonly buffer Y4_ { vec4 Y4[]; };
+layout(push_constant) uniform P {
+  uint H; uint W; uint ldi4; uint in_off4;  // physical input; channel stride and offset in vec4s
+  uint HO; uint WO; uint KH; uint KW;
+  uint SH; uint SW; uint PH; uint PW;
+  uint UP;     // nearest upsampling of the input
+  uint C4;     // input channels / 4
+  uint COUT; uint ldc; uint c_off; uint w_off4;
+  uint circ;   // 1: circular rows, 2: circular columns
+} p;
+
+void main() {
+  const uint lid = gl_LocalInvocationID.x;
+  const uint n0 = gl_WorkGroupID.y * NS;
+  // Pixel groups run along x, then z past 65,535 (workgroup y = channel block).
+  const uint g0 = (gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.z) * WG + lid;
+  const uint g = min(g0, p.HO * p.WO - 1u);
+  const uint oy = g / p.WO, ox = g % p.WO;
+  const uint lane = gl_SubgroupInvocationID % KB;
+  const int HL = int(p.H * p.UP), WL = int(p.W * p.UP);
+  const uint kred4 = p.KH * p.KW * p.C4;  // vec4s of one output channel's weights
+  uint wrow[NS];
+  [[unroll]] for (uint j = 0; j < NS; ++j) wrow[j] = p.w_off4 + min(n0 + j, p.COUT - 1u) * kred4;
+
+  float acc[NS];
+  [[unroll]] for (uint j = 0; j < NS; ++j) acc[j] = 0.0;
+  const uint full = p.C4 / KB, rest = p.C4 - full * KB;
+  [[dont_unroll]] for (uint ky = 0; ky < p.KH; ++ky) {
+    int ly = int(oy * p.SH) - int(p.PH) + int(ky);
+    bool vy = true;
+    if ((p.circ & 1u) != 0u) ly = ((ly % HL) + HL) % HL;
+    else vy = ly >= 0 && ly < HL;
+    ly = clamp(ly, 0, HL - 1);
+    [[dont_unroll]] for (uint kx = 0; kx < p.KW; ++kx) {
+      int lx = int(ox * p.SW) - int(p.PW) + int(kx);
+      bool vx = true;
+      if ((p.circ & 2u) != 0u) lx = ((lx % WL) + WL) % WL;
+      else vx = lx >= 0 && lx < WL;
+      lx = clamp(lx, 0, WL - 1);
+      // Padding taps load a valid pixel and multiply by zero: no branch around the shuffles.
+      const bvec4 keep = bvec4(vy && vx);
+      const int x0 = (ly / int(p.UP) * int(p.W) + lx / int(p.UP)) * int(p.ldi4) + int(p.in_off4);
+      const uint t0 = (ky * p.KW + kx) * p.C4;
+      [[dont_unroll]] for (uint b = 0; b < full; ++b) {
+        const uint c0 = b * KB;
+        vec4 a[KB];
+        [[unroll]] for (uint kk = 0; kk < KB; ++kk) a[kk] = mix(vec4(0.0), READ4(X, x0 + int(c0 + kk)), keep);
+        [[unroll]] for (uint j = 0; j < NS; ++j) {
+          const vec4 w = READ4(Wt, int(wrow[j] + t0 + c0 + lane));
+          [[unroll]] for (uint kk = 0; kk < KB; ++kk) {
+            const vec4 wk = subgroupShuffle(w, kk);
+            [[unroll]] for (uint t = 0; t < 4; ++t) acc[j] += a[kk][t] * wk[t];
+          }
+        }
+      }
+      if (rest != 0u) {
+        const uint c0 = full * KB;
+        vec4 a[KB];
+        [[unroll]] for (uint kk = 0; kk < KB; ++kk) a[kk] = kk < rest ? mix(vec4(0.0), READ4(X, x0 + int(c0 + kk)), keep) : vec4(0.0);
+        [[unroll]] for (uint j = 0; j < NS; ++j) {
+          const vec4 w = lane < rest ? READ4(Wt, int(wrow[j] + t0 + c0 + lane)) : vec4(0.0);
+          [[unroll]] for (uint kk = 0; kk < KB; ++kk) {
+            const vec4 wk = subgroupShuffle(w, kk);
+            [[unroll]] for (uint t = 0; t < 4; ++t) acc[j] += a[kk][t] * wk[t];
+          }
+        }
+      }
+    }
+  }
+
+  if (g0 >= p.HO * p.WO) return;
+  const uint base = g * p.ldc + p.c_off;
+  [[unroll]] for (uint j = 0; j < NS; j += 4) {
+    const uint n = n0 + j;
+    if (VEC_OUT != 0u && n < p.COUT) {
+      vec4 v = vec4(acc[j], acc[j + 1], acc[j + 2], acc[j + 3]);
+      [[unroll]] for (uint t = 0; t < 4; ++t) v[t] = pagc_act(v[t] + (HAS_BIAS != 0u ? bias[n + t] : 0.0), ACT);
+      Y4[(base + n) / 4u] = v;
+    } else if (VEC_OUT == 0u) {
+      [[unroll]] for (uint t = 0; t < 4; ++t)
+        if (n + t < p.COUT) Y[base + n + t] = pagc_act(acc[j + t] + (HAS_BIAS != 0u ? bias[n + t] : 0.0), ACT);
+    }
+  }
+}
