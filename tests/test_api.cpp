@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -155,5 +156,34 @@ TEST(Api, LimitsProfileClampsTheDevice) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
     EXPECT_NE(std::string(e.what()).find("unknown device limits profile 'adreno'"), std::string::npos) << e.what();
+  }
+}
+
+// EngineOptions::kernels picks the kernel family; the default follows $PAGC_KERNELS, else the
+// device type (fast-start on CPU drivers). Both families give the same outputs (the tiny golden
+// model, relative L2 ≤ 1e-5: different summation orders in fp32); a bad name is an error.
+TEST(Api, KernelPreferenceChoosesTheFamilyAndKeepsTheResult) {
+  const char* env = std::getenv("PAGC_KERNELS");
+  const bool cpu = internal::device_caps(engine()).type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_EQ(engine().kernels(), env && *env ? std::string(env) : std::string(cpu ? "fast-start" : "fast-run"));
+  std::vector<Result> results;
+  for (const char* k : {"fast-start", "fast-run"}) {
+    EngineOptions o;
+    o.kernels = k;
+    Engine e(o);
+    EXPECT_EQ(e.kernels(), k);
+    Model model(e, tiny_dir() + "/weights.safetensors");
+    results.push_back(model.run(tiny_dir() + "/image.png"));
+  }
+  EXPECT_LE(test::rel_l2(results[0].predicted_depth, results[1].predicted_depth), 1e-5);
+  EXPECT_LE(test::rel_l2(results[0].fused_depth, results[1].fused_depth), 1e-5);
+  EngineOptions bad;
+  bad.kernels = "fastest";
+  try {
+    Engine e(bad);
+    ADD_FAILURE() << "an unknown kernel preference was accepted";
+  } catch (const Error& ex) {
+    EXPECT_EQ(ex.kind(), ErrorKind::InvalidArgument);
+    EXPECT_NE(std::string(ex.what()).find("unknown kernel preference 'fastest'"), std::string::npos) << ex.what();
   }
 }
