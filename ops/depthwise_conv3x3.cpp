@@ -4,7 +4,10 @@
 
 namespace pagc::ops {
 
-DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params) : params_(params) {
+DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params)
+    : DepthwiseConv3x3(ctx, params, ctx.kernel_preference()) {}
+
+DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params, KernelPreference kernels) : params_(params) {
   const Params& p = params_;
   const std::string op = "depthwise_conv3x3";
   require(p.H > 0 && p.W > 0 && p.C > 0, op,
@@ -17,8 +20,12 @@ DepthwiseConv3x3::DepthwiseConv3x3(Context& ctx, const Params& params) : params_
   PipelineDesc desc;
   desc.shader = ShaderId::depthwise_conv3x3;
   desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage};
-  desc.constant(0, static_cast<uint32_t>(p.H)).constant(1, static_cast<uint32_t>(p.W));
-  desc.constant(2, static_cast<uint32_t>(p.C)).constant(3, static_cast<uint32_t>(p.act));
+  // Fast start: the map size as push constants (spec 0), one pipeline for every layer.
+  push_sizes_ = kernels == KernelPreference::FastStart;
+  const auto spec = [&](int64_t v) { return push_sizes_ ? 0u : static_cast<uint32_t>(v); };
+  desc.push_size = 12;
+  desc.constant(0, spec(p.H)).constant(1, spec(p.W));
+  desc.constant(2, spec(p.C)).constant(3, static_cast<uint32_t>(p.act));
   desc.constant(4, p.bias ? 1 : 0).constant(5, rows_per_lane_);
   storage_reads_ = !ctx.caps().texel_binding_fits(4ull * p.H * p.W * p.C);
   pipeline_ = &ctx.pipeline(storage_reads_ ? with_storage_reads(desc) : desc);
@@ -49,6 +56,8 @@ void DepthwiseConv3x3::record(Recording& rec, const Tensor& x, const Tensor& w, 
                 {y_r, Access::Write}};
   const uint64_t lanes = static_cast<uint64_t>(p.W) * div_up(p.H, rows_per_lane_);
   set_groups_1d(d, div_up(lanes * (p.C / 4), 64));
+  const uint32_t push[3] = {static_cast<uint32_t>(p.H), static_cast<uint32_t>(p.W), static_cast<uint32_t>(p.C)};
+  d.push_constants(push);
   d.op = op;
   d.stage = stage;
   d.flops = flops();

@@ -13,14 +13,15 @@
 // no barrier, no divergent branch around the arithmetic.
 #include "activation.glsl"
 layout(local_size_x = 64) in;
-layout(constant_id = 0) const uint H = 1;
-layout(constant_id = 1) const uint W = 1;
-layout(constant_id = 2) const uint C = 4;
+// H, W, C: specialised (the fast-run build: index math on constants), or 0 = read from the push
+// constants (the fast-start build: one pipeline for every map size).
+layout(constant_id = 0) const uint H_SPEC = 1;
+layout(constant_id = 1) const uint W_SPEC = 1;
+layout(constant_id = 2) const uint C_SPEC = 4;
 layout(constant_id = 3) const uint ACT = 0;
 layout(constant_id = 4) const uint HAS_BIAS = 0;
 layout(constant_id = 5) const uint RB = 1;  // output rows per invocation
-const uint C4 = C / 4u;
-const uint STRIPS = (H + RB - 1u) / RB;
+layout(push_constant) uniform P { uint H; uint W; uint C; } pc;
 
 READ4_BUFFER(0, X);
 READ4_BUFFER(1, Wt);  // [C][3][3] as given
@@ -30,6 +31,9 @@ layout(std430, binding = 3) writeonly buffer Y_ { vec4 Y[]; };
 float component(vec4 v, uint i) { return i == 0u ? v.x : i == 1u ? v.y : i == 2u ? v.z : v.w; }
 
 void main() {
+  const uint H = H_SPEC != 0u ? H_SPEC : pc.H, W = W_SPEC != 0u ? W_SPEC : pc.W, C = C_SPEC != 0u ? C_SPEC : pc.C;
+  const uint C4 = C / 4u;
+  const uint STRIPS = (H + RB - 1u) / RB;
   const uint g0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
   const bool live = g0 < W * STRIPS * C4;
   const uint g = min(g0, W * STRIPS * C4 - 1u);

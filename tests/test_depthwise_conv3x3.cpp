@@ -4,6 +4,8 @@
 // pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <cmath>
 #include <functional>
 
@@ -25,13 +27,15 @@ std::vector<float> small_ints(size_t n, uint32_t seed, int lo, int hi) {
 }
 
 // Runs the op on the given data; returns GPU output and the reference.
+// kernels: the family (default: the context's preference).
 std::pair<std::vector<float>, std::vector<float>> run(const DepthwiseConv3x3::Params& p, const std::vector<float>& xv,
-                                                      const std::vector<float>& wv, const std::vector<float>& bv) {
+                                                      const std::vector<float>& wv, const std::vector<float>& bv,
+                                                      std::optional<KernelPreference> kernels = {}) {
   auto& ctx = test::context();
   test::OpCheck check;
   const auto &x = check.input({p.H, p.W, p.C}, xv), &w = check.input({p.C, 1, 3, 3}, wv);
   const auto &b = check.input({p.C}, bv), &y = check.output({p.H, p.W, p.C});
-  DepthwiseConv3x3 op(ctx, p);
+  DepthwiseConv3x3 op(ctx, p, kernels.value_or(ctx.kernel_preference()));
   check.run([&](Recording& rec) { op.record(rec, x, w, p.bias ? b.ptr() : nullptr, y); });
   std::vector<float> ref;
   DepthwiseConv3x3::reference(p, xv, wv, &bv, ref);
@@ -52,10 +56,14 @@ TEST_P(DepthwiseShapes, MatchesReference) {
   const Case& k = GetParam();
   DepthwiseConv3x3::Params p{k.H, k.W, k.C, k.act, k.bias};
   const uint32_t seed = static_cast<uint32_t>(k.H * 1000 + k.W * 10 + k.C);
-  auto [out, ref] = run(p, test::random_vector(k.H * k.W * k.C, seed), test::random_vector(9 * k.C, seed + 1),
-                        test::random_vector(k.C, seed + 2));
-  // fp32 accumulation of 9 products against double: relative L2 ≤ 1e-5.
-  EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::rel_l2(1e-5)))) << shape_str({k.H, k.W, k.C});
+  // Both kernel families: the map size specialised (fast-run) and as push constants (fast-start).
+  for (KernelPreference kernels : {KernelPreference::FastRun, KernelPreference::FastStart}) {
+    auto [out, ref] = run(p, test::random_vector(k.H * k.W * k.C, seed), test::random_vector(9 * k.C, seed + 1),
+                          test::random_vector(k.C, seed + 2), kernels);
+    // fp32 accumulation of 9 products against double: relative L2 ≤ 1e-5.
+    EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::rel_l2(1e-5))))
+        << shape_str({k.H, k.W, k.C}) << " " << to_string(kernels);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -76,8 +84,12 @@ TEST(DepthwiseConv3x3, SmallIntegersAreExact) {
   for (Activation act : {Activation::None, Activation::Relu})
     for (auto [H, W, C] : {std::tuple<int64_t, int64_t, int64_t>{6, 10, 8}, {5, 3, 12}, {1, 2, 4}, {9, 1, 4}}) {
       DepthwiseConv3x3::Params p{H, W, C, act, true};
-      auto [out, ref] = run(p, small_ints(H * W * C, 11, -8, 8), small_ints(9 * C, 12, -3, 3), small_ints(C, 13, -5, 5));
-      EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::max_abs(0)))) << shape_str({H, W, C});
+      for (KernelPreference kernels : {KernelPreference::FastRun, KernelPreference::FastStart}) {
+        auto [out, ref] = run(p, small_ints(H * W * C, 11, -8, 8), small_ints(9 * C, 12, -3, 3),
+                              small_ints(C, 13, -5, 5), kernels);
+        EXPECT_TRUE(test::passes(test::compare(out, ref, test::Tolerance::max_abs(0))))
+            << shape_str({H, W, C}) << " " << to_string(kernels);
+      }
     }
 }
 
