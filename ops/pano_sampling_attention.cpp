@@ -40,7 +40,11 @@ PanoSamplingAttention::Params PanoSamplingAttention::Params::concatenated(int64_
   return p;
 }
 
-PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params) : params_(normalised(params)) {
+PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
+    : PanoSamplingAttention(ctx, params, ctx.kernel_preference()) {}
+
+PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params, KernelPreference kernels)
+    : params_(normalised(params)) {
   const Params& p = params_;
   require(p.H > 0 && p.W > 0, kOp, "level " + s(p.H) + "x" + s(p.W) + " must be positive");
   require(p.heads > 0 && p.C > 0 && p.C % p.heads == 0, kOp,
@@ -81,11 +85,17 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params)
   PipelineDesc desc;
   desc.shader = texel_path_ ? ShaderId::pano_sampling_attention_texel : ShaderId::pano_sampling_attention;
   desc.bindings = {BindKind::UniformTexel, qk, qk, qk, BindKind::Storage};
-  auto u = [](int64_t v) { return static_cast<uint32_t>(v); };
-  desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, u(p.heads)).constant(3, u(ch)).constant(4, u(chunk_));
+  push_sizes_ = kernels == KernelPreference::FastStart;
+  // Fast start: sizes, strides and offsets as push constants (their spec constants left at 0).
+  auto u = [&](int64_t v) { return push_sizes_ ? 0u : static_cast<uint32_t>(v); };
+  const auto f = [&](double v) { return push_sizes_ ? 0.0f : static_cast<float>(v); };
+  desc.push_size = 48;
+  desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, static_cast<uint32_t>(p.heads));
+  desc.constant(3, static_cast<uint32_t>(ch)).constant(4, static_cast<uint32_t>(chunk_));
   desc.constant(5, u(p.v_ld)).constant(6, u(p.v_offset)).constant(7, u(p.off_ld)).constant(8, u(p.off_offset));
   desc.constant(9, u(p.logit_ld)).constant(10, u(p.logit_offset)).constant(11, u(p.out_ld)).constant(12, u(p.out_offset));
-  desc.constant_f(13, static_cast<float>(axis_scale(p.H) - 1.0)).constant_f(14, static_cast<float>(axis_scale(p.W) - 1.0));
+  desc.constant_f(13, f(axis_scale(p.H) - 1.0)).constant_f(14, f(axis_scale(p.W) - 1.0));
+  desc.constant(15, push_sizes_ ? 1u : 0u);
   // Every vec4 input (the value map, and on the texel path offsets, logits and reference points)
   // through storage buffers when one exceeds maxTexelBufferElements.
   const int64_t vec4_floats = std::max({span(tokens, p.v_ld, p.v_offset, p.C),
@@ -145,6 +155,16 @@ void PanoSamplingAttention::record(Recording& rec, const Tensor& v, const Tensor
   d.bindings = {{v_r, Access::Read}, {off_r, Access::Read}, {logit_r, Access::Read}, {ref_r, Access::Read},
                 {o_r, Access::Write}};
   set_groups_1d(d, div_up(static_cast<uint64_t>(tokens) * p.C / chunk_, 64));
+  struct {
+    uint32_t H, W, v_ld, v_off, off_ld, off_col, log_ld, log_col, out_ld, out_off;
+    float dy, dx;
+  } push{static_cast<uint32_t>(p.H),          static_cast<uint32_t>(p.W),
+         static_cast<uint32_t>(p.v_ld),       static_cast<uint32_t>(p.v_offset),
+         static_cast<uint32_t>(p.off_ld),     static_cast<uint32_t>(p.off_offset),
+         static_cast<uint32_t>(p.logit_ld),   static_cast<uint32_t>(p.logit_offset),
+         static_cast<uint32_t>(p.out_ld),     static_cast<uint32_t>(p.out_offset),
+         static_cast<float>(axis_scale(p.H) - 1.0), static_cast<float>(axis_scale(p.W) - 1.0)};
+  d.push_constants(push);
   d.op = kOp;
   d.stage = stage;
   // Per sample·channel: 4 taps × (mul + add).

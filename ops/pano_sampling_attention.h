@@ -56,6 +56,9 @@ class PanoSamplingAttention {
   };
 
   PanoSamplingAttention(Context& ctx, const Params& params);
+  // With the kernel family given instead of the context's preference (tests): fast-start passes
+  // the map size, strides and offsets as push constants (one pipeline per head layout).
+  PanoSamplingAttention(Context& ctx, const Params& params, KernelPreference kernels);
   // `offsets` and `logits` may be the same tensor. `out` must not overlap any input.
   void record(Recording& rec, const Tensor& v, const Tensor& offsets, const Tensor& logits,
               const Tensor& ref, const Tensor& out, const std::string& stage = "") const;
@@ -72,6 +75,7 @@ class PanoSamplingAttention {
   // A vec4 input exceeds maxTexelBufferElements: every vec4 input is a storage buffer instead
   // (the shader's .storage build).
   bool storage_reads() const { return storage_reads_; }
+  bool sizes_pushed() const { return push_sizes_; }
   // H·W·9·C: the unit of the G(sample·channel)/s figure.
   uint64_t sample_channels() const { return 9ull * params_.H * params_.W * params_.C; }
 
@@ -86,6 +90,7 @@ class PanoSamplingAttention {
   uint64_t texel_alignment_ = 1, max_texels_ = 0;
   bool texel_path_ = false;
   bool storage_reads_ = false;
+  bool push_sizes_ = false;
   const Pipeline* pipeline_;
 };
 

@@ -3,22 +3,39 @@
 // head fastest, so neighbouring lanes read neighbouring offsets/logits and value channels. The
 // including shader loads the head's 18 offsets, 9 logits and the pixel's 9 reference points.
 layout(local_size_x = 64) in;
-layout(constant_id = 0) const uint H = 1;
-layout(constant_id = 1) const uint W = 1;
+// The map size, strides, offsets and DY/DX are specialised (fast run) or, with PUSHED = 1, read
+// from the push constants (fast start: one pipeline per head layout for every level).
+layout(constant_id = 0) const uint H_SPEC = 1;
+layout(constant_id = 1) const uint W_SPEC = 1;
 layout(constant_id = 2) const uint M = 1;   // heads
 layout(constant_id = 3) const uint CH = 4;  // channels per head
 layout(constant_id = 4) const uint CK = 4;  // channels per invocation (divides CH, multiple of 4)
-layout(constant_id = 5) const uint V_LD = 4;  // value row stride, floats
-layout(constant_id = 6) const uint V_OFF = 0;
-layout(constant_id = 7) const uint OFF_LD = 18;
-layout(constant_id = 8) const uint OFF_COL = 0;
-layout(constant_id = 9) const uint LOG_LD = 9;
-layout(constant_id = 10) const uint LOG_COL = 0;
-layout(constant_id = 11) const uint OUT_LD = 4;
-layout(constant_id = 12) const uint OUT_OFF = 0;
-layout(constant_id = 13) const float DY = 0.0;  // float(H / max(H−1, 1) − 1): 1/(H−1), 0 for H = 1
-layout(constant_id = 14) const float DX = 0.0;
-const vec2 D = vec2(DY, DX);
+layout(constant_id = 5) const uint V_LD_SPEC = 4;  // value row stride, floats
+layout(constant_id = 6) const uint V_OFF_SPEC = 0;
+layout(constant_id = 7) const uint OFF_LD_SPEC = 18;
+layout(constant_id = 8) const uint OFF_COL_SPEC = 0;
+layout(constant_id = 9) const uint LOG_LD_SPEC = 9;
+layout(constant_id = 10) const uint LOG_COL_SPEC = 0;
+layout(constant_id = 11) const uint OUT_LD_SPEC = 4;
+layout(constant_id = 12) const uint OUT_OFF_SPEC = 0;
+layout(constant_id = 13) const float DY_SPEC = 0.0;  // float(H / max(H−1, 1) − 1): 1/(H−1), 0 for H = 1
+layout(constant_id = 14) const float DX_SPEC = 0.0;
+layout(constant_id = 15) const uint PUSHED = 0;
+layout(push_constant) uniform PsaSizes {
+  uint H, W, V_LD, V_OFF, OFF_LD, OFF_COL, LOG_LD, LOG_COL, OUT_LD, OUT_OFF;
+  float DY, DX;
+} psa;
+#define H (PUSHED != 0u ? psa.H : H_SPEC)
+#define W (PUSHED != 0u ? psa.W : W_SPEC)
+#define V_LD (PUSHED != 0u ? psa.V_LD : V_LD_SPEC)
+#define V_OFF (PUSHED != 0u ? psa.V_OFF : V_OFF_SPEC)
+#define OFF_LD (PUSHED != 0u ? psa.OFF_LD : OFF_LD_SPEC)
+#define OFF_COL (PUSHED != 0u ? psa.OFF_COL : OFF_COL_SPEC)
+#define LOG_LD (PUSHED != 0u ? psa.LOG_LD : LOG_LD_SPEC)
+#define LOG_COL (PUSHED != 0u ? psa.LOG_COL : LOG_COL_SPEC)
+#define OUT_LD (PUSHED != 0u ? psa.OUT_LD : OUT_LD_SPEC)
+#define OUT_OFF (PUSHED != 0u ? psa.OUT_OFF : OUT_OFF_SPEC)
+#define D vec2(PUSHED != 0u ? psa.DY : DY_SPEC, PUSHED != 0u ? psa.DX : DX_SPEC)
 const uint NV = CK / 4;  // vec4 accumulators
 const uint NCHUNK = CH / CK;
 

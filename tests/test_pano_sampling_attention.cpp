@@ -7,6 +7,8 @@
 // pagc-portability: the op against its CPU reference, on every device configuration
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -45,10 +47,10 @@ struct Inputs {
 // non-empty, to check a strided output leaves other columns alone). `concatenated` passes the
 // same tensor as offsets and logits.
 std::vector<float> run_gpu(const Params& p, const Inputs& in, bool same_tensor,
-                           const std::vector<float>& init = {}) {
+                           const std::vector<float>& init = {}, std::optional<KernelPreference> kernels = {}) {
   auto& ctx = test::context();
   const int64_t tokens = p.H * p.W;
-  PanoSamplingAttention op(ctx, p);
+  PanoSamplingAttention op(ctx, p, kernels.value_or(ctx.kernel_preference()));
   const Params& n = op.params();
   test::OpCheck check;
   const auto& v = check.input({static_cast<int64_t>(in.v.size())}, in.v);
@@ -98,13 +100,16 @@ void check_random(const Params& p, uint32_t seed, bool same_tensor, double tol =
     want = init;
   }
   PanoSamplingAttention::reference(p, in.v, in.off, same_tensor ? in.off : in.logit, in.ref, want);
-  for (bool generic : {false, true}) {
-    Params pg = p;
-    pg.generic_path = generic;
-    auto got = run_gpu(pg, in, same_tensor, init);
-    EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(tol))))
-        << p.H << "x" << p.W << " C=" << p.C << " M=" << p.heads << (generic ? " generic" : " auto");
-  }
+  // Both read paths, in both kernel families (sizes specialised, or push constants).
+  for (bool generic : {false, true})
+    for (KernelPreference kernels : {KernelPreference::FastRun, KernelPreference::FastStart}) {
+      Params pg = p;
+      pg.generic_path = generic;
+      auto got = run_gpu(pg, in, same_tensor, init, kernels);
+      EXPECT_TRUE(test::passes(test::compare(got, want, test::Tolerance::rel_l2(tol))))
+          << p.H << "x" << p.W << " C=" << p.C << " M=" << p.heads << (generic ? " generic" : " auto") << " "
+          << to_string(kernels);
+    }
 }
 
 // ---- exact cases -------------------------------------------------------------------------------
