@@ -188,6 +188,10 @@ int main(int argc, char** argv) {
                 "also run tools/reference/bench_reference.py (/usr/bin/python3 + python3-torch) each round");
   net->add_option("--threads", n.threads, "torch threads of the reference")->capture_default_str();
   net->add_option("--device", n.device, "device index or name substring (default: $PAGC_DEVICE / best)");
+  net->add_option("--kernels", n.kernels, "kernel family: fast-start or fast-run (default: $PAGC_KERNELS, else the "
+                                          "device's: fast-start on CPU drivers)")
+      ->check(CLI::IsMember({"fast-run", "fast-start"}));
+  net->add_flag("--cold", n.cold, "fresh, empty Mesa and pagc cache folders for this run (a new machine's first start)");
   bench::UpsampleBenchOptions u;
   auto* ups = app.add_subcommand("upsample",
                                  "time the host upsampling of --output-size original (edge-aware vs bilinear)");

@@ -1,5 +1,9 @@
 #include "tools/bench/network_bench.h"
 
+#include <stdlib.h>
+
+#include <filesystem>
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -138,6 +142,30 @@ void roofline_report(Context& ctx, const NetworkBenchOptions& o, PagcnetRuntime&
   }
 }
 
+// --cold: fresh cache folders, pointed at by the variables Mesa and pagc read, before the
+// driver loads; removed again when the benchmark ends.
+class ColdCaches {
+ public:
+  explicit ColdCaches(bool on) {
+    if (!on) return;
+    char tmpl[] = "/tmp/pagc-bench-cold-XXXXXX";
+    if (!mkdtemp(tmpl)) throw Error(ErrorKind::BadFile, "--cold: cannot create a temporary folder under /tmp");
+    dir_ = tmpl;
+    std::filesystem::create_directories(dir_ + "/mesa");
+    std::filesystem::create_directories(dir_ + "/pagc");
+    setenv("MESA_SHADER_CACHE_DIR", (dir_ + "/mesa").c_str(), 1);
+    setenv("PAGC_CACHE_DIR", (dir_ + "/pagc").c_str(), 1);
+  }
+  ~ColdCaches() {
+    std::error_code ec;
+    if (!dir_.empty()) std::filesystem::remove_all(dir_, ec);
+  }
+  std::string describe() const { return dir_.empty() ? "as configured" : "fresh (" + dir_ + ", --cold)"; }
+
+ private:
+  std::string dir_;
+};
+
 }  // namespace
 
 int cmd_network(const NetworkBenchOptions& o) {
@@ -146,8 +174,10 @@ int cmd_network(const NetworkBenchOptions& o) {
     std::fprintf(stderr, "pagc-bench: --roofline, --json and --svg need --profile\n");
     return 2;
   }
+  ColdCaches cold(o.cold);
   ContextOptions co;
   co.device = o.device;
+  co.kernels = o.kernels;
   Context ctx(co);
   const double rss_context = current_rss_gib();
   auto t0 = Clock::now();
@@ -179,6 +209,8 @@ int cmd_network(const NetworkBenchOptions& o) {
               model->recording().dispatch_count(), model->recording().barrier_count());
   std::printf("load %.2f s, prepare (graph, pipelines, record) %.2f s wall / %.2f s CPU\n", load_s, prepare_s,
               prepare_cpu);
+  std::printf("kernels %s; %zu pipelines created; caches: %s\n", to_string(ctx.kernel_preference()),
+              ctx.pipeline_count(), cold.describe().c_str());
 
   t0 = Clock::now();
   NetworkOutputs out = model->run(input);

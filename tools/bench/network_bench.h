@@ -18,6 +18,10 @@ struct NetworkBenchOptions {
   bool reference = false; // run the PyTorch reference each round (subprocess, /usr/bin/python3)
   int threads = 2;        // the reference's torch threads
   std::string device;
+  std::string kernels;    // "fast-run" / "fast-start"; empty: the engine's default
+  // Fresh, empty Mesa shader-cache and pagc pipeline-cache folders for this process (set before
+  // the driver loads, removed at the end): the cold start a new machine or a CI run pays.
+  bool cold = false;
 };
 
 int cmd_network(const NetworkBenchOptions& o);
