@@ -75,18 +75,20 @@ TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
               "RMSE %.4f; layout 2D IoU %.4f 3D IoU %.4f; |h_c - gt| %.4f m (pose alone %.4f m)\n",
               rooms, mp.delta1, mp.abs_rel, mp.rmse, mf.delta1, mf.abs_rel, mf.rmse, ml.iou2d, ml.iou3d, h_err,
               h_pose_err);
-  // Measured with the committed (fine-tuned, w_max-calibrated) model (lavapipe): D_p δ1 0.947,
-  // AbsRel 0.090, RMSE 0.278; D_f δ1 0.954, AbsRel 0.091, RMSE 0.279; layout 2D IoU 0.702, 3D IoU
-  // 0.686; |h_c − gt| 0.101 m (pose alone 0.078 m). Over the 300 rooms of docs/RESULTS.md D_f
-  // beats D_p by 2.8 % RMSE; on these 8 they are level (with the paper's w_max = 1 fusion cost 16 %
-  // here), so the fusion bound guards against a regression (1.05×) rather than restating that
-  // target. The other bounds sit about 0.04–0.09 below what was measured.
-  EXPECT_GE(mp.delta1, 0.90);
-  EXPECT_LE(mp.abs_rel, 0.12);
-  EXPECT_GE(mf.delta1, 0.90);
+  // Measured with the committed model (lavapipe), the one fine-tuned for real photos on 80 %
+  // realistic rooms (models/README.md): D_p δ1 0.932, AbsRel 0.127, RMSE 0.319; D_f δ1 0.937,
+  // AbsRel 0.125, RMSE 0.318; layout 2D IoU 0.704, 3D IoU 0.681; |h_c − gt| 0.119 m (pose alone
+  // 0.087 m). These plain rooms are not its target any more: the model before it measured D_p δ1 0.947,
+  // AbsRel 0.090, 3D IoU 0.686, |h_c − gt| 0.101 m here. The bounds moved with it; they stay about
+  // 0.02–0.05 from what was measured, so a broken F16 load, a layout-decode or fusion regression,
+  // or a worse retrained model still fails. On these 8 rooms D_f and D_p are level, so the fusion
+  // bound guards against a regression (1.05×).
+  EXPECT_GE(mp.delta1, 0.89);
+  EXPECT_LE(mp.abs_rel, 0.16);
+  EXPECT_GE(mf.delta1, 0.89);
   EXPECT_LE(mf.rmse, 1.05 * mp.rmse);
-  EXPECT_GE(ml.iou3d, 0.60);
-  EXPECT_LE(h_err, 0.15);
+  EXPECT_GE(ml.iou3d, 0.62);
+  EXPECT_LE(h_err, 0.16);
 }
 
 }  // namespace
