@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "ops/elementwise.h"
+#include "ops/rolled_kernel.h"
 
 namespace pagc::ops {
 namespace {
@@ -106,11 +107,8 @@ bool pix_vec(const Conv2d::Params& p, const Conv2dPlan& c, int64_t wo) {
 
 // Why the rolled kernel cannot take this dense conv here ("" = it can).
 std::string rolled_blocker(const Conv2d::Params& p, const DeviceCaps& caps) {
-  if (!caps.subgroup_shuffle) return "no subgroup shuffle";
-  if (caps.subgroup_size < 4 || caps.subgroup_size > 128) return "subgroup size outside [4, 128]";
+  if (std::string device = rolled_device_blocker(caps); !device.empty()) return device;
   if (p.Cin % 4 != 0 || p.ldi % 4 != 0 || p.in_offset % 4 != 0) return "Cin, ldi or in_offset % 4 != 0";
-  if (std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]) < std::max<uint32_t>(64, caps.subgroup_size))
-    return "workgroup limits";
   return "";
 }
 
@@ -132,8 +130,8 @@ Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps, Ker
                            (p.kernel == Params::Kernel::Auto && !forced && preference == KernelPreference::FastStart);
   if (want_rolled && rolled_blocker(p, caps).empty()) {
     best.rolled = best.texel = true;
-    best.kb = std::min<uint32_t>(8, caps.subgroup_size);
-    best.wg = std::max<uint32_t>(64, caps.subgroup_size);
+    best.kb = rolled_k_block(caps);
+    best.wg = rolled_workgroup(caps);
     best.ns = static_cast<uint32_t>(std::min<int64_t>(16, round_up(p.Cout, 4)));
     return best;
   }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "ops/rolled_kernel.h"
 
 namespace pagc::ops {
 namespace {
@@ -37,13 +38,9 @@ std::string broadcast_blocker(const DeviceCaps& caps, const GemmLayout& l) {
 
 // Why the rolled kernel cannot take this shape ("" = it can).
 std::string rolled_blocker(const DeviceCaps& caps, const GemmLayout& l) {
-  if (!caps.subgroup_shuffle) return "no subgroup shuffle in compute shaders";
-  if (caps.subgroup_size < 4 || caps.subgroup_size > 128) return "subgroup size outside [4, 128]";
+  if (std::string device = rolled_device_blocker(caps); !device.empty()) return device;
   if (!is4(l.K)) return "K % 4 != 0";
   if (!is4(l.lda) || !is4(l.a_offset)) return "lda or a_offset % 4 != 0";
-  const uint32_t wg = std::max<uint32_t>(64, caps.subgroup_size);
-  if (std::min(caps.max_workgroup_invocations, caps.max_workgroup_size[0]) < wg)
-    return "maxComputeWorkGroupInvocations or maxComputeWorkGroupSize.x < " + std::to_string(wg);
   return "";
 }
 
@@ -128,8 +125,8 @@ bool needs_storage_reads(const DeviceCaps& caps, const GemmLayout& l) {
 // KB = min(8, subgroup size) vec4s (8 = lavapipe's subgroup, where it was measured).
 void size_rolled(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan) {
   plan.ns = 16;
-  plan.kb = std::min<uint32_t>(8, caps.subgroup_size);
-  plan.wg = std::max<uint32_t>(64, caps.subgroup_size);
+  plan.kb = rolled_k_block(caps);
+  plan.wg = rolled_workgroup(caps);
   apply_tune(plan, true);
   if (plan.ns < 4 || plan.ns > 64 || plan.ns % 4 != 0)
     throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: ns must be a multiple of 4 in [4, 64] for the rolled kernel");
