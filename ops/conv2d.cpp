@@ -112,7 +112,33 @@ std::string rolled_blocker(const Conv2d::Params& p, const DeviceCaps& caps) {
   return "";
 }
 
-bool vec_out_rolled(const Conv2d::Params& p) { return p.ldc % 4 == 0 && p.c_offset % 4 == 0 && p.Cout % 4 == 0; }
+// The rolled kernel's output store: 1 = vec4 channel groups, 2 = 4 pixels of one channel per vec4
+// (R = 4), 0 = scalars, which lavapipe runs several times slower (see estimate_ms).
+uint32_t rolled_store(const Conv2d::Params& p, const Conv2dPlan& c, int64_t pixels) {
+  if (p.ldc % 4 == 0 && p.c_offset % 4 == 0 && p.Cout % 4 == 0 && c.ns % 4 == 0) return 1;
+  if (p.Cout == 1 && p.ldc == 1 && p.c_offset == 0 && c.ns == 1 && c.r == 4 && pixels % 4 == 0) return 2;
+  return 0;
+}
+
+// Rolled tiles: NS channels × R pixels per lane; R shares each shuffled weight among R pixels.
+// 16 × 4 ran fastest at the Segmenter shape on lavapipe (1.45 s against 2.36 s at 16 × 1, 1.66 s
+// at 16 × 2); one channel takes 1 × 4 with vec4 pixel stores (105 ms against 217 ms at 4 × 1).
+// One R for every shape keeps one pipeline per epilogue. Tests force ns and r (Kernel::Rolled)
+// to cover other tiles.
+Conv2dPlan rolled_plan(const Conv2d::Params& p, const DeviceCaps& caps) {
+  Conv2dPlan c;
+  c.rolled = c.texel = true;
+  c.kb = rolled_k_block(caps);
+  c.wg = rolled_workgroup(caps);
+  c.ns = p.Cout == 1 ? 1u : static_cast<uint32_t>(std::min<int64_t>(16, round_up(p.Cout, 4)));
+  c.r = 4;
+  if (p.force_ns) c.ns = p.force_ns;
+  if (p.force_r) c.r = p.force_r;
+  require(c.ns >= 1 && c.ns <= 32 && c.r >= 1 && c.r <= 8 && c.ns * c.r <= 128, kOp,
+          "rolled tile ns " + std::to_string(c.ns) + " × r " + std::to_string(c.r) +
+              " outside ns ∈ [1, 32], r ∈ [1, 8], ns·r ≤ 128");
+  return c;
+}
 
 }  // namespace
 
@@ -124,17 +150,11 @@ Conv2dPlan Conv2d::choose_plan(const Params& params, const DeviceCaps& caps, Ker
     best.kind = Conv2dPlan::Kind::Depthwise;
     return best;
   }
-  // A forced tiling (tests) is a request for the unrolled kernel.
+  // A forced tiling under Kernel::Auto (tests) is a request for the unrolled kernel.
   const bool forced = p.force_ns || p.force_r || p.force_kyc || p.force_cc;
   const bool want_rolled = p.kernel == Params::Kernel::Rolled ||
                            (p.kernel == Params::Kernel::Auto && !forced && preference == KernelPreference::FastStart);
-  if (want_rolled && rolled_blocker(p, caps).empty()) {
-    best.rolled = best.texel = true;
-    best.kb = rolled_k_block(caps);
-    best.wg = rolled_workgroup(caps);
-    best.ns = static_cast<uint32_t>(std::min<int64_t>(16, round_up(p.Cout, 4)));
-    return best;
-  }
+  if (want_rolled && rolled_blocker(p, caps).empty()) return rolled_plan(p, caps);
   // Dense: search the plan space under the hardware limits, keep the cheapest estimate.
   const bool texel = p.Cin % 4 == 0 && p.ldi % 4 == 0 && p.in_offset % 4 == 0;
   const uint32_t shared_floats = caps.max_compute_shared_memory / 4;
@@ -187,7 +207,7 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
     desc.bindings = {BindKind::UniformTexel, BindKind::UniformTexel, BindKind::Storage, BindKind::Storage};
     desc.push_size = 19 * 4;
     desc.constant(0, plan_.wg).constant(1, plan_.ns).constant(2, plan_.kb).constant(3, uint32_t(p.act));
-    desc.constant(4, p.bias ? 1u : 0u).constant(5, vec_out_rolled(p) ? 1u : 0u);
+    desc.constant(4, p.bias ? 1u : 0u).constant(5, rolled_store(p, plan_, ho_ * wo_)).constant(6, plan_.r);
     plan_.storage_reads = !ctx.caps().texel_binding_fits(4ull * p.Cout * p.kh * p.kw * p.Cin) ||
                           !ctx.caps().texel_binding_fits(4ull * p.H * p.W * p.ldi);
     pipeline_ = &ctx.pipeline(plan_.storage_reads ? with_storage_reads(desc) : desc);
@@ -228,8 +248,9 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
 std::string Conv2d::plan_str() const {
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) return "depthwise";
   if (plan_.rolled)
-    return std::string("dense rolled") + (plan_.storage_reads ? " storage-reads" : "") + " ns" +
-           std::to_string(plan_.ns) + " kb" + std::to_string(plan_.kb);
+    return std::string("dense rolled") + (plan_.storage_reads ? " storage-reads" : "") +
+           (rolled_store(params_, plan_, ho_ * wo_) == 2 ? " pixvec" : "") + " ns" + std::to_string(plan_.ns) + " r" +
+           std::to_string(plan_.r) + " kb" + std::to_string(plan_.kb);
   return std::string(plan_.texel ? "dense texel" : "dense ssbo") + (plan_.storage_reads ? " storage-reads" : "") +
          (pix_vec(params_, plan_, wo_) ? " pixvec" : "") +
          " ns" + std::to_string(plan_.ns) + " r" + std::to_string(plan_.r) + " chunks" + std::to_string(plan_.chunks) +
@@ -357,7 +378,7 @@ void Conv2d::record_rolled(Recording& rec, const BufferRange& x, const BufferRan
   d.op = kOp;
   d.stage = stage;
   d.bindings = {{x, Access::Read}, {w, Access::Read}, {b, Access::Read}, {y, Access::Write}};
-  set_groups_xz(d, div_up(static_cast<uint64_t>(ho_) * wo_, plan_.wg));
+  set_groups_xz(d, div_up(static_cast<uint64_t>(ho_) * wo_, uint64_t(plan_.wg) * plan_.r));
   d.groups[1] = div_up(p.Cout, plan_.ns);
   d.push_constants(push);
   d.flops = flops();

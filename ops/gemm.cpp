@@ -51,6 +51,7 @@ PipelineDesc rolled_desc(const Gemm::Params& p, const GemmPlan& plan) {
   desc.push_size = 40;
   desc.constant(0, plan.wg).constant(1, plan.ns).constant(2, plan.kb).constant(3, static_cast<uint32_t>(p.act));
   desc.constant(4, p.bias).constant(5, p.residual).constant(6, plan.c_vec).constant(7, plan.r_vec);
+  desc.constant(8, plan.rm);
   return plan.storage_reads ? with_storage_reads(desc) : desc;
 }
 
@@ -214,7 +215,7 @@ void Gemm::record_rolled(Recording& rec, const Tensor& a, const Tensor& w, const
                 {p.bias ? bias->range.sub(0, bias->bytes()) : c_r, Access::Read},
                 {p.residual ? residual->range : c_r, Access::Read},
                 {c_r, Access::ReadWrite}};
-  set_groups_xz(d, div_up(p.M, plan_.wg));
+  set_groups_xz(d, div_up(p.M, int64_t(plan_.wg) * plan_.rm));
   d.groups[1] = plan_.n_groups;
   d.push_constants(push);
   d.op = "gemm";

@@ -66,9 +66,10 @@ void apply_tune(GemmPlan& plan, bool rolled = false) {
     else if (key == "wg") plan.wg = v;
     else if (key == "order") plan.order = v;
     else if (key == "kb" && rolled) plan.kb = v;
+    else if (key == "r" && rolled) plan.rm = v;
     else if (!rolled || (key != "nc" && key != "order"))
       throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: unknown key '" + key + "' (" +
-                                                  (rolled ? "ns, kb, wg" : "ns, nc, wg, order") + ")");
+                                                  (rolled ? "ns, kb, wg, r" : "ns, nc, wg, order") + ")");
   }
 }
 
@@ -123,13 +124,19 @@ bool needs_storage_reads(const DeviceCaps& caps, const GemmLayout& l) {
 
 // Tiles of the rolled kernel: NS columns per workgroup (accumulators per lane), K blocks of
 // KB = min(8, subgroup size) vec4s (8 = lavapipe's subgroup, where it was measured).
+// RM = 4 rows per lane share each shuffled weight texel (64 accumulators): 1.1-1.8× faster than
+// RM = 1 at every network shape on lavapipe, M = 256 included (pagc-bench ops; docs/PERFORMANCE.md).
+// One value for every shape keeps one pipeline per epilogue.
 void size_rolled(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan) {
   plan.ns = 16;
+  plan.rm = 4;
   plan.kb = rolled_k_block(caps);
   plan.wg = rolled_workgroup(caps);
   apply_tune(plan, true);
   if (plan.ns < 4 || plan.ns > 64 || plan.ns % 4 != 0)
     throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: ns must be a multiple of 4 in [4, 64] for the rolled kernel");
+  if (plan.rm < 1 || plan.rm > 8 || plan.rm * plan.ns > 128)
+    throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: r must be in [1, 8] with r·ns ≤ 128 for the rolled kernel");
   if (plan.kb < 1 || plan.kb > caps.subgroup_size)
     throw Error(ErrorKind::InvalidArgument, "PAGC_GEMM_TUNE: kb must be in [1, the subgroup size " +
                                                 std::to_string(caps.subgroup_size) + "]");

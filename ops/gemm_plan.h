@@ -22,7 +22,7 @@
 // PAGC_GEMM=generic|fast|broadcast|rolled|tiled overrides the automatic choice for debugging ("fast":
 // the device's fast kernel even where the heuristics would pick generic, e.g. tiny M); a shape
 // the forced kernel cannot take still falls back to generic.
-// PAGC_GEMM_TUNE="ns=32,nc=16,wg=128,order=0" overrides broadcast tile sizes, "ns=16,kb=8,wg=64"
+// PAGC_GEMM_TUNE="ns=32,nc=16,wg=128,order=0" overrides broadcast tile sizes, "ns=16,kb=8,wg=64,r=2"
 // rolled ones (tuning only).
 #include <cstdint>
 #include <string>
@@ -55,6 +55,7 @@ struct GemmPlan {
   // rolled only
   uint32_t kb = 8;        // vec4s per K block (≤ the subgroup size)
   uint32_t n_groups = 1;  // workgroups along N (the last one may be ragged)
+  uint32_t rm = 1;        // rows per lane
   // broadcast only
   uint32_t nc = 8;        // accumulators per column group (multiple of 4)
   uint32_t order = 0;     // 0: k4 -> column -> component, 1: k4 -> component -> column

@@ -89,8 +89,8 @@ PanoSamplingAttention::PanoSamplingAttention(Context& ctx, const Params& params,
   // Fast start: sizes, strides and offsets as push constants (their spec constants left at 0).
   auto u = [&](int64_t v) { return push_sizes_ ? 0u : static_cast<uint32_t>(v); };
   const auto f = [&](double v) { return push_sizes_ ? 0.0f : static_cast<float>(v); };
-  desc.push_size = 48;
-  desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, static_cast<uint32_t>(p.heads));
+  desc.push_size = 52;
+  desc.constant(0, u(p.H)).constant(1, u(p.W)).constant(2, u(p.heads));
   desc.constant(3, static_cast<uint32_t>(ch)).constant(4, static_cast<uint32_t>(chunk_));
   desc.constant(5, u(p.v_ld)).constant(6, u(p.v_offset)).constant(7, u(p.off_ld)).constant(8, u(p.off_offset));
   desc.constant(9, u(p.logit_ld)).constant(10, u(p.logit_offset)).constant(11, u(p.out_ld)).constant(12, u(p.out_offset));
@@ -158,12 +158,14 @@ void PanoSamplingAttention::record(Recording& rec, const Tensor& v, const Tensor
   struct {
     uint32_t H, W, v_ld, v_off, off_ld, off_col, log_ld, log_col, out_ld, out_off;
     float dy, dx;
+    uint32_t heads;
   } push{static_cast<uint32_t>(p.H),          static_cast<uint32_t>(p.W),
          static_cast<uint32_t>(p.v_ld),       static_cast<uint32_t>(p.v_offset),
          static_cast<uint32_t>(p.off_ld),     static_cast<uint32_t>(p.off_offset),
          static_cast<uint32_t>(p.logit_ld),   static_cast<uint32_t>(p.logit_offset),
          static_cast<uint32_t>(p.out_ld),     static_cast<uint32_t>(p.out_offset),
-         static_cast<float>(axis_scale(p.H) - 1.0), static_cast<float>(axis_scale(p.W) - 1.0)};
+         static_cast<float>(axis_scale(p.H) - 1.0), static_cast<float>(axis_scale(p.W) - 1.0),
+         static_cast<uint32_t>(p.heads)};
   d.push_constants(push);
   d.op = kOp;
   d.stage = stage;

@@ -6,11 +6,13 @@
 // rolled loops (kernel rows, kernel columns, blocks of KB input-channel vec4s) and every size,
 // stride, padding and offset a push constant, so one pipeline serves every layer with the same
 // epilogue (docs/spec/LAVAPIPE.md §9; the same weight hand-off as gemm_rolled.comp).
-// Lane = one output pixel × NS output channels (workgroup y = channel block). Per block and
-// channel, lane l fetches the weight texel at block + l % KB and subgroupShuffle hands texel kk
-// to every lane. Needs KB ≤ the subgroup size, WG a multiple of it, and every lane active: idle
-// lanes of the last workgroup compute a clamped pixel and store nothing. Cin, ldi and the input
-// offset are multiples of 4 (input vec4s through a texel buffer, or the .storage build).
+// Lane = R consecutive output pixels × NS output channels (workgroup y = channel block). Per
+// block and channel, lane l fetches the weight texel at block + l % KB and subgroupShuffle hands
+// texel kk to every lane; each shuffled weight then serves the lane's R pixels, so R divides the
+// shuffle cost per multiply-add. Needs KB ≤ the subgroup size, WG a multiple of it, and every
+// lane active: idle lanes of the last workgroup compute a clamped pixel and store nothing. Cin,
+// ldi and the input offset are multiples of 4 (input vec4s through a texel buffer, or the
+// .storage build).
 #include "activation.glsl"
 #include "read4.glsl"
 layout(local_size_x_id = 0) in;
@@ -19,7 +21,9 @@ layout(constant_id = 1) const uint NS = 16;      // output channels per workgrou
 layout(constant_id = 2) const uint KB = 8;       // input-channel vec4s per block, ≤ the subgroup size
 layout(constant_id = 3) const uint ACT = 0;
 layout(constant_id = 4) const uint HAS_BIAS = 0;
-layout(constant_id = 5) const uint VEC_OUT = 0;  // ldc, c_off, Cout multiples of 4: vec4 stores
+layout(constant_id = 5) const uint VEC_OUT = 0;  // 1: ldc, c_off, Cout multiples of 4: vec4 stores;
+                                                 // 2: one channel (Cout = ldc = 1), R = 4: 4 pixels per vec4
+layout(constant_id = 6) const uint R = 1;        // output pixels per lane
 
 READ4_BUFFER(0, X);
 READ4_BUFFER(1, Wt);  // [Cout][kh][kw][Cin] (Conv2d::pack_weights, rolled)
@@ -36,76 +40,104 @@ layout(push_constant) uniform P {
   uint circ;   // 1: circular rows, 2: circular columns
 } p;
 
+// One K block at input-channel vec4 c0: load the lane's R pixels, then per output channel fetch
+// one weight texel per lane and shuffle it to all.
+#define BLOCK(c0)                                                                              \
+  {                                                                                             \
+    vec4 a[R * KB];                                                                             \
+    [[unroll]] for (uint r = 0; r < R; ++r)                                                     \
+      [[unroll]] for (uint kk = 0; kk < KB; ++kk)                                               \
+        a[r * KB + kk] = mix(vec4(0.0), READ4(X, x0[r] + int(c0 + kk)), keep[r]);               \
+    [[unroll]] for (uint j = 0; j < NS; ++j) {                                                  \
+      const vec4 w = READ4(Wt, int(wrow[j] + t0 + c0 + lane));                                  \
+      [[unroll]] for (uint kk = 0; kk < KB; ++kk) {                                             \
+        const vec4 wk = subgroupShuffle(w, kk);                                                 \
+        [[unroll]] for (uint r = 0; r < R; ++r)                                                 \
+          [[unroll]] for (uint t = 0; t < 4; ++t) acc[r * NS + j] += a[r * KB + kk][t] * wk[t]; \
+      }                                                                                         \
+    }                                                                                           \
+  }
+
+// One input-channel vec4 outside the blocks: the weight texel read by every lane, no shuffle.
+#define TAIL(c)                                                                                 \
+  {                                                                                             \
+    vec4 a[R];                                                                                  \
+    [[unroll]] for (uint r = 0; r < R; ++r) a[r] = mix(vec4(0.0), READ4(X, x0[r] + int(c)), keep[r]); \
+    [[unroll]] for (uint j = 0; j < NS; ++j) {                                                  \
+      const vec4 w = READ4(Wt, int(wrow[j] + t0 + c));                                          \
+      [[unroll]] for (uint r = 0; r < R; ++r)                                                   \
+        [[unroll]] for (uint t = 0; t < 4; ++t) acc[r * NS + j] += a[r][t] * w[t];              \
+    }                                                                                           \
+  }
+
 void main() {
   const uint lid = gl_LocalInvocationID.x;
   const uint n0 = gl_WorkGroupID.y * NS;
+  const uint npix = p.HO * p.WO;
   // Pixel groups run along x, then z past 65,535 (workgroup y = channel block).
-  const uint g0 = (gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.z) * WG + lid;
-  const uint g = min(g0, p.HO * p.WO - 1u);
-  const uint oy = g / p.WO, ox = g % p.WO;
+  const uint q0 = ((gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.z) * WG + lid) * R;
+  uint oy[R], ox[R];
+  [[unroll]] for (uint r = 0; r < R; ++r) {
+    const uint g = min(q0 + r, npix - 1u);
+    oy[r] = g / p.WO;
+    ox[r] = g % p.WO;
+  }
   const uint lane = gl_SubgroupInvocationID % KB;
   const int HL = int(p.H * p.UP), WL = int(p.W * p.UP);
   const uint kred4 = p.KH * p.KW * p.C4;  // vec4s of one output channel's weights
   uint wrow[NS];
   [[unroll]] for (uint j = 0; j < NS; ++j) wrow[j] = p.w_off4 + min(n0 + j, p.COUT - 1u) * kred4;
 
-  float acc[NS];
-  [[unroll]] for (uint j = 0; j < NS; ++j) acc[j] = 0.0;
-  const uint full = p.C4 / KB, rest = p.C4 - full * KB;
+  float acc[R * NS];
+  [[unroll]] for (uint i = 0; i < R * NS; ++i) acc[i] = 0.0;
+  const uint full = p.C4 / KB;
   [[dont_unroll]] for (uint ky = 0; ky < p.KH; ++ky) {
-    int ly = int(oy * p.SH) - int(p.PH) + int(ky);
-    bool vy = true;
-    if ((p.circ & 1u) != 0u) ly = ((ly % HL) + HL) % HL;
-    else vy = ly >= 0 && ly < HL;
-    ly = clamp(ly, 0, HL - 1);
     [[dont_unroll]] for (uint kx = 0; kx < p.KW; ++kx) {
-      int lx = int(ox * p.SW) - int(p.PW) + int(kx);
-      bool vx = true;
-      if ((p.circ & 2u) != 0u) lx = ((lx % WL) + WL) % WL;
-      else vx = lx >= 0 && lx < WL;
-      lx = clamp(lx, 0, WL - 1);
       // Padding taps load a valid pixel and multiply by zero: no branch around the shuffles.
-      const bvec4 keep = bvec4(vy && vx);
-      const int x0 = (ly / int(p.UP) * int(p.W) + lx / int(p.UP)) * int(p.ldi4) + int(p.in_off4);
+      int x0[R];
+      bvec4 keep[R];
+      [[unroll]] for (uint r = 0; r < R; ++r) {
+        int ly = int(oy[r] * p.SH) - int(p.PH) + int(ky);
+        int lx = int(ox[r] * p.SW) - int(p.PW) + int(kx);
+        bool v = true;
+        if ((p.circ & 1u) != 0u) ly = ((ly % HL) + HL) % HL;
+        else v = ly >= 0 && ly < HL;
+        if ((p.circ & 2u) != 0u) lx = ((lx % WL) + WL) % WL;
+        else v = v && lx >= 0 && lx < WL;
+        ly = clamp(ly, 0, HL - 1);
+        lx = clamp(lx, 0, WL - 1);
+        keep[r] = bvec4(v);
+        x0[r] = (ly / int(p.UP) * int(p.W) + lx / int(p.UP)) * int(p.ldi4) + int(p.in_off4);
+      }
       const uint t0 = (ky * p.KW + kx) * p.C4;
-      [[dont_unroll]] for (uint b = 0; b < full; ++b) {
-        const uint c0 = b * KB;
-        vec4 a[KB];
-        [[unroll]] for (uint kk = 0; kk < KB; ++kk) a[kk] = mix(vec4(0.0), READ4(X, x0 + int(c0 + kk)), keep);
-        [[unroll]] for (uint j = 0; j < NS; ++j) {
-          const vec4 w = READ4(Wt, int(wrow[j] + t0 + c0 + lane));
-          [[unroll]] for (uint kk = 0; kk < KB; ++kk) {
-            const vec4 wk = subgroupShuffle(w, kk);
-            [[unroll]] for (uint t = 0; t < 4; ++t) acc[j] += a[kk][t] * wk[t];
-          }
-        }
-      }
-      if (rest != 0u) {
-        const uint c0 = full * KB;
-        vec4 a[KB];
-        [[unroll]] for (uint kk = 0; kk < KB; ++kk) a[kk] = kk < rest ? mix(vec4(0.0), READ4(X, x0 + int(c0 + kk)), keep) : vec4(0.0);
-        [[unroll]] for (uint j = 0; j < NS; ++j) {
-          const vec4 w = lane < rest ? READ4(Wt, int(wrow[j] + t0 + c0 + lane)) : vec4(0.0);
-          [[unroll]] for (uint kk = 0; kk < KB; ++kk) {
-            const vec4 wk = subgroupShuffle(w, kk);
-            [[unroll]] for (uint t = 0; t < 4; ++t) acc[j] += a[kk][t] * wk[t];
-          }
-        }
-      }
+      [[dont_unroll]] for (uint b = 0; b < full; ++b) BLOCK(b * KB);
+      // The last C4 % KB vec4s, one at a time: every lane reads the same weight texel (no
+      // shuffle), which keeps the kernel to one unrolled block body (JIT time grows with it).
+      [[dont_unroll]] for (uint c = full * KB; c < p.C4; ++c) TAIL(c);
     }
   }
 
-  if (g0 >= p.HO * p.WO) return;
-  const uint base = g * p.ldc + p.c_off;
-  [[unroll]] for (uint j = 0; j < NS; j += 4) {
-    const uint n = n0 + j;
-    if (VEC_OUT != 0u && n < p.COUT) {
-      vec4 v = vec4(acc[j], acc[j + 1], acc[j + 2], acc[j + 3]);
-      [[unroll]] for (uint t = 0; t < 4; ++t) v[t] = pagc_act(v[t] + (HAS_BIAS != 0u ? bias[n + t] : 0.0), ACT);
-      Y4[(base + n) / 4u] = v;
-    } else if (VEC_OUT == 0u) {
-      [[unroll]] for (uint t = 0; t < 4; ++t)
-        if (n + t < p.COUT) Y[base + n + t] = pagc_act(acc[j + t] + (HAS_BIAS != 0u ? bias[n + t] : 0.0), ACT);
+  if (VEC_OUT == 2u) {  // 4 pixels of one channel per vec4 (R = 4, npix % 4 == 0)
+    if (q0 >= npix) return;
+    vec4 v;
+    [[unroll]] for (uint r = 0; r < 4; ++r) v[r] = pagc_act(acc[r] + (HAS_BIAS != 0u ? bias[0] : 0.0), ACT);
+    Y4[q0 / 4u] = v;
+    return;
+  }
+  [[unroll]] for (uint r = 0; r < R; ++r) {
+    if (q0 + r >= npix) return;
+    const uint base = (q0 + r) * p.ldc + p.c_off;
+    [[unroll]] for (uint j = 0; j < NS; j += 4) {
+      const uint n = n0 + j;
+      if (VEC_OUT != 0u && n < p.COUT) {
+        vec4 v = vec4(acc[r * NS + j], acc[r * NS + j + 1], acc[r * NS + j + 2], acc[r * NS + j + 3]);
+        [[unroll]] for (uint t = 0; t < 4; ++t) v[t] = pagc_act(v[t] + (HAS_BIAS != 0u ? bias[n + t] : 0.0), ACT);
+        Y4[(base + n) / 4u] = v;
+      } else if (VEC_OUT == 0u) {
+        [[unroll]] for (uint t = 0; t < 4; ++t)
+          if (j + t < NS && n + t < p.COUT)
+            Y[base + n + t] = pagc_act(acc[r * NS + j + t] + (HAS_BIAS != 0u ? bias[n + t] : 0.0), ACT);
+      }
     }
   }
 }

@@ -3,11 +3,11 @@
 // head fastest, so neighbouring lanes read neighbouring offsets/logits and value channels. The
 // including shader loads the head's 18 offsets, 9 logits and the pixel's 9 reference points.
 layout(local_size_x = 64) in;
-// The map size, strides, offsets and DY/DX are specialised (fast run) or, with PUSHED = 1, read
-// from the push constants (fast start: one pipeline per head layout for every level).
+// The map size, head count, strides, offsets and DY/DX are specialised (fast run) or, with
+// PUSHED = 1, read from the push constants (fast start: one pipeline for every level).
 layout(constant_id = 0) const uint H_SPEC = 1;
 layout(constant_id = 1) const uint W_SPEC = 1;
-layout(constant_id = 2) const uint M = 1;   // heads
+layout(constant_id = 2) const uint M_SPEC = 1;  // heads
 layout(constant_id = 3) const uint CH = 4;  // channels per head
 layout(constant_id = 4) const uint CK = 4;  // channels per invocation (divides CH, multiple of 4)
 layout(constant_id = 5) const uint V_LD_SPEC = 4;  // value row stride, floats
@@ -24,9 +24,11 @@ layout(constant_id = 15) const uint PUSHED = 0;
 layout(push_constant) uniform PsaSizes {
   uint H, W, V_LD, V_OFF, OFF_LD, OFF_COL, LOG_LD, LOG_COL, OUT_LD, OUT_OFF;
   float DY, DX;
+  uint M;
 } psa;
 #define H (PUSHED != 0u ? psa.H : H_SPEC)
 #define W (PUSHED != 0u ? psa.W : W_SPEC)
+#define M (PUSHED != 0u ? psa.M : M_SPEC)
 #define V_LD (PUSHED != 0u ? psa.V_LD : V_LD_SPEC)
 #define V_OFF (PUSHED != 0u ? psa.V_OFF : V_OFF_SPEC)
 #define OFF_LD (PUSHED != 0u ? psa.OFF_LD : OFF_LD_SPEC)

@@ -155,6 +155,9 @@ std::vector<Named> model_cases() {
            [](auto& p) { p.force_cc = 3; p.force_kyc = 1; p.force_r = 2; }),
       with("forced_pixvec_chunks", conv(6, 16, 8, 1, 3, 1, 1, Z, O, A::Relu),
            [](auto& p) { p.force_r = 4; p.force_kyc = 1; p.force_cc = 4; }),
+      with("cout1_odd_map", conv(5, 7, 8, 1, 3, 1, 1, Z, O)),  // 35 pixels: scalar stores
+      with("forced_r1_ns16", conv(9, 10, 32, 16, 3, 1, 1, Z, O, A::Relu), [](auto& p) { p.force_r = 1; p.force_ns = 16; }),
+      with("forced_r2_ns8", conv(9, 10, 40, 24, 3, 1, 1, Z, O), [](auto& p) { p.force_r = 2; p.force_ns = 8; }),
       with("pixvec_partial_row", conv(5, 6, 8, 1, 3, 1, 1, Z, Z), [](auto& p) { p.upsample = 2; p.force_r = 8; }),
       with("forced_up2_r4_chunks", conv(5, 6, 8, 16, 3, 1, 1, Z, O, A::Relu),
            [](auto& p) { p.upsample = 2; p.force_r = 4; p.force_kyc = 3; p.force_cc = 4; }),

@@ -201,11 +201,7 @@ std::vector<VariantCase> variant_cases() {
   return v;
 }
 
-using VariantParam = std::tuple<GemmVariant, VariantCase>;
-class GemmVariants : public testing::TestWithParam<VariantParam> {};
-
-TEST_P(GemmVariants, MatchesEigen) {
-  const auto& [variant, k] = GetParam();
+Gemm::Params params_of(const VariantCase& k) {
   Gemm::Params p;
   p.M = k.M;
   p.N = k.N;
@@ -219,6 +215,15 @@ TEST_P(GemmVariants, MatchesEigen) {
   p.act = k.act;
   p.bias = k.bias;
   p.residual = k.residual;
+  return p;
+}
+
+using VariantParam = std::tuple<GemmVariant, VariantCase>;
+class GemmVariants : public testing::TestWithParam<VariantParam> {};
+
+TEST_P(GemmVariants, MatchesEigen) {
+  const auto& [variant, k] = GetParam();
+  const Gemm::Params p = params_of(k);
   // A variant the device's limits rule out (the tiled kernel's 256 invocations, the broadcast
   // tile's shared memory, e.g. under PAGC_DEVICE_LIMITS=vulkan-min) falls back to generic,
   // naming the limit; the case then still runs, on generic.
@@ -393,6 +398,7 @@ TEST(GemmPlan, RolledFollowsTheSubgroup) {
   EXPECT_EQ(plan.kb, 8u);
   EXPECT_EQ(plan.ns, 16u);
   EXPECT_EQ(plan.n_groups, 5u);  // 4 × 16 + 6
+  EXPECT_EQ(plan.rm, 4u);        // rows per lane
   EXPECT_EQ(plan.wg % 8, 0u);
   EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 6, 32), GemmVariant::Rolled).ns, 8u);  // N rounded up to 4
   cpu.subgroup_size = 4;  // SwiftShader
@@ -446,6 +452,21 @@ TEST(GemmPlan, StorageReadsPastTheTexelLimit) {
   cpu.min_texel_buffer_offset_alignment = cpu.min_storage_buffer_offset_alignment = 16;
   EXPECT_FALSE(ops::plan_gemm(cpu, layout(8191, 32, 32), GemmVariant::Broadcast).storage_reads);
   EXPECT_TRUE(ops::plan_gemm(cpu, layout(8192, 32, 32), GemmVariant::Broadcast).storage_reads);
+}
+
+// The rolled kernel at other rows-per-lane than the plan's 4 (PAGC_GEMM_TUNE r=, for tuning):
+// ragged M, a K tail past the blocks, ragged N, strided A and the residual epilogue.
+TEST(Gemm, RolledRowsPerLane) {
+  if (!test::context().caps().subgroup_shuffle) GTEST_SKIP() << "no subgroup shuffle: the rolled kernel cannot run here";
+  for (const char* tune : {"r=1", "r=2", "r=3"}) {
+    ScopedEnv env("PAGC_GEMM_TUNE", tune);
+    for (const VariantCase& k : variant_cases()) {
+      if (k.K % 4 != 0 || (k.lda ? k.lda : k.K) % 4 != 0 || k.a_offset % 4 != 0) continue;
+      SCOPED_TRACE(std::string(tune) + " " + k.name);
+      const Gemm::Params p = params_of(k);
+      run_case(p, static_cast<uint32_t>(k.M * 3 + k.N), 1e-5, GemmVariant::Rolled, GemmVariant::Rolled, k.in_place);
+    }
+  }
 }
 
 // PAGC_GEMM forces a variant for requests that leave the choice to the plan.

@@ -15,7 +15,7 @@ struct Shape {
 std::string plan_text(const ops::Gemm& op) {
   const ops::GemmPlan& p = op.plan();
   if (p.variant == ops::GemmVariant::Rolled)
-    return "rolled ns" + std::to_string(p.ns) + " kb" + std::to_string(p.kb) + " wg" + std::to_string(p.wg);
+    return "rolled ns" + std::to_string(p.ns) + " r" + std::to_string(p.rm) + " kb" + std::to_string(p.kb) + " wg" + std::to_string(p.wg);
   if (p.variant != ops::GemmVariant::Broadcast) return ops::to_string(p.variant);
   std::string s = "broadcast ns" + std::to_string(p.ns) + " nc" + std::to_string(p.nc) + " wg" +
                   std::to_string(p.wg) + " o" + std::to_string(p.order);
