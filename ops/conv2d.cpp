@@ -218,12 +218,8 @@ Conv2d::Conv2d(Context& ctx, const Params& params) : params_(normalised(params))
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) {
     desc.shader = ShaderId::conv2d_depthwise;
     desc.bindings[1] = BindKind::Storage;
-    desc.push_size = 8;
-    const uint32_t v[] = {uint32_t(p.H),  uint32_t(p.W),  uint32_t(p.Cin), uint32_t(p.ldi), uint32_t(ho_),
-                          uint32_t(wo_),  uint32_t(p.kh), uint32_t(p.kw),  uint32_t(p.sh),  uint32_t(p.sw),
-                          uint32_t(p.ph), uint32_t(p.pw), uint32_t(p.pad_h), uint32_t(p.pad_w),
-                          uint32_t(p.upsample), uint32_t(p.act), p.bias ? 1u : 0u, uint32_t(p.ldc)};
-    for (uint32_t i = 0; i < sizeof(v) / sizeof(v[0]); ++i) desc.constant(i, v[i]);
+    desc.push_size = 18 * 4;
+    desc.constant(0, uint32_t(p.act)).constant(1, p.bias ? 1u : 0u);
     pipeline_ = &ctx.pipeline(desc);
     return;
   }
@@ -333,7 +329,11 @@ void Conv2d::record(Recording& rec, const Tensor& x, const Tensor& packed_w, con
   if (plan_.kind == Conv2dPlan::Kind::Depthwise) {
     d.bindings = {{x_r, Access::Read}, {w_r, Access::Read}, {b_r, Access::Read}, {y_r, Access::Write}};
     set_groups_1d(d, div_up(static_cast<uint64_t>(ny / p.ldc) * p.Cout, 64));
-    const uint32_t push[2] = {static_cast<uint32_t>(p.in_offset), static_cast<uint32_t>(p.c_offset)};
+    const uint32_t push[18] = {uint32_t(p.in_offset), uint32_t(p.c_offset), uint32_t(p.H),     uint32_t(p.W),
+                               uint32_t(p.Cin),       uint32_t(p.ldi),      uint32_t(ho_),     uint32_t(wo_),
+                               uint32_t(p.kh),        uint32_t(p.kw),       uint32_t(p.sh),    uint32_t(p.sw),
+                               uint32_t(p.ph),        uint32_t(p.pw),       uint32_t(p.pad_h), uint32_t(p.pad_w),
+                               uint32_t(p.upsample),  uint32_t(p.ldc)};
     d.push_constants(push);
     d.flops = flops();
     d.bytes = 4ull * (p.H * p.W * p.Cin + packed_w.numel() + ho_ * wo_ * p.Cout);

@@ -35,11 +35,10 @@ ConvTranspose2x2::ConvTranspose2x2(Context& ctx, const Params& params)
   PipelineDesc desc;
   desc.shader = ShaderId::conv_transpose2x2_scatter;
   desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage};
-  desc.push_size = 8;
-  desc.constant(0, p.Cout).constant(1, p.W).constant(2, p.ldc).constant(3, p.bias);
-  desc.constant(4, static_cast<uint32_t>(p.act));
+  desc.push_size = 20;
+  desc.constant(0, p.bias).constant(1, static_cast<uint32_t>(p.act));
   vec4_ = p.Cout % 4 == 0 && p.ldc % 4 == 0 && p.c_offset % 4 == 0;
-  desc.constant(5, vec4_);
+  desc.constant(2, vec4_);
   scatter_ = &ctx.pipeline(desc);
 }
 
@@ -71,8 +70,9 @@ void ConvTranspose2x2::record(Recording& rec, const Tensor& x, const Tensor& w_p
   const uint32_t total = static_cast<uint32_t>(scratch_floats());
   const uint32_t groups = (vec4_ ? total / 4 : total) / 4;  // one invocation moves the 4 taps
   struct {
-    uint32_t groups, c_off;
-  } push{groups, static_cast<uint32_t>(p.c_offset)};
+    uint32_t groups, c_off, cout, w, ldc;
+  } push{groups, static_cast<uint32_t>(p.c_offset), static_cast<uint32_t>(p.Cout), static_cast<uint32_t>(p.W),
+         static_cast<uint32_t>(p.ldc)};
   Dispatch d;
   d.pipeline = scatter_;
   d.bindings = {{t.range, Access::Read},

@@ -7,7 +7,9 @@ namespace {
 constexpr int64_t kMaxC = 4096;  // γ/β of RowPerLane live in 32 KiB of shared memory
 }
 
-LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
+LayerNorm::LayerNorm(Context& ctx, const Params& params) : LayerNorm(ctx, params, ctx.kernel_preference()) {}
+
+LayerNorm::LayerNorm(Context& ctx, const Params& params, KernelPreference kernels) : params_(params) {
   const Params& p = params_;
   require(p.N > 0, "layer_norm", "N must be positive, got " + std::to_string(p.N));
   require(p.C >= 1 && p.C <= kMaxC, "layer_norm",
@@ -24,10 +26,12 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
               std::to_string(ctx.caps().max_compute_shared_memory));
 
   PipelineDesc desc;
-  desc.push_size = 4;
-  desc.constant(0, static_cast<uint32_t>(p.C)).constant_f(1, p.eps);
+  desc.push_size = 8;
   if (variant_ == Variant::RowPerLane) {
     texel_ = p.C % 4 == 0;
+    pushed_ = texel_ && kernels == KernelPreference::FastStart;
+    desc.constant(0, pushed_ ? 4u : static_cast<uint32_t>(p.C)).constant_f(1, p.eps);
+    if (texel_) desc.constant(2, pushed_ ? 1u : 0u);
     desc.shader = texel_ ? ShaderId::layer_norm : ShaderId::layer_norm_scalar;
     desc.bindings = {texel_ ? BindKind::UniformTexel : BindKind::Storage, BindKind::Storage, BindKind::Storage,
                      BindKind::Storage};
@@ -37,6 +41,7 @@ LayerNorm::LayerNorm(Context& ctx, const Params& params) : params_(params) {
     uint32_t tpr = 1;
     while (tpr < 128 && tpr * 8 < p.C) tpr *= 2;
     rows_per_wg_ = 128 / tpr;
+    desc.constant(0, static_cast<uint32_t>(p.C)).constant_f(1, p.eps);
     desc.shader = ShaderId::layer_norm_coop;
     desc.bindings = {BindKind::Storage, BindKind::Storage, BindKind::Storage, BindKind::Storage};
     desc.constant(2, tpr);
@@ -68,8 +73,8 @@ void LayerNorm::record(Recording& rec, const Tensor& x, const Tensor& gamma, con
     set_groups_1d(d, div_up(p.N, 64));
   else
     set_groups_1d(d, div_up(p.N, rows_per_wg_));
-  const uint32_t rows = static_cast<uint32_t>(p.N);
-  d.push_constants(rows);
+  const uint32_t push[2] = {static_cast<uint32_t>(p.N), static_cast<uint32_t>(p.C)};
+  d.push_constants(push);
   d.op = "layer_norm";
   d.stage = stage;
   d.flops = flops();

@@ -6,9 +6,12 @@
 //  - Cooperative: a group of invocations per token with a shared-memory reduction (real GPUs:
 //    coalesced reads, enough parallelism for few long rows).
 // Auto picks RowPerLane on CPU drivers, Cooperative elsewhere; both are tested everywhere.
+// Under the fast-start kernel preference, RowPerLane with C % 4 == 0 takes C as a push constant
+// (one pipeline for every width, rolled passes) instead of a specialisation.
 #include <vector>
 
 #include "engine/context.h"
+#include "engine/kernel_preference.h"
 #include "engine/recording.h"
 #include "engine/tensor.h"
 #include "ops/op_util.h"
@@ -25,6 +28,8 @@ class LayerNorm {
   };
 
   LayerNorm(Context& ctx, const Params& params);
+  // With the kernel family given instead of the context's preference (tests, benchmarks).
+  LayerNorm(Context& ctx, const Params& params, KernelPreference kernels);
   // x: {N, C} (or any shape of N·C floats); gamma, beta: [C]; y: N·C floats. x and y must not overlap.
   void record(Recording& rec, const Tensor& x, const Tensor& gamma, const Tensor& beta, const Tensor& y,
               const std::string& stage = "") const;
@@ -35,6 +40,8 @@ class LayerNorm {
   Variant variant() const { return variant_; }  // the one Auto resolved to
   // RowPerLane with C % 4 == 0 whose x exceeds maxTexelBufferElements: x through a storage buffer.
   bool storage_reads() const { return storage_reads_; }
+  // RowPerLane with C as a push constant (fast start).
+  bool pushed_sizes() const { return pushed_; }
 
   // CPU reference, double statistics.
   static void reference(const Params& params, const std::vector<float>& x, const std::vector<float>& gamma,
@@ -45,6 +52,7 @@ class LayerNorm {
   Variant variant_;
   bool texel_ = false;      // RowPerLane reads x as vec4s (C % 4 == 0)
   bool storage_reads_ = false;
+  bool pushed_ = false;
   uint32_t rows_per_wg_ = 1;  // Cooperative
   const Pipeline* pipeline_;
 };

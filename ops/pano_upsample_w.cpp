@@ -40,9 +40,8 @@ PanoUpsampleW::PanoUpsampleW(Context& ctx, const Params& params) : params_(norma
   PipelineDesc desc;
   desc.shader = ShaderId::pano_upsample_w;
   desc.bindings = {BindKind::Storage, BindKind::Storage};
-  desc.push_size = 8;
-  desc.constant(0, p.C).constant(1, p.W).constant(2, p.s).constant(3, p.halo).constant(4, vec4_);
-  desc.constant_f(5, static_cast<float>(1.0 / static_cast<double>(p.s))).constant(6, p.ldc);
+  desc.push_size = 32;
+  desc.constant(0, vec4_);
   pipeline_ = &ctx.pipeline(desc);
 }
 
@@ -60,8 +59,16 @@ void PanoUpsampleW::record(Recording& rec, const Tensor& x, const Tensor& out, c
   const int64_t values = p.H * out_width() * p.C;
   const uint32_t groups = static_cast<uint32_t>(vec4_ ? values / 4 : values);
   struct {
-    uint32_t groups, c_off;
-  } push{groups, static_cast<uint32_t>(p.c_offset)};
+    uint32_t groups, c_off, C, W, s, halo, ldc;
+    float inv_s;
+  } push{groups,
+         static_cast<uint32_t>(p.c_offset),
+         static_cast<uint32_t>(p.C),
+         static_cast<uint32_t>(p.W),
+         static_cast<uint32_t>(p.s),
+         static_cast<uint32_t>(p.halo),
+         static_cast<uint32_t>(p.ldc),
+         static_cast<float>(1.0 / static_cast<double>(p.s))};
   Dispatch d;
   d.pipeline = pipeline_;
   d.bindings = {{x.range.sub(0, x.bytes()), Access::Read},

@@ -6,38 +6,41 @@
 // (LeFF's 3×3 has its own kernel, depthwise_conv3x3).
 #include "activation.glsl"
 layout(local_size_x = 64) in;
-layout(constant_id = 0) const uint H = 1;
-layout(constant_id = 1) const uint W = 1;
-layout(constant_id = 2) const uint C = 1;
-layout(constant_id = 3) const uint LDI = 1;
-layout(constant_id = 4) const uint HO = 1;
-layout(constant_id = 5) const uint WO = 1;
-layout(constant_id = 6) const uint KH = 1;
-layout(constant_id = 7) const uint KW = 1;
-layout(constant_id = 8) const uint SH = 1;
-layout(constant_id = 9) const uint SW = 1;
-layout(constant_id = 10) const uint PH = 0;
-layout(constant_id = 11) const uint PW = 0;
-layout(constant_id = 12) const uint CIRC_H = 0;
-layout(constant_id = 13) const uint CIRC_W = 0;
-layout(constant_id = 14) const uint UP = 1;
-layout(constant_id = 15) const uint ACT = 0;
-layout(constant_id = 16) const uint HAS_BIAS = 0;
-layout(constant_id = 17) const uint LDC = 1;
+// Sizes are push constants (one pipeline per epilogue for every shape).
+layout(constant_id = 0) const uint ACT = 0;
+layout(constant_id = 1) const uint HAS_BIAS = 0;
 
 layout(std430, binding = 0) readonly buffer X_ { float X[]; };
 layout(std430, binding = 1) readonly buffer W_ { float wt[]; };  // [KH·KW][C]
 layout(std430, binding = 2) readonly buffer B_ { float bias[]; };
 layout(std430, binding = 3) buffer Y_ { float Y[]; };
-layout(push_constant) uniform P { uint in_off; uint c_off; } p;
-
-const uint HL = H * UP, WL = W * UP;
+layout(push_constant) uniform P {
+  uint in_off, c_off;
+  uint H, W, C, LDI, HO, WO, KH, KW, SH, SW, PH, PW, CIRC_H, CIRC_W, UP, LDC;
+} p;
+#define H p.H
+#define W p.W
+#define C p.C
+#define LDI p.LDI
+#define HO p.HO
+#define WO p.WO
+#define KH p.KH
+#define KW p.KW
+#define SH p.SH
+#define SW p.SW
+#define PH p.PH
+#define PW p.PW
+#define CIRC_H p.CIRC_H
+#define CIRC_W p.CIRC_W
+#define UP p.UP
+#define LDC p.LDC
 
 void main() {
   const uint g = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
   if (g >= HO * WO * C) return;
   const uint c = g % C, pix = g / C;
   const uint oy = pix / WO, ox = pix % WO;
+  const uint HL = H * UP, WL = W * UP;
   float acc = HAS_BIAS != 0u ? bias[c] : 0.0;
   for (uint ky = 0u; ky < KH; ++ky) {
     int ly = int(oy * SH + ky) - int(PH);

@@ -6,16 +6,12 @@
 // (4 loads, 4 stores, one index computation). VEC4 (COUT, LDC, c_off multiples of 4): 4
 // channels per access, which lavapipe executes at ~2× the rate of scalar per-lane accesses.
 #include "activation.glsl"
+// Sizes are push constants (one pipeline per epilogue for every level: the op moves memory).
 layout(local_size_x = 64) in;
-layout(constant_id = 0) const uint COUT = 1;
-layout(constant_id = 1) const uint WIN = 1;   // input width
-layout(constant_id = 2) const uint LDC = 1;   // output row stride (floats)
-layout(constant_id = 3) const uint HAS_BIAS = 0;
-layout(constant_id = 4) const uint ACT = 0;
-layout(constant_id = 5) const uint VEC4 = 0;
+layout(constant_id = 0) const uint HAS_BIAS = 0;
+layout(constant_id = 1) const uint ACT = 0;
+layout(constant_id = 2) const uint VEC4 = 0;
 const uint V = VEC4 != 0u ? 4u : 1u;  // channels per access
-const uint CG = COUT / V;             // channel groups per tap
-const uint LDV = LDC / V;             // output row stride in V-float units
 
 layout(std430, binding = 0) readonly buffer T_ { float T[]; };
 layout(std430, binding = 0) readonly buffer T4_ { vec4 T4[]; };
@@ -23,7 +19,16 @@ layout(std430, binding = 1) readonly buffer B_ { float bias[]; };
 layout(std430, binding = 1) readonly buffer B4_ { vec4 bias4[]; };
 layout(std430, binding = 2) writeonly buffer Y_ { float Y[]; };
 layout(std430, binding = 2) writeonly buffer Y4_ { vec4 Y4[]; };
-layout(push_constant) uniform P { uint groups; uint c_off; } p;  // groups = H·W·CG
+layout(push_constant) uniform P {
+  uint groups;  // H·W·CG
+  uint c_off;
+  uint COUT;
+  uint WIN;  // input width
+  uint LDC;  // output pixel stride (floats)
+} p;
+#define CG (p.COUT / V)  // channel groups per tap
+#define LDV (p.LDC / V)  // output pixel stride in V-float units
+#define WIN p.WIN
 
 vec4 act4(vec4 v) {
   return vec4(pagc_act(v.x, ACT), pagc_act(v.y, ACT), pagc_act(v.z, ACT), pagc_act(v.w, ACT));

@@ -8,27 +8,34 @@
 // the γ/β reads into broadcasts). Statistics are taken on x − x[0] so a large common offset does
 // not cost fp32 precision: mean = x[0] + m, and the centred value (x − x[0]) − m comes from the
 // exactly representable shifted value.
+// PUSHED = 1 (fast start): C is a push constant, so one pipeline serves every width; the row is
+// then read in three rolled passes and γ/β come straight from their buffers.
 layout(local_size_x = 64) in;
-layout(constant_id = 0) const uint C = 4;
+layout(constant_id = 0) const uint C_SPEC = 4;
 layout(constant_id = 1) const float EPS = 1e-5;
-const uint C4 = C / 4u;
+layout(constant_id = 2) const uint PUSHED = 0;
+const uint C4_SPEC = C_SPEC / 4u;
 const uint UNROLL_C4 = 32u;  // rows up to 128 channels stay in registers
 
 READ4_BUFFER(0, X);
 layout(std430, binding = 1) readonly buffer G_ { vec4 gamma[]; };
 layout(std430, binding = 2) readonly buffer B_ { vec4 beta[]; };
 layout(std430, binding = 3) writeonly buffer Y_ { vec4 Y[]; };
-layout(push_constant) uniform P { uint N; } p;
+layout(push_constant) uniform P { uint N; uint channels; } p;
+#define C (PUSHED != 0u ? p.channels : C_SPEC)
+#define C4 (PUSHED != 0u ? p.channels / 4u : C4_SPEC)
 
-shared vec4 gs[C4];
-shared vec4 bs[C4];
+shared vec4 gs[C4_SPEC];
+shared vec4 bs[C4_SPEC];
 
 void main() {
-  for (uint i = gl_LocalInvocationID.x; i < C4; i += 64u) {
-    gs[i] = gamma[i];
-    bs[i] = beta[i];
+  if (PUSHED == 0u) {
+    for (uint i = gl_LocalInvocationID.x; i < C4_SPEC; i += 64u) {
+      gs[i] = gamma[i];
+      bs[i] = beta[i];
+    }
+    barrier();
   }
-  barrier();
   // Idle invocations of the last workgroup redo the last row and store nothing: an early return
   // would put the rest under an execution mask, where lavapipe loads shared memory per lane.
   const uint row0 = gl_GlobalInvocationID.x + gl_NumWorkGroups.x * 64u * gl_WorkGroupID.y;
@@ -36,23 +43,23 @@ void main() {
   const uint row = min(row0, p.N - 1u);
   const int base = int(row * C4);
   const float x0 = READ4(X, base).x;
-  if (C4 <= UNROLL_C4) {
-    vec4 v[C4];
+  if (PUSHED == 0u && C4_SPEC <= UNROLL_C4) {
+    vec4 v[C4_SPEC];
     vec4 s = vec4(0.0);
-    [[unroll]] for (uint i = 0u; i < C4; ++i) {
+    [[unroll]] for (uint i = 0u; i < C4_SPEC; ++i) {
       v[i] = READ4(X, base + int(i)) - x0;
       s += v[i];
     }
-    const float m = (s.x + s.y + s.z + s.w) / float(C);
+    const float m = (s.x + s.y + s.z + s.w) / float(C_SPEC);
     vec4 q = vec4(0.0);
-    [[unroll]] for (uint i = 0u; i < C4; ++i) {
+    [[unroll]] for (uint i = 0u; i < C4_SPEC; ++i) {
       v[i] -= m;
       q += v[i] * v[i];
     }
-    const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
-    [[unroll]] for (uint i = 0u; i < C4; ++i) v[i] = v[i] * rstd * gs[i] + bs[i];
+    const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C_SPEC) + EPS);
+    [[unroll]] for (uint i = 0u; i < C4_SPEC; ++i) v[i] = v[i] * rstd * gs[i] + bs[i];
     if (live) {
-      [[unroll]] for (uint i = 0u; i < C4; ++i) Y[row * C4 + i] = v[i];
+      [[unroll]] for (uint i = 0u; i < C4_SPEC; ++i) Y[row * C4_SPEC + i] = v[i];
     }
   } else {
     // Long rows: three rolled passes re-reading x (keeping them in registers measured no faster
@@ -68,6 +75,7 @@ void main() {
     const float rstd = 1.0 / sqrt((q.x + q.y + q.z + q.w) / float(C) + EPS);
     if (live)
       [[dont_unroll]] for (uint i = 0u; i < C4; ++i)
-        Y[row * C4 + i] = ((READ4(X, base + int(i)) - x0) - m) * rstd * gs[i] + bs[i];
+        Y[row * C4 + i] = ((READ4(X, base + int(i)) - x0) - m) * rstd * (PUSHED != 0u ? gamma[i] : gs[i]) +
+                          (PUSHED != 0u ? beta[i] : bs[i]);
   }
 }

@@ -11,24 +11,31 @@
 // HALO > 0 also writes HALO circularly wrapped output columns on each side (row width
 // S·W + 2·HALO), so a following circular k3 Conv1d can read its padding in place. Output pixels
 // are LDC floats apart, the C channels at c_off (a channel slice, or an aligned row stride).
+// Every size is a push constant (one pipeline per store width for all levels: the op moves
+// memory, so specialising the index math buys nothing measurable and costs a compile per level).
 layout(local_size_x = 64) in;
-layout(constant_id = 0) const uint C = 1;
-layout(constant_id = 1) const uint WIN = 1;
-layout(constant_id = 2) const uint S = 1;
-layout(constant_id = 3) const uint HALO = 0;
-layout(constant_id = 4) const uint VEC4 = 0;   // C % 4 == 0: 4 channels per invocation
-layout(constant_id = 5) const float INV_S = 1.0;  // float(1/S), as PyTorch rounds it
-layout(constant_id = 6) const uint LDC = 1;
+layout(constant_id = 0) const uint VEC4 = 0;   // C, LDC, c_off % 4 == 0: 4 channels per invocation
 const uint V = VEC4 != 0u ? 4u : 1u;
-const uint CG = C / V;
-const uint WOUT = S * WIN;
-const uint WROW = WOUT + 2u * HALO;
 
 layout(std430, binding = 0) readonly buffer X_ { float X[]; };
 layout(std430, binding = 0) readonly buffer X4_ { vec4 X4[]; };
 layout(std430, binding = 1) writeonly buffer Y_ { float Y[]; };
 layout(std430, binding = 1) writeonly buffer Y4_ { vec4 Y4[]; };
-layout(push_constant) uniform P { uint groups; uint c_off; } p;  // groups = H·WROW·CG
+layout(push_constant) uniform P {
+  uint groups;  // H·WROW·CG
+  uint c_off;
+  uint C, WIN, S, HALO, LDC;
+  float INV_S;  // float(1/S), as PyTorch rounds it
+} p;
+#define C p.C
+#define WIN p.WIN
+#define S p.S
+#define HALO p.HALO
+#define LDC p.LDC
+#define INV_S p.INV_S
+#define CG (C / V)
+#define WOUT (S * WIN)
+#define WROW (WOUT + 2u * HALO)
 
 void main() {
   const uint idx = (gl_WorkGroupID.x + gl_NumWorkGroups.x * gl_WorkGroupID.y) * 64u + gl_LocalInvocationID.x;

@@ -22,7 +22,8 @@ struct Case {
 
 // Runs one LayerNorm and checks it against the reference: fp32 statistics against double,
 // relative L2 ≤ 1e-5.
-test::OpReport run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t seed, float offset = 0.0f) {
+test::OpReport run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t seed, float offset = 0.0f,
+                   KernelPreference kernels = KernelPreference::FastRun) {
   auto& ctx = test::context();
   auto xv = test::random_vector(N * C, seed);
   for (float& v : xv) v += offset;
@@ -34,8 +35,10 @@ test::OpReport run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t se
   p.N = N;
   p.C = C;
   p.variant = variant;
-  LayerNorm op(ctx, p);
+  LayerNorm op(ctx, p, kernels);
   EXPECT_EQ(op.variant(), variant);
+  EXPECT_EQ(op.pushed_sizes(), variant == LayerNorm::Variant::RowPerLane && C % 4 == 0 &&
+                                   kernels == KernelPreference::FastStart);
   std::vector<float> ref;
   LayerNorm::reference(p, xv, gv, bv, ref);
   return check.run([&](Recording& rec) { op.record(rec, x, g, b, y); }, y, ref, test::Tolerance::rel_l2(1e-5));
@@ -45,10 +48,13 @@ test::OpReport run(int64_t N, int64_t C, LayerNorm::Variant variant, uint32_t se
 
 class LayerNormShapes : public testing::TestWithParam<std::tuple<Case, LayerNorm::Variant>> {};
 
+// Both kernel families: fast-start makes row-per-lane's C a push constant.
 TEST_P(LayerNormShapes, MatchesReference) {
   const auto [k, variant] = GetParam();
-  const auto r = run(k.N, k.C, variant, static_cast<uint32_t>(k.N * 13 + k.C));
-  EXPECT_TRUE(test::passes(r)) << "N=" << k.N << " C=" << k.C;
+  for (KernelPreference kernels : {KernelPreference::FastRun, KernelPreference::FastStart}) {
+    const auto r = run(k.N, k.C, variant, static_cast<uint32_t>(k.N * 13 + k.C), 0.0f, kernels);
+    EXPECT_TRUE(test::passes(r)) << "N=" << k.N << " C=" << k.C << " " << to_string(kernels);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -67,11 +73,13 @@ TEST(LayerNorm, LargeCommonOffsetKeepsPrecision) {
     EXPECT_TRUE(test::passes(run(300, 64, v, 5, 1000.0f)));
     EXPECT_TRUE(test::passes(run(40, 37, v, 6, 1000.0f)));
   }
+  EXPECT_TRUE(test::passes(run(300, 64, LayerNorm::Variant::RowPerLane, 5, 1000.0f, KernelPreference::FastStart)));
 }
 
 TEST(LayerNorm, MoreThan65535WorkgroupsUseTheSecondGridAxis) {
   // 4.2 M tokens of 2 channels: 65,538 workgroups of 64 rows, so the grid needs y > 1.
   EXPECT_TRUE(test::passes(run(65535ll * 64 + 130, 2, LayerNorm::Variant::RowPerLane, 7)));
+  EXPECT_TRUE(test::passes(run(65535ll * 64 + 130, 4, LayerNorm::Variant::RowPerLane, 8, 0.0f, KernelPreference::FastStart)));
 }
 
 // Row-per-lane reads x as vec4s: through a texel buffer while N·C/4 fits maxTexelBufferElements,
@@ -86,6 +94,7 @@ TEST(LayerNorm, StorageReadsPastTheTexelLimit) {
   p.N = 64;  // 512 texels: fits every device
   EXPECT_FALSE(LayerNorm(ctx, p).storage_reads());
   EXPECT_TRUE(test::passes(run(65536, 32, LayerNorm::Variant::RowPerLane, 21)));
+  EXPECT_TRUE(test::passes(run(65536, 32, LayerNorm::Variant::RowPerLane, 22, 0.0f, KernelPreference::FastStart)));
 }
 
 TEST(LayerNorm, AutoPicksRowPerLaneOnCpuDrivers) {
