@@ -52,7 +52,7 @@ Arena::Block& Arena::new_block(VkDeviceSize bytes) {
   Block b;
   b.size = size;
   VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  bci.size = size;
+  bci.size = ctx_.caps().quirks.buffer_bytes(size);  // DeviceQuirks::texel_view_keyed_compiles
   bci.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
               VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   vk_check(vkCreateBuffer(ctx_.device(), &bci, nullptr, &b.buffer), "vkCreateBuffer(arena)");
@@ -83,7 +83,8 @@ BufferRange Arena::allocate(VkDeviceSize bytes) {
   if (bytes == 0) throw Error(ErrorKind::Internal, "arena '" + name_ + "': zero-byte allocation");
   std::lock_guard<std::mutex> lock(mutex_);
   const VkDeviceSize align = ctx_.binding_alignment();
-  const VkDeviceSize need = align_up(bytes, align);
+  // Spare bytes after the range for widened texel views (DeviceQuirks::allocation_pad).
+  const VkDeviceSize need = align_up(bytes + ctx_.caps().quirks.allocation_pad(), align);
   auto take = [&](Block& b) -> BufferRange {
     for (auto it = b.free.begin(); it != b.free.end(); ++it) {
       if (it->second < need) continue;
@@ -103,10 +104,12 @@ BufferRange Arena::allocate(VkDeviceSize bytes) {
   return r;
 }
 
+VkDeviceSize Arena::allocation_pad() const { return ctx_.caps().quirks.allocation_pad(); }
+
 void Arena::release(const BufferRange& range) {
   if (!range.valid()) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  const VkDeviceSize need = align_up(range.size, ctx_.binding_alignment());
+  const VkDeviceSize need = align_up(range.size + ctx_.caps().quirks.allocation_pad(), ctx_.binding_alignment());
   for (Block& b : blocks_) {
     if (b.buffer != range.buffer) continue;
     auto [it, inserted] = b.free.emplace(range.offset, need);

@@ -26,7 +26,10 @@ class Arena {
   Arena(const Arena&) = delete;
   Arena& operator=(const Arena&) = delete;
 
+  // `bytes` (plus allocation_pad() spare bytes after them, not part of the range).
   BufferRange allocate(VkDeviceSize bytes);
+  // Spare bytes every allocation keeps after it (DeviceQuirks::allocation_pad).
+  VkDeviceSize allocation_pad() const;
   void release(const BufferRange& range);
 
   VkDeviceSize reserved_bytes() const;  // sum of block sizes

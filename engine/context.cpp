@@ -103,6 +103,8 @@ DeviceCaps query_caps(VkPhysicalDevice pd) {
   }
   // Measured on lavapipe: shaders/attention_softmax.comp, ops/reduce_mean.cpp (DeviceQuirks).
   if (c.driver_id == VK_DRIVER_ID_MESA_LLVMPIPE) c.quirks.loop_iteration_cap = 65535;
+  // Measured on lavapipe 22.3: repeated first-dispatch compiles (DeviceQuirks).
+  if (c.driver_id == VK_DRIVER_ID_MESA_LLVMPIPE) c.quirks.texel_view_keyed_compiles = true;
   c.max_storage_buffer_range = p.limits.maxStorageBufferRange;
   c.max_texel_buffer_elements = p.limits.maxTexelBufferElements;
   c.min_storage_buffer_offset_alignment = p.limits.minStorageBufferOffsetAlignment;

@@ -46,8 +46,20 @@ std::vector<std::string> DeviceCaps::unmet_requirements() const {
 }
 
 std::string DeviceQuirks::describe() const {
-  if (loop_iteration_cap) return "loop_iteration_cap " + std::to_string(loop_iteration_cap);
-  return "none";
+  std::string s;
+  if (loop_iteration_cap) s = "loop_iteration_cap " + std::to_string(loop_iteration_cap);
+  if (texel_view_keyed_compiles) s += std::string(s.empty() ? "" : ", ") + "texel_view_keyed_compiles";
+  return s.empty() ? "none" : s;
+}
+
+uint64_t DeviceQuirks::buffer_bytes(uint64_t usable) const {
+  if (!texel_view_keyed_compiles) return usable;
+  return (usable & (usable - 1)) == 0 ? usable + 256 : usable;  // never a power of two
+}
+
+uint64_t DeviceQuirks::texel_view_bytes(uint64_t bytes) const {
+  if (!texel_view_keyed_compiles || ((bytes >> 8) & 0xff) != 0) return bytes;
+  return bytes + 256;  // sets bit 8 (bits 8-15 were zero)
 }
 
 uint64_t DeviceCaps::read_binding_alignment() const {

@@ -20,6 +20,24 @@ struct DeviceQuirks {
   // BadShapesAreClearErrors). 0 = no cap known.
   uint32_t loop_iteration_cap = 0;
 
+  // lavapipe (llvmpipe 22.3) compiles a compute pipeline again, at dispatch, for every new
+  // combination of its texel views' "static" state, which includes whether the view's buffer
+  // is a power of two bytes long and whether bits 8-15 of the view's byte size are zero (the
+  // size shares a union with the mip-level fields the key reads). A rolled kernel bound to
+  // tensors of different sizes was JIT-compiled 2-4 times: 5.7 s of first run on the default
+  // model instead of 3.1 s. With the flag set, arena buffers are never a power of two bytes
+  // long (buffer_bytes), every allocation and every planned tensor keeps allocation_pad() spare
+  // bytes after it, and texel views are widened into them so the bits are never zero
+  // (texel_view_bytes): one compile per pipeline, and no view reaches another tensor's bytes.
+  // Shown by pagc-bench network --cold (docs/PERFORMANCE.md); test_arena checks the sizes.
+  bool texel_view_keyed_compiles = false;
+  // The VkBuffer size for an arena block of `usable` bytes.
+  uint64_t buffer_bytes(uint64_t usable) const;
+  // Spare bytes kept after every allocation (and planned tensor) for widened texel views.
+  uint64_t allocation_pad() const { return texel_view_keyed_compiles ? 256 : 0; }
+  // The range of a texel view over `bytes` (at most bytes + allocation_pad()).
+  uint64_t texel_view_bytes(uint64_t bytes) const;
+
   // One line naming the quirks that are set ("none" otherwise).
   std::string describe() const;
 };

@@ -168,12 +168,20 @@ void Recording::dispatch(const Dispatch& d) {
                                               std::to_string(i) + " is outside the device limit " +
                                               std::to_string(caps.max_workgroup_count[i]));
 
+  // The ranges as bound: texel views may be widened into the allocation's spare bytes
+  // (DeviceQuirks::texel_view_keyed_compiles), and the hazards are tracked on what is bound.
+  std::vector<BufferRange> bound(d.bindings.size());
+  for (size_t i = 0; i < d.bindings.size(); ++i) {
+    bound[i] = d.bindings[i].range;
+    if (!bound[i].valid()) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': empty binding");
+    const uint64_t widened = caps.quirks.texel_view_bytes(bound[i].size);
+    if (p.desc.bindings[i] == BindKind::UniformTexel && widened / 16 <= caps.max_texel_buffer_elements)
+      bound[i].size = widened;
+  }
   // Hazards first: one barrier covers every binding of this dispatch.
   bool need = false;
-  for (const Binding& b : d.bindings) {
-    if (!b.range.valid()) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': empty binding");
-    need = need || hazard(b.range, b.access != Access::Write, b.access != Access::Read);
-  }
+  for (size_t i = 0; i < d.bindings.size(); ++i)
+    need = need || hazard(bound[i], d.bindings[i].access != Access::Write, d.bindings[i].access != Access::Read);
   DispatchRecord rec;
   rec.op = d.op;
   rec.stage = d.stage;
@@ -190,7 +198,7 @@ void Recording::dispatch(const Dispatch& d) {
   std::vector<VkDescriptorBufferInfo> infos(d.bindings.size());
   std::vector<VkBufferView> views(d.bindings.size());
   for (size_t i = 0; i < d.bindings.size(); ++i) {
-    const BufferRange& r = d.bindings[i].range;
+    const BufferRange& r = bound[i];
     VkWriteDescriptorSet& w = writes[i];
     w = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstSet = set;
@@ -241,7 +249,8 @@ void Recording::dispatch(const Dispatch& d) {
   }
   if (labels) vkCmdEndDebugUtilsLabelEXT(cmd_);
 
-  for (const Binding& b : d.bindings) note(b.range, b.access != Access::Write, b.access != Access::Read);
+  for (size_t i = 0; i < d.bindings.size(); ++i)
+    note(bound[i], d.bindings[i].access != Access::Write, d.bindings[i].access != Access::Read);
   records_.push_back(std::move(rec));
 }
 

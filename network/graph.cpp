@@ -71,14 +71,15 @@ void Graph::allocate(Arena& arena) {
       used[id] = true;
     }
   for (size_t i = 0; i < tensors_.size(); ++i) {
-    ranges[i].bytes = static_cast<uint64_t>(tensors_[i].tensor.numel()) * 4;
+    // Plus the spare bytes a widened texel view may reach (DeviceQuirks::allocation_pad).
+    ranges[i].bytes = static_cast<uint64_t>(tensors_[i].tensor.numel()) * 4 + arena.allocation_pad();
     if (!used[i] || tensors_[i].input) ranges[i].first = 0;
     if (tensors_[i].kept || !used[i]) ranges[i].last = std::max(last_node, 0);
   }
   plan_ = plan_memory(ranges, 256);
   block_ = arena.allocate(std::max<uint64_t>(plan_.total_bytes, 256));
   for (size_t i = 0; i < tensors_.size(); ++i)
-    tensors_[i].tensor.range = block_.sub(plan_.offsets[i], std::max<uint64_t>(ranges[i].bytes, 16));
+    tensors_[i].tensor.range = block_.sub(plan_.offsets[i], std::max<uint64_t>(ranges[i].bytes - arena.allocation_pad(), 16));
 }
 
 void Graph::release(Arena& arena) {

@@ -49,3 +49,37 @@ TEST(Arena, MappedOnUnifiedMemory) {
   EXPECT_EQ(r.mapped != nullptr, ctx.caps().unified_memory);
   arena.release(r);
 }
+
+// DeviceQuirks::texel_view_keyed_compiles: arena buffers are never a power of two bytes long,
+// every allocation keeps spare bytes after it, and texel views widened into them have non-zero
+// bits 8-15 of their byte size, so lavapipe's compile key is the same for every binding.
+TEST(Arena, TexelViewKeyedCompilesSizes) {
+  DeviceQuirks q;
+  EXPECT_EQ(q.buffer_bytes(1 << 20), uint64_t(1) << 20);  // flag off: unchanged
+  EXPECT_EQ(q.texel_view_bytes(65536), 65536u);
+  EXPECT_EQ(q.allocation_pad(), 0u);
+  q.texel_view_keyed_compiles = true;
+  for (uint64_t usable : {uint64_t(16), uint64_t(4096), uint64_t(1) << 20, (uint64_t(1) << 20) - 4096, uint64_t(12345 * 16)}) {
+    const uint64_t b = q.buffer_bytes(usable);
+    EXPECT_NE(b & (b - 1), 0u) << usable << " -> " << b << " is a power of two";
+    EXPECT_GE(b, usable) << usable;
+  }
+  for (uint64_t bytes : {uint64_t(16), uint64_t(256), uint64_t(65536), uint64_t(65536 + 16), uint64_t(1) << 24, uint64_t(3 << 16)}) {
+    const uint64_t v = q.texel_view_bytes(bytes);
+    EXPECT_NE((v >> 8) & 0xff, 0u) << bytes << " -> " << v;
+    EXPECT_GE(v, bytes);
+    EXPECT_LE(v, bytes + q.allocation_pad());
+    EXPECT_EQ(v % 16, 0u);
+  }
+  // The context sets it on lavapipe only; two allocations never share the padding.
+  auto& ctx = test::context();
+  EXPECT_EQ(ctx.caps().quirks.texel_view_keyed_compiles, ctx.caps().driver_id == VK_DRIVER_ID_MESA_LLVMPIPE);
+  Arena arena(ctx, "pad", 1 << 20);
+  const BufferRange a = arena.allocate(65536), b = arena.allocate(65536);
+  ASSERT_EQ(a.buffer, b.buffer);
+  const VkDeviceSize lo = std::min(a.offset, b.offset), hi = std::max(a.offset, b.offset);
+  EXPECT_GE(hi - lo, 65536 + arena.allocation_pad());
+  arena.release(a);
+  arena.release(b);
+  EXPECT_EQ(arena.used_bytes(), 0u);
+}
