@@ -124,12 +124,14 @@ bool needs_storage_reads(const DeviceCaps& caps, const GemmLayout& l) {
 
 // Tiles of the rolled kernel: NS columns per workgroup (accumulators per lane), K blocks of
 // KB = min(8, subgroup size) vec4s (8 = lavapipe's subgroup, where it was measured).
-// RM = 4 rows per lane share each shuffled weight texel (64 accumulators): 1.1-1.8× faster than
-// RM = 1 at every network shape on lavapipe, M = 256 included (pagc-bench ops; docs/PERFORMANCE.md).
-// One value for every shape keeps one pipeline per epilogue.
+// RM rows per lane share each shuffled weight texel. RM = 4 runs 1.1-1.8x faster warm at the
+// network's shapes on lavapipe, but each of its bodies costs 3-4x the JIT (0.6-1.0 s against
+// 0.2 s), which the fast-start family exists to avoid: at 512x1024 it saved 1.0 s per run and
+// cost 5 s of first run; the default model's one-image `pagc infer` took 15.7 s cold against
+// 6.6 s (docs/PERFORMANCE.md). So RM = 1 here; PAGC_GEMM_TUNE r= selects others (tested).
 void size_rolled(const DeviceCaps& caps, const GemmLayout& l, GemmPlan& plan) {
   plan.ns = 16;
-  plan.rm = 4;
+  plan.rm = 1;
   plan.kb = rolled_k_block(caps);
   plan.wg = rolled_workgroup(caps);
   apply_tune(plan, true);

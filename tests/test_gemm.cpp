@@ -398,7 +398,7 @@ TEST(GemmPlan, RolledFollowsTheSubgroup) {
   EXPECT_EQ(plan.kb, 8u);
   EXPECT_EQ(plan.ns, 16u);
   EXPECT_EQ(plan.n_groups, 5u);  // 4 × 16 + 6
-  EXPECT_EQ(plan.rm, 4u);        // rows per lane
+  EXPECT_EQ(plan.rm, 1u);        // rows per lane (PAGC_GEMM_TUNE r= for others)
   EXPECT_EQ(plan.wg % 8, 0u);
   EXPECT_EQ(ops::plan_gemm(cpu, layout(4096, 6, 32), GemmVariant::Rolled).ns, 8u);  // N rounded up to 4
   cpu.subgroup_size = 4;  // SwiftShader
@@ -454,11 +454,11 @@ TEST(GemmPlan, StorageReadsPastTheTexelLimit) {
   EXPECT_TRUE(ops::plan_gemm(cpu, layout(8192, 32, 32), GemmVariant::Broadcast).storage_reads);
 }
 
-// The rolled kernel at other rows-per-lane than the plan's 4 (PAGC_GEMM_TUNE r=, for tuning):
+// The rolled kernel at other rows-per-lane than the plan's 1 (PAGC_GEMM_TUNE r=, for tuning):
 // ragged M, a K tail past the blocks, ragged N, strided A and the residual epilogue.
 TEST(Gemm, RolledRowsPerLane) {
   if (!test::context().caps().subgroup_shuffle) GTEST_SKIP() << "no subgroup shuffle: the rolled kernel cannot run here";
-  for (const char* tune : {"r=1", "r=2", "r=3"}) {
+  for (const char* tune : {"r=2", "r=3", "r=4"}) {
     ScopedEnv env("PAGC_GEMM_TUNE", tune);
     for (const VariantCase& k : variant_cases()) {
       if (k.K % 4 != 0 || (k.lda ? k.lda : k.K) % 4 != 0 || k.a_offset % 4 != 0) continue;
