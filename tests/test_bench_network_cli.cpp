@@ -40,7 +40,12 @@ TEST(BenchNetworkCli, ColdRunReportsPipelinesAndFreshCaches) {
     ASSERT_FALSE(dir.empty()) << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir)) << dir << " was left behind";
     EXPECT_GT(std::stod(match(r.output, "prepare \\(graph, pipelines, record\\) ([0-9.]+) s")), 0.0) << r.output;
-    EXPECT_GT(std::stod(match(r.output, "first run \\(includes [^)]*\\): ([0-9.]+) s")), 0.0) << r.output;
+    const double first = std::stod(match(r.output, "first run \\(includes [^)]*\\): ([0-9.]+) s"));
+    EXPECT_GT(first, 0.0) << r.output;
+    // The steady state includes the context, load, prepare and the first run.
+    const std::string steady = match(r.output, "time to the steady state \\([^)]*\\): ([0-9.]+) s");
+    ASSERT_FALSE(steady.empty()) << r.output;
+    EXPECT_GE(std::stod(steady), first) << r.output;
     depth[i] = match(r.output, "D_p mean ([0-9.]+) m");
     EXPECT_FALSE(depth[i].empty()) << r.output;
   }

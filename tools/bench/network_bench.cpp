@@ -65,6 +65,8 @@ double cpu_seconds() {
 
 struct ReferenceRun {
   std::vector<double> forward_s;
+  double init_s = 0;     // seeded init or load, and building the module
+  double process_s = 0;  // the whole subprocess, interpreter start and imports included
   double rss_gib = 0;
   bool ok = false;
   std::string error;
@@ -80,6 +82,7 @@ ReferenceRun run_reference(const NetworkBenchOptions& o) {
   const std::string cmd = "/usr/bin/python3 " + std::string(PAGC_SOURCE_DIR) + "/tools/reference/bench_reference.py " +
                           which + " --runs " + std::to_string(o.runs) + " --threads " + std::to_string(o.threads) +
                           " 2>&1";
+  const auto start = Clock::now();
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) {
     r.error = "cannot start: " + cmd;
@@ -89,7 +92,9 @@ ReferenceRun run_reference(const NetworkBenchOptions& o) {
   char buf[4096];
   while (size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
   const int rc = pclose(p);
+  r.process_s = seconds_since(start);
   std::smatch m;
+  if (std::regex_search(text, m, std::regex("(?:seeded init|load) \\+ build: ([0-9.]+) s"))) r.init_s = std::stod(m[1]);
   if (std::regex_search(text, m, std::regex("forward runs: ([0-9., ]+) s"))) {
     const std::string list = m[1];
     static const std::regex number("[0-9.]+");
@@ -175,6 +180,7 @@ int cmd_network(const NetworkBenchOptions& o) {
     return 2;
   }
   ColdCaches cold(o.cold);
+  const auto process_start = Clock::now();  // time to the steady state counts from here
   ContextOptions co;
   co.device = o.device;
   co.kernels = o.kernels;
@@ -212,16 +218,24 @@ int cmd_network(const NetworkBenchOptions& o) {
   std::printf("kernels %s; %zu pipelines created; caches: %s\n", to_string(ctx.kernel_preference()),
               ctx.pipeline_count(), cold.describe().c_str());
 
-  t0 = Clock::now();
-  NetworkOutputs out = model->run(input);
+  // Every run in order (first, warm-up, timed): its length and when it ended, for the steady state.
+  std::vector<double> run_s, run_end_s;
+  const auto timed_run = [&]() {
+    const auto t = Clock::now();
+    NetworkOutputs result = model->run(input);
+    run_s.push_back(seconds_since(t));
+    run_end_s.push_back(seconds_since(process_start));
+    return result;
+  };
+  NetworkOutputs out = timed_run();
   std::fflush(stdout);
-  std::printf("first run (includes lavapipe's first-use shader compile): %.2f s\n", seconds_since(t0));
+  std::printf("first run (includes lavapipe's first-use shader compile): %.2f s\n", run_s.front());
   // On a CPU driver device memory and compiled pipelines are process memory too; malloc_trim
   // after prepare gave back only 0.05 GiB (measured), so these are live, not fragmentation.
   std::printf("resident memory: %.2f GiB with the context, %.2f after loading weights, %.2f after prepare, "
               "%.2f after the first run\n",
               rss_context, rss_loaded, rss_prepared, current_rss_gib());
-  for (int i = 1; i < o.warmup; ++i) model->run(input);
+  for (int i = 1; i < o.warmup; ++i) timed_run();
 
   std::vector<double> engine_s, engine_cpu, ref_s;
   std::vector<std::vector<DispatchRecord>> profiled_runs;  // every timed run's records, for --roofline / --json
@@ -229,10 +243,9 @@ int cmd_network(const NetworkBenchOptions& o) {
   double ref_rss = 0;
   for (int round = 0; round < o.rounds; ++round) {
     for (int i = 0; i < o.runs; ++i) {
-      const auto t = Clock::now();
       const double c = cpu_seconds();
-      out = model->run(input);
-      engine_s.push_back(seconds_since(t));
+      out = timed_run();
+      engine_s.push_back(run_s.back());
       engine_cpu.push_back(cpu_seconds() - c);
       if (o.profile) profiled_runs.push_back(model->recording().records());
     }
@@ -253,6 +266,15 @@ int cmd_network(const NetworkBenchOptions& o) {
   std::printf("\nengine median %.3f s (%.1f GFLOP/s effective), CPU time per run %.2f s; peak RSS %.2f GiB "
               "\n",
               med, model->flops() * 1e-9 / med, median(engine_cpu), rss);
+  // The steady state: the first run within 10 % of the warm median, counted from before the
+  // Vulkan context (so context, load, prepare and every compile are in it).
+  for (size_t i = 0; i < run_s.size(); ++i)
+    if (run_s[i] <= 1.1 * med) {
+      std::printf("time to the steady state (process start to the end of the first run within 10 %% of the "
+                  "median, run %zu): %.2f s\n",
+                  i + 1, run_end_s[i]);
+      break;
+    }
   double dsum = 0;
   for (float d : out.depth) dsum += d;
   std::printf("D_p mean %.4f m over %d×%d", dsum / out.depth.size(), H, W);
@@ -263,6 +285,8 @@ int cmd_network(const NetworkBenchOptions& o) {
     for (double s : ref_s) std::printf(" %.2f", s);
     const double rmed = median(ref_s);
     std::printf("\nPyTorch reference median %.3f s, peak RSS %.2f GiB (%d threads)\n", rmed, ref_rss, o.threads);
+    std::printf("PyTorch's last process: %.2f s in all, init + build %.2f s, first forward %.2f s\n", ref.process_s,
+                ref.init_s, ref.forward_s.front());
     std::printf("ratio engine / PyTorch: time %.2f, peak RSS %.2f\n", med / rmed, rss / ref_rss);
   }
   double la[3] = {0, 0, 0};
