@@ -134,7 +134,7 @@ void Model::Impl::prepare() {
 int Model::input_height() const { return impl_->runtime->input_height(); }
 uint64_t Model::flops() const { return impl_->runtime->flops(); }
 uint64_t Model::device_bytes() const { return impl_->runtime->device_bytes(); }
-uint64_t Model::parameters() const { return impl_->runtime->host_weights().parameter_count(); }
+uint64_t Model::parameters() const { return impl_->runtime->parameter_count(); }
 const ModelLoadOptions& Model::options() const { return impl_->options; }
 const std::string& Model::path() const { return impl_->path; }
 double Model::corner_threshold() const { return impl_->corner_threshold; }

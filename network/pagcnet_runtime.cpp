@@ -4,6 +4,7 @@
 
 #include "base/error.h"
 #include "base/log.h"
+#include "network/check_run.h"
 #include "network/weights/safetensors.h"
 #include "network/weights/seeded_weights.h"
 
@@ -15,17 +16,35 @@ std::unique_ptr<PagcnetRuntime> PagcnetRuntime::from_file(Context& ctx, const st
   ModelConfig cfg = load_model_config(st, &warnings);
   for (const auto& w : warnings) log_warning(path + ": " + w);
   ModelCalibration calibration = load_model_calibration(st);
-  return std::make_unique<PagcnetRuntime>(ctx, cfg, HostWeights::from_safetensors(st), std::move(calibration));
+  auto reload = [path] { return HostWeights::from_safetensors(SafeTensors::open(path)); };
+  return std::make_unique<PagcnetRuntime>(ctx, cfg, HostWeights::from_safetensors(st), std::move(calibration),
+                                          reload);
 }
 
 std::unique_ptr<PagcnetRuntime> PagcnetRuntime::seeded(Context& ctx, const ModelConfig& config, uint64_t seed) {
   validate(config);
-  return std::make_unique<PagcnetRuntime>(ctx, config, seeded_weights(config, seed));
+  auto reload = [config, seed] { return seeded_weights(config, seed); };
+  return std::make_unique<PagcnetRuntime>(ctx, config, seeded_weights(config, seed), ModelCalibration{}, reload);
 }
 
-PagcnetRuntime::PagcnetRuntime(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration)
-    : ctx_(ctx), config_(std::move(config)), host_(std::move(weights)), calibration_(std::move(calibration)), device_(ctx),
+PagcnetRuntime::PagcnetRuntime(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration,
+                               std::function<HostWeights()> reload)
+    : ctx_(ctx), config_(std::move(config)), host_(std::move(weights)), reload_(std::move(reload)),
+      parameters_(host_.parameter_count()), calibration_(std::move(calibration)), device_(ctx),
       activations_(ctx, "activations", VkDeviceSize(64) << 20) {}
+
+const HostWeights& PagcnetRuntime::host_weights() {
+  if (host_released_) {
+    // The file may have changed since: the same names and shapes are required of it.
+    host_ = reload_();
+    host_released_ = false;
+    if (host_.parameter_count() != parameters_)
+      throw Error(ErrorKind::BadFile, "the model's weights changed on disk since it was loaded (" +
+                                          std::to_string(host_.parameter_count()) + " parameters, was " +
+                                          std::to_string(parameters_) + "); load it again");
+  }
+  return host_;
+}
 
 PagcnetRuntime::~PagcnetRuntime() {
   recording_.reset();
@@ -41,7 +60,7 @@ void PagcnetRuntime::prepare(int H, const ModelOptions& options) {
   graph_.reset();
   GraphOptions go;
   go.keep_stages = options.keep_stages;
-  auto g = build_pagcnet_graph(ctx_, config_, host_, device_, H, go);
+  auto g = build_pagcnet_graph(ctx_, config_, host_weights(), device_, H, go);
   std::unique_ptr<RoomFusion> fusion;
   if (options.fusion && g->layout >= 0) fusion = std::make_unique<RoomFusion>(ctx_, *g, options.fusion_options);
   g->graph.allocate(activations_);
@@ -52,6 +71,10 @@ void PagcnetRuntime::prepare(int H, const ModelOptions& options) {
   graph_ = std::move(g);
   fusion_ = std::move(fusion);
   recording_ = std::move(rec);
+  if (!options.keep_host_weights && reload_ && check_level_from_env() <= 0) {
+    host_ = HostWeights{};  // the device has them (and check mode re-reads them)
+    host_released_ = true;
+  }
 }
 
 NetworkOutputs PagcnetRuntime::run(const std::vector<float>& input) {
@@ -114,6 +137,7 @@ CheckReport PagcnetRuntime::run_checked(const std::vector<float>& input, const C
   } reset{check_request_};
   check_request_ = &options;
   check_report_ = {};
+  host_weights();  // the nodes' CPU references read them
   NetworkOutputs out = run(input);
   if (outputs) *outputs = std::move(out);
   return std::move(check_report_);

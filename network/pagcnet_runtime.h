@@ -3,9 +3,10 @@
 // command buffer that every run() re-submits. One model runs one inference at a time (it owns one
 // set of activations); use one model per thread, sharing the Context.
 #include <array>
+#include <functional>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct ModelOptions {
   bool profile = false;      // timestamps around every dispatch
   bool fusion = true;        // run PA-BDR/FMG/fusion when the model has a layout decoder
   RoomFusionOptions fusion_options;
+  // Keep the host copy of the weights after prepare. Off, it is freed once the device has them
+  // (the weights' size in RSS) and read again from its source (the file, or the seed) when
+  // check mode or another prepare() needs it. Kept anyway under $PAGC_CHECK.
+  bool keep_host_weights = false;
 };
 
 class PagcnetRuntime {
@@ -49,11 +54,16 @@ class PagcnetRuntime {
   // The project's seeded weights for a config (docs/SEEDED_WEIGHTS.md).
   static std::unique_ptr<PagcnetRuntime> seeded(Context& ctx, const ModelConfig& config, uint64_t seed);
 
-  PagcnetRuntime(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration = {});
+  // `reload` gives the same weights again (from_file, seeded); without one the host copy is kept.
+  PagcnetRuntime(Context& ctx, ModelConfig config, HostWeights weights, ModelCalibration calibration = {},
+                 std::function<HostWeights()> reload = {});
   ~PagcnetRuntime();
 
   const ModelConfig& config() const { return config_; }
-  const HostWeights& host_weights() const { return host_; }
+  // The host copy of the weights, read again from its source if prepare() freed it.
+  const HostWeights& host_weights();
+  bool host_weights_resident() const { return !host_released_; }
+  uint64_t parameter_count() const { return parameters_; }
   // The file's pagc.calibration (empty for seeded weights and files without one).
   const ModelCalibration& calibration() const { return calibration_; }
   // Builds, plans and records the graph for an H×2H input (default: the config's img_h).
@@ -91,6 +101,9 @@ class PagcnetRuntime {
   Context& ctx_;
   ModelConfig config_;
   HostWeights host_;
+  std::function<HostWeights()> reload_;
+  bool host_released_ = false;
+  uint64_t parameters_ = 0;
   ModelCalibration calibration_;
   DeviceWeights device_;
   Arena activations_;

@@ -189,3 +189,25 @@ TEST(CheckMode, RegionAndUntouchedRulesOnAHandBuiltGraph) {
   EXPECT_EQ(f.changed_outside, 0);
   g.release(arena);
 }
+
+// prepare() frees the host copy of the weights (ModelOptions::keep_host_weights off); check mode
+// and a second prepare() read them again from the file, and nothing else changes.
+TEST(CheckMode, HostWeightsAreFreedAfterPrepareAndReadAgain) {
+  if (check_level_from_env() > 0) GTEST_SKIP() << "PAGC_CHECK is set: the host weights are kept for it";
+  auto model = tiny_model(false);
+  EXPECT_FALSE(model->host_weights_resident());
+  const std::vector<float> input = tiny_input(*model);
+  const NetworkOutputs before = model->run(input);
+  const CheckReport report = model->run_checked(input);
+  EXPECT_TRUE(report.ok()) << report.summary();
+  EXPECT_TRUE(model->host_weights_resident());
+  model->prepare();
+  EXPECT_FALSE(model->host_weights_resident());
+  const NetworkOutputs after = model->run(input);
+  ASSERT_EQ(after.depth.size(), before.depth.size());
+  EXPECT_EQ(after.depth, before.depth);  // the same weights, the same commands: bit for bit
+  ModelOptions keep;
+  keep.keep_host_weights = true;
+  model->prepare(0, keep);
+  EXPECT_TRUE(model->host_weights_resident());
+}
