@@ -118,6 +118,16 @@ TEST(LayoutFiles, DatasetJsonErrorsNameTheFile) {
   std::string neg_idx = mp;
   neg_idx.replace(neg_idx.find("[3,0]"), 5, "[-1,0]");
   EXPECT_NE(mp_error(neg_idx).find("MatterportLayout file m.json: "), std::string::npos);
+  // Past uint64 (JSON reads it as a float): a clear error, not an undefined cast (found by
+  // fuzz_layout_text; its input is in tests/fuzz/corpus/layout_text).
+  std::string huge_idx = mp;
+  huge_idx.replace(huge_idx.find("[2,3]"), 5, "[42222222222222222222,3]");
+  EXPECT_NE(mp_error(huge_idx).find("wall point index 4.222222222222222e+19 is not an index of the 4 layout points"),
+            std::string::npos)
+      << mp_error(huge_idx);
+  std::string frac_idx = mp;
+  frac_idx.replace(frac_idx.find("[2,3]"), 5, "[1.5,3]");
+  EXPECT_NE(mp_error(frac_idx).find("wall point index 1.5 is not an index"), std::string::npos) << mp_error(frac_idx);
   std::string two = mp;
   two.replace(two.find(R"(,{"pointsIdx":[2,3]},{"pointsIdx":[3,0]})"), 40, "");
   EXPECT_NE(mp_error(two).find("fewer than 3 walls"), std::string::npos);

@@ -26,6 +26,18 @@ nlohmann::json parse_json(const std::string& text, const std::string& name) {
   }
 }
 
+// A wall's point index: a whole number in [0, count). A number too large for an integer (JSON
+// reads it as a float) or a fraction is refused before any conversion (casting such a double to
+// size_t is undefined).
+size_t point_index(const nlohmann::json& v, size_t count) {
+  // nlohmann keeps non-negative whole numbers as number_unsigned, negative ones as
+  // number_integer, and anything else (fractions, numbers past 2^64) as number_float.
+  if (!v.is_number_unsigned() || v.get<uint64_t>() >= count)
+    throw Error(ErrorKind::BadFile, "wall point index " + v.dump() + " is not an index of the " + std::to_string(count) +
+                                        " layout points");
+  return static_cast<size_t>(v.get<uint64_t>());
+}
+
 // A layout a caller can use: >= 3 finite vertices, finite heights.
 void check_layout(const DatasetLayout& l) {
   if (l.plan.size() < 3) throw Error(ErrorKind::BadFile, "fewer than 3 walls");
@@ -51,7 +63,7 @@ DatasetLayout parse_matterport_layout(const std::string& text, const std::string
     for (const auto& p : j.at("layoutPoints").at("points"))
       pts.emplace_back(p.at("xyz").at(0).get<double>(), -p.at("xyz").at(2).get<double>());
     for (const auto& w : j.at("layoutWalls").at("walls"))
-      out.plan.push_back(pts.at(w.at("pointsIdx").at(0).get<size_t>()));
+      out.plan.push_back(pts[point_index(w.at("pointsIdx").at(0), pts.size())]);
     check_layout(out);
     return out;
   } catch (const Error& e) {
