@@ -84,7 +84,7 @@ BufferRange Arena::allocate(VkDeviceSize bytes) {
   std::lock_guard<std::mutex> lock(mutex_);
   const VkDeviceSize align = ctx_.binding_alignment();
   // Spare bytes after the range for widened texel views (DeviceQuirks::allocation_pad).
-  const VkDeviceSize need = align_up(bytes + ctx_.caps().quirks.allocation_pad(), align);
+  const VkDeviceSize need = align_up(bytes + allocation_pad(), align);
   auto take = [&](Block& b) -> BufferRange {
     for (auto it = b.free.begin(); it != b.free.end(); ++it) {
       if (it->second < need) continue;
@@ -109,7 +109,7 @@ VkDeviceSize Arena::allocation_pad() const { return ctx_.caps().quirks.allocatio
 void Arena::release(const BufferRange& range) {
   if (!range.valid()) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  const VkDeviceSize need = align_up(range.size + ctx_.caps().quirks.allocation_pad(), ctx_.binding_alignment());
+  const VkDeviceSize need = align_up(range.size + allocation_pad(), ctx_.binding_alignment());
   for (Block& b : blocks_) {
     if (b.buffer != range.buffer) continue;
     auto [it, inserted] = b.free.emplace(range.offset, need);

@@ -174,9 +174,9 @@ void Recording::dispatch(const Dispatch& d) {
   for (size_t i = 0; i < d.bindings.size(); ++i) {
     bound[i] = d.bindings[i].range;
     if (!bound[i].valid()) throw Error(ErrorKind::Internal, "dispatch '" + d.op + "': empty binding");
+    if (p.desc.bindings[i] != BindKind::UniformTexel) continue;
     const uint64_t widened = caps.quirks.texel_view_bytes(bound[i].size);
-    if (p.desc.bindings[i] == BindKind::UniformTexel && widened / 16 <= caps.max_texel_buffer_elements)
-      bound[i].size = widened;
+    if (widened / 16 <= caps.max_texel_buffer_elements) bound[i].size = widened;
   }
   // Hazards first: one barrier covers every binding of this dispatch.
   bool need = false;
