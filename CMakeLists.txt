@@ -71,6 +71,7 @@ function(pagc_layer NAME)
 endfunction()
 
 pagc_layer(pagc_base ${PAGC_BASE_SOURCES})
+target_link_libraries(pagc_base PUBLIC $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # base/json_integer.h
 
 pagc_layer(pagc_engine ${PAGC_ENGINE_SOURCES} ${PAGC_SHADER_SOURCES})
 # Header-only dependencies (volk, Vulkan, Eigen, nlohmann_json) are build-tree usage only: the

@@ -5,19 +5,15 @@
 // changing the driver: the limits profile and lavapipe's LP_NUM_THREADS.
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "engine/device_caps.h"
 #include "engine/device_peaks.h"
+#include "engine/device_peaks_json.h"
 
 namespace pagc {
 
 class Context;
 
 std::string device_peaks_key(const DeviceCaps& caps);
-nlohmann::json device_peaks_to_json(const DevicePeaks& peaks);
-// Throws pagc::Error (BadFile) naming what is missing or malformed.
-DevicePeaks device_peaks_from_json(const nlohmann::json& j);
 
 // The cached peaks when the file beside ctx's pipeline cache has this key, else measures them and
 // writes that file (a failed write is a warning). `remeasure` ignores the file; a context without

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "base/error.h"
-#include "engine/device_peaks_cache.h"
+#include "base/json_integer.h"
+#include "engine/device_peaks_json.h"
 
 namespace pagc {
 
@@ -69,27 +71,55 @@ nlohmann::json profile_to_json(const ProfileDocument& doc) {
   return j;
 }
 
+namespace {
+
+// A whole-number field of a profile read from a file: refused unless it fits T (json_integer.h).
+template <typename T>
+T integer_field(const nlohmann::json& v, const std::string& what) {
+  if (const auto t = json_integer<T>(v)) return *t;
+  std::string shown = v.dump();
+  if (shown.size() > 40) shown = shown.substr(0, 37) + "...";
+  throw Error(ErrorKind::BadFile, what + " must be a whole number from " + std::to_string(std::numeric_limits<T>::min()) +
+                                      " to " + std::to_string(std::numeric_limits<T>::max()) + ", not " + shown);
+}
+
+std::string info_text(const nlohmann::json& info, const char* key) {
+  if (!info.is_object() || !info.contains(key)) return "?";
+  const auto& v = info[key];
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+}  // namespace
+
+std::string describe_profile(const ProfileDocument& doc) {
+  return info_text(doc.info, "device") + ", " + info_text(doc.info, "model") + ", input " + info_text(doc.info, "input") +
+         ", " + std::to_string(doc.dispatches.size()) + " dispatches, " + std::to_string(doc.runs()) + " run(s)";
+}
+
 ProfileDocument profile_from_json(const nlohmann::json& j) {
   try {
     if (j.value("format", std::string()) != "pagc-profile")
       throw Error(ErrorKind::BadFile, "not a pagc profile (no \"format\": \"pagc-profile\")");
-    if (j.at("version").get<int>() != 1)
+    if (j.at("version") != 1)
       throw Error(ErrorKind::BadFile, "pagc profile version " + j.at("version").dump() + " (this pagc reads 1)");
     ProfileDocument doc;
     doc.info = j.at("info");
+    if (!doc.info.is_object()) throw Error(ErrorKind::BadFile, "the profile's \"info\" is not an object");
     size_t runs = 0;
     for (const auto& d : j.at("dispatches")) {
       DispatchRecord r;
+      const std::string at = "dispatch " + std::to_string(doc.dispatches.size()) + ": ";
       r.op = d.at("op").get<std::string>();
       r.stage = d.at("stage").get<std::string>();
-      for (int k = 0; k < 3; ++k) r.groups[k] = d.at("groups").at(k).get<uint32_t>();
-      r.flops = d.at("flops").get<uint64_t>();
-      r.bytes = d.at("bytes").get<uint64_t>();
+      for (int k = 0; k < 3; ++k) r.groups[k] = integer_field<uint32_t>(d.at("groups").at(k), at + "groups[" + std::to_string(k) + "]");
+      r.flops = integer_field<uint64_t>(d.at("flops"), at + "flops");
+      r.bytes = integer_field<uint64_t>(d.at("bytes"), at + "bytes");
       r.barrier_before = d.at("barrier_before").get<bool>();
       r.gpu_ms = d.at("gpu_ms").get<double>();
       r.start_ms = d.at("start_ms").get<double>();
-      r.declared_invocations = d.value("declared_invocations", uint64_t{0});
-      r.invocations = d.value("invocations", int64_t{-1});
+      if (d.contains("declared_invocations"))
+        r.declared_invocations = integer_field<uint64_t>(d["declared_invocations"], at + "declared_invocations");
+      if (d.contains("invocations")) r.invocations = integer_field<int64_t>(d["invocations"], at + "invocations");
       auto run_ms = d.at("run_ms").get<std::vector<double>>();
       if (doc.dispatches.empty()) runs = run_ms.size();
       if (run_ms.size() != runs || runs == 0)

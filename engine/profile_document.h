@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/dispatch_record.h"
 #include "engine/device_peaks.h"
 #include "engine/profile_report.h"
-#include "engine/recording.h"
 
 namespace pagc {
 
@@ -35,6 +35,10 @@ ProfileDocument profile_from_json(const nlohmann::json& j);
 // Atomic write / read with BadFile errors naming the path.
 void write_profile_json(const std::string& path, const ProfileDocument& doc);
 ProfileDocument read_profile_json(const std::string& path);
+
+// "device, model, input HxW, N dispatches, R run(s)" from the document's info (a field that is
+// missing reads "?"; one that is not a string is shown as JSON).
+std::string describe_profile(const ProfileDocument& doc);
 
 // The key group_records uses for `r` under `by`.
 std::string group_key(const DispatchRecord& r, GroupBy by);

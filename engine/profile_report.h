@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/recording.h"
+#include "base/dispatch_record.h"
 
 namespace pagc {
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include "base/json_integer.h"
 
 namespace pagc {
 
@@ -45,16 +46,8 @@ const char* json_type(const json& j) {
 int get_int(const json& v, const std::string& field) {
   if (!v.is_number_integer())
     config_fail("'" + field + "' must be an integer, found " + json_type(v));
-  if (v.is_number_unsigned()) {
-    const auto u = v.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-      config_fail("'" + field + "' = " + std::to_string(u) + " is out of range");
-    return static_cast<int>(u);
-  }
-  const auto s = v.get<std::int64_t>();
-  if (s < std::numeric_limits<int>::min() || s > std::numeric_limits<int>::max())
-    config_fail("'" + field + "' = " + std::to_string(s) + " is out of range");
-  return static_cast<int>(s);
+  if (const auto i = json_integer<int>(v)) return *i;
+  config_fail("'" + field + "' = " + v.dump() + " is out of range");
 }
 
 std::array<int, kStages> get_array9(const json& v, const std::string& field) {

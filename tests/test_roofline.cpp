@@ -178,6 +178,37 @@ TEST(ProfileDocument, JsonRoundTripKeepsEveryRunAndThePeaks) {
   test::expect_error([] { read_profile_json("/nonexistent/p.json"); }, "cannot read profile");
 }
 
+// Integer fields are checked before any conversion: nlohmann's get<uint64_t>() of a fraction, a
+// negative number or one past 2^64 (parsed as a double) is undefined behaviour.
+TEST(ProfileDocument, IntegerFieldsMustBeWholeNumbersInRange) {
+  const nlohmann::json good = profile_to_json(hand_profile({10, 12, 11}, {3, 3, 4}));
+  const auto with = [&](const char* field, const char* value) {
+    nlohmann::json j = good;
+    j["dispatches"][1][field] = nlohmann::json::parse(value);
+    return j;
+  };
+  test::expect_error([&] { profile_from_json(with("flops", "1.5")); }, "dispatch 1: flops must be a whole number from 0 to 18446744073709551615, not 1.5");
+  test::expect_error([&] { profile_from_json(with("bytes", "-3")); }, "dispatch 1: bytes must be a whole number");
+  test::expect_error([&] { profile_from_json(with("flops", "1e30")); }, "not 1e+30");
+  test::expect_error([&] { profile_from_json(with("groups", "[1, 4294967296, 1]")); },
+                     "dispatch 1: groups[1] must be a whole number from 0 to 4294967295, not 4294967296");
+  test::expect_error([&] { profile_from_json(with("invocations", "\"12\"")); }, "dispatch 1: invocations must be a whole number");
+  test::expect_error([&] { profile_from_json(with("declared_invocations", "-1")); }, "declared_invocations must be a whole number");
+  nlohmann::json info = good;
+  info["info"] = 7;
+  test::expect_error([&] { profile_from_json(info); }, "\"info\" is not an object");
+  // In range they read exactly, and info fields that are not strings are shown, not thrown on.
+  nlohmann::json edge = with("flops", "18446744073709551615");
+  edge["dispatches"][1]["invocations"] = -1;
+  edge["info"]["device"] = 42;
+  const ProfileDocument d = profile_from_json(edge);
+  EXPECT_EQ(d.dispatches[1].flops, 18446744073709551615u);
+  EXPECT_EQ(d.dispatches[1].invocations, -1);
+  EXPECT_EQ(describe_profile(d), "42, m, input 8x4, 3 dispatches, 3 run(s)");
+  edge["info"].erase("model");
+  EXPECT_EQ(describe_profile(profile_from_json(edge)), "42, ?, input 8x4, 3 dispatches, 3 run(s)");
+}
+
 TEST(ProfileCompare, AProfileAgainstItselfIsOneWithinItsNoise) {
   const ProfileDocument doc = hand_profile({10, 12, 11}, {3, 3, 4});
   const auto rows = compare_profiles(doc, doc, GroupBy::Op);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "base/json_integer.h"
 
 namespace pagc::geometry {
 namespace {
@@ -26,16 +27,14 @@ nlohmann::json parse_json(const std::string& text, const std::string& name) {
   }
 }
 
-// A wall's point index: a whole number in [0, count). A number too large for an integer (JSON
-// reads it as a float) or a fraction is refused before any conversion (casting such a double to
-// size_t is undefined).
+// A wall's point index: a whole number in [0, count), checked before any conversion
+// (base/json_integer.h).
 size_t point_index(const nlohmann::json& v, size_t count) {
-  // nlohmann keeps non-negative whole numbers as number_unsigned, negative ones as
-  // number_integer, and anything else (fractions, numbers past 2^64) as number_float.
-  if (!v.is_number_unsigned() || v.get<uint64_t>() >= count)
+  const auto i = count ? json_integer<size_t>(v, 0, count - 1) : std::nullopt;
+  if (!i)
     throw Error(ErrorKind::BadFile, "wall point index " + v.dump() + " is not an index of the " + std::to_string(count) +
                                         " layout points");
-  return static_cast<size_t>(v.get<uint64_t>());
+  return *i;
 }
 
 // A layout a caller can use: >= 3 finite vertices, finite heights.

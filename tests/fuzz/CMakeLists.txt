@@ -31,6 +31,11 @@ set(PAGC_FUZZ_HOST_SOURCES
   panorama/geometry/layout_corners.cpp
   panorama/geometry/dataset_layouts.cpp
   panorama/align/xmp_gpano.cpp
+  engine/profile_document.cpp
+  engine/profile_report.cpp
+  engine/profile_compare.cpp
+  engine/roofline.cpp
+  engine/device_peaks_json.cpp
 )
 set(HOST_SOURCES "")
 foreach(SRC ${PAGC_FUZZ_HOST_SOURCES})

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "engine/profile_document.h"
 #include "network/model_config.h"
 #include "network/weights/safetensors_writer.h"
 
@@ -155,5 +156,34 @@ int main(int argc, char** argv) {
            R"({"scale_meters_per_coordinate":{"floor_01":2.5},"merger":{"floor_01":{"complete_room_0":{"partial_room_0":)"
            R"({"pano_1":{"camera_height":1.0,"ceiling_height":2.1,"floor_plan_transformation":{"scale":0.6},)"
            R"("layout_visible":{"vertices":[[1,1],[-1,1],[-1,-2],[1,-2]]}}}}}}})");
+
+  // pagc profile --json documents: three dispatches over two runs, with and without peaks.
+  const std::string pj = std::string(argv[1]) + "/profile_json/";
+  std::filesystem::create_directories(pj);
+  std::vector<std::vector<DispatchRecord>> runs(2);
+  for (int r = 0; r < 2; ++r)
+    for (int d = 0; d < 3; ++d) {
+      DispatchRecord x;
+      x.op = d == 2 ? "layer_norm" : "gemm";
+      x.stage = d == 0 ? "enc.fc1" : d == 1 ? "enc.fc2" : "dec.norm";
+      x.groups[0] = 4u << d;
+      x.flops = 1000000u * (d + 1);
+      x.bytes = 4096u << d;
+      x.barrier_before = d > 0;
+      x.gpu_ms = 0.5 + 0.25 * d + 0.1 * r;
+      x.start_ms = d;
+      x.declared_invocations = 64u << d;
+      x.invocations = d == 1 ? -1 : static_cast<int64_t>(64u << d);
+      runs[r].push_back(x);
+    }
+  ProfileDocument doc = profile_from_runs(runs, {{"device", "seed"}, {"model", "m"}, {"input", "8x16"}});
+  put_text(pj + "no_peaks.json", profile_to_json(doc).dump());
+  doc.has_peaks = true;
+  doc.peaks.key = "seed";
+  doc.peaks.fp32_gflops = 100;
+  doc.peaks.read_gbps = 20;
+  doc.peaks.texel_gbps = 30;
+  doc.peaks.lines.push_back({"fp32", 100, "GFLOP/s", "fma chain"});
+  put_text(pj + "with_peaks.json", profile_to_json(doc).dump());
   return 0;
 }

@@ -70,10 +70,7 @@ int run_compare(const ProfileOptions& o) {
     throw CliError(kBadInput, e.what());
   }
   auto describe_doc = [](const char* tag, const std::string& path, const ProfileDocument& d) {
-    std::printf("%s: %s: %s, %s, input %s, %zu dispatches, %zu run(s)%s\n", tag, path.c_str(),
-                d.info.value("device", std::string("?")).c_str(), d.info.value("model", std::string("?")).c_str(),
-                d.info.value("input", std::string("?")).c_str(), d.dispatches.size(), d.runs(),
-                d.has_peaks ? ", with device peaks" : "");
+    std::printf("%s: %s: %s%s\n", tag, path.c_str(), describe_profile(d).c_str(), d.has_peaks ? ", with device peaks" : "");
   };
   describe_doc("A", o.compare[0], a);
   describe_doc("B", o.compare[1], b);
@@ -99,9 +96,7 @@ int run_from(const ProfileOptions& o) {
   }
   if (!doc.has_peaks)
     throw CliError(kBadInput, "profile '" + o.from + "' has no device peaks (it was written without --roofline)");
-  std::printf("profile %s: %s, %s, input %s, %zu dispatches, %zu run(s)\n", o.from.c_str(),
-              doc.info.value("device", std::string("?")).c_str(), doc.info.value("model", std::string("?")).c_str(),
-              doc.info.value("input", std::string("?")).c_str(), doc.dispatches.size(), doc.runs());
+  std::printf("profile %s: %s\n", o.from.c_str(), describe_profile(doc).c_str());
   std::printf("\ndevice peaks (as measured with the profile):\n%s", doc.peaks.table_markdown().c_str());
   const auto top = static_cast<size_t>(o.top);
   const auto by_op = roofline_rows(group_records(doc.dispatches, GroupBy::Op), doc.peaks);
