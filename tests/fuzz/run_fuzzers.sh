@@ -4,7 +4,8 @@
 # (tests/fuzz/corpus/<name without fuzz_>/, read-only; new inputs go to the build directory).
 # Exits non-zero if any target crashes, leaks, trips a sanitizer or times out; the reproducer is
 # left in <build>/artifacts/<target>/.
-#   usage: tests/fuzz/run_fuzzers.sh SECONDS        (env: PAGC_FUZZ_BUILD_DIR, PAGC_FUZZ_ARGS)
+# Targets run side by side, PAGC_FUZZ_JOBS (the core count) at a time.
+#   usage: tests/fuzz/run_fuzzers.sh SECONDS        (env: PAGC_FUZZ_BUILD_DIR, PAGC_FUZZ_ARGS, PAGC_FUZZ_JOBS)
 set -uo pipefail
 
 if [[ $# -ne 1 || ! "$1" =~ ^[0-9]+$ ]]; then
@@ -12,6 +13,13 @@ if [[ $# -ne 1 || ! "$1" =~ ^[0-9]+$ ]]; then
   exit 2
 fi
 secs=$1
+# One target per core at a time: libFuzzer is single-threaded, so each target still gets SECONDS
+# of one core, and the part takes ceil(targets / cores) x SECONDS instead of targets x SECONDS.
+jobs=${PAGC_FUZZ_JOBS:-$(nproc)}
+if [[ ! "$jobs" =~ ^[1-9][0-9]*$ ]]; then
+  echo "fuzz: PAGC_FUZZ_JOBS must be a positive whole number, not '$jobs'" >&2
+  exit 2
+fi
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${PAGC_FUZZ_BUILD_DIR:-$root/build-fuzz}
@@ -22,9 +30,10 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   { cat "$build/configure.log" >&2; echo "fuzz: configure failed" >&2; exit 1; }
 cmake --build "$build" -j"$(nproc)" || { echo "fuzz: build failed" >&2; exit 1; }
 
-failed=()
-for src in "$here"/fuzz_*.cpp; do
-  name=$(basename "$src" .cpp)
+
+fuzz_one() {  # fuzz_one <source>: runs the target, writes its rc to <build>/<name>.rc
+  local name short work artifacts args dirs
+  name=$(basename "$1" .cpp)
   short=${name#fuzz_}
   work="$build/corpus/$short"
   artifacts="$build/artifacts/$name/"
@@ -34,14 +43,36 @@ for src in "$here"/fuzz_*.cpp; do
   [[ -f "$here/$short.dict" ]] && args+=(-dict="$here/$short.dict")
   dirs=("$work")
   [[ -d "$here/corpus/$short" ]] && dirs+=("$here/corpus/$short")
-  echo "== $name: ${secs}s"
   # shellcheck disable=SC2086
   "$build/$name" "${args[@]}" ${PAGC_FUZZ_ARGS:-} "${dirs[@]}" >"$build/$name.log" 2>&1
-  rc=$?
+  echo $? >"$build/$name.rc"
+}
+
+sources=("$here"/fuzz_*.cpp)
+echo "== ${#sources[@]} targets, ${secs}s each, $jobs at a time"
+running=0
+for src in "${sources[@]}"; do
+  rm -f "$build/$(basename "$src" .cpp).rc"
+  fuzz_one "$src" &
+  running=$((running + 1))
+  if ((running >= jobs)); then
+    wait -n
+    running=$((running - 1))
+  fi
+done
+wait
+
+failed=()
+for src in "${sources[@]}"; do
+  name=$(basename "$src" .cpp)
+  work="$build/corpus/${name#fuzz_}"
+  artifacts="$build/artifacts/$name/"
+  rc=$(cat "$build/$name.rc" 2>/dev/null || echo "no exit status")
   execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$build/$name.log" | tail -1 | grep -oE '[0-9]+$')
   speed=$(grep -oE 'stat::average_exec_per_sec: *[0-9]+' "$build/$name.log" | tail -1 | grep -oE '[0-9]+$')
   cov=$(grep -oE 'cov: [0-9]+' "$build/$name.log" | tail -1 | grep -oE '[0-9]+$')
-  if [[ $rc -ne 0 ]]; then
+  echo "== $name: ${secs}s"
+  if [[ $rc != 0 ]]; then
     failed+=("$name")
     echo "   FAILED (exit $rc): see $build/$name.log; reproducer in $artifacts"
     grep -E 'ERROR|SUMMARY|==[0-9]+==|runtime error|terminate|deadly' "$build/$name.log" | head -20
