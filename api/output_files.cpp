@@ -307,6 +307,8 @@ void fill_layout(output::InferenceSummary& s, const PhotoInference& p, const Mod
   s.layout_shape = model.options().decode.mode == geometry::LayoutDecodeMode::Cuboid ? "cuboid" : "general";
   s.layout_corner_threshold = model.corner_threshold();
   s.layout_corner_threshold_source = model.corner_threshold_source();
+  s.layout_corner_window = model.options().decode.peak_window_fraction;
+  s.layout_yaw = model.options().decode.align_yaw ? "estimate" : "none";
   s.fusion_weight_max = model.fusion_weight_max();
   s.fusion_weight_max_source = model.fusion_weight_max_source();
   if (!s.room) s.warnings.push_back("room numbers and room mesh left out: no valid layout polygon or an undefined h_c / h_u");

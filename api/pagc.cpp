@@ -113,6 +113,9 @@ void Model::Impl::prepare() {
     corner_threshold_source = "default";
   }
   mo.fusion_options.decode.min_peak_general = corner_threshold;
+  const double window = options.decode.peak_window_fraction;
+  if (!(window > 0 && window <= 0.5))
+    throw Error(ErrorKind::InvalidArgument, "corner window " + std::to_string(window) + " is not in (0, 0.5]");
   const ModelCalibration& cal = runtime->calibration();
   if (options.fusion_weight_max) {
     const double w = *options.fusion_weight_max;

@@ -102,6 +102,23 @@ TEST(Api, AnyTwoToOneSizeIsResizedAndOtherShapesAreRefused) {
   EXPECT_THROW(model.run(std::string("/nonexistent/room.png")), Error);
 }
 
+// The layout decoding's peak window (HorizonNet's r) must be a fraction in (0, 0.5]; the model
+// refuses anything else when it loads, naming the option.
+TEST(Api, ACornerWindowOutsideItsRangeIsRefused) {
+  for (double f : {0.0, -0.05, 0.75, double(NAN)}) {
+    SCOPED_TRACE(f);
+    ModelLoadOptions o;
+    o.decode.peak_window_fraction = f;
+    try {
+      Model m(engine(), tiny_dir() + "/weights.safetensors", o);
+      FAIL() << "corner window " << f << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find("corner window"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Api, ModelsOnOneEngineRunInParallelThreads) {
   const RgbImage img = load_panorama(tiny_dir() + "/image.png");
   Model a(engine(), tiny_dir() + "/weights.safetensors");

@@ -486,6 +486,46 @@ TEST_F(Cli, CornerThresholdDecidesWhichPeaksAreCorners) {
   expect_failure(pagc_cli("eval " + m + " x.txt --fusion-weight-max -0.5"), 2, "fusion-weight-max", "negative");
 }
 
+// --corner-window F: a decoded corner peak is the maximum of a window of r = round(F·W/2) columns
+// around it (HorizonNet's maximum_filter of size r, from −⌊r/2⌋ to r − ⌊r/2⌋ − 1), so two peaks of
+// different height are more than min(⌊r/2⌋, r − ⌊r/2⌋ − 1) columns apart around the panorama;
+// summary.json says the window and the yaw mode (estimate by default, --layout-yaw none); out of
+// (0, 0.5] is a usage error.
+TEST_F(Cli, CornerWindowSeparatesThePeaksAndTheSummarySaysTheDecoding) {
+  TempDir dir;
+  const std::string m = shell_quote(tiny_model()), img = shell_quote(inputs_->path.at("rgb8"));
+  for (double f : {0.01, 0.05, 0.25}) {
+    SCOPED_TRACE(f);
+    const std::string o = dir.file("w" + std::to_string(int(f * 100)));
+    const std::string yaw = f == 0.25 ? " --layout-yaw none" : "";
+    const CliRun r = pagc_cli("infer " + m + " " + img + " -o " + shell_quote(o) + " --output-size model --corner-threshold 0 " +
+                              "--corner-window " + std::to_string(f) + yaw);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto layout = read_json(o + "/rgb8.summary.json").at("layout");
+    EXPECT_DOUBLE_EQ(layout.at("corner_window").get<double>(), f);
+    EXPECT_EQ(layout.at("yaw"), f == 0.25 ? "none" : "estimate");
+    const auto lj = read_json(o + "/rgb8.layout.json");
+    const int width = static_cast<int>(lj.at("columns").at("corner_prob").size());
+    const int win = std::max(1, static_cast<int>(std::lround(f * width / 2.0)));
+    const int apart = std::min(win / 2, win - win / 2 - 1);
+    const auto& prob = lj.at("columns").at("corner_prob");
+    const auto& dec = lj.at("decode");
+    if (dec.at("cuboid").get<bool>()) continue;  // the cuboid fallback takes the top 4 peaks
+    const auto& peaks = dec.at("peaks");
+    ASSERT_GE(peaks.size(), 2u);
+    for (size_t a = 0; a < peaks.size(); ++a)
+      for (size_t b = a + 1; b < peaks.size(); ++b) {
+        const int pa = peaks[a].get<int>(), pb = peaks[b].get<int>(), d = std::abs(pa - pb);
+        if (prob.at(pa) == prob.at(pb)) continue;  // a tie keeps both
+        EXPECT_GT(std::min(d, width - d), apart) << "peaks " << pa << " and " << pb << ", window " << win;
+      }
+  }
+  for (const char* bad : {"0", "0.6", "-0.1", "x"})
+    expect_failure(pagc_cli("infer " + m + " " + img + " -o " + shell_quote(dir.file("bad")) + " --corner-window " + bad),
+                   2, "corner-window", bad);
+  expect_failure(pagc_cli("eval " + m + " x.txt --corner-window 1"), 2, "corner-window", "above 0.5");
+}
+
 // --camera-height M: depth.npy is the unscaled run's times factor = M / h_c (within 1e-6
 // relative: one float rounding), the summary keeps the estimate beside M, the room numbers and
 // the point cloud are in the new scale.

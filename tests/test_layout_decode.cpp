@@ -145,14 +145,18 @@ TEST(LayoutDecode, LRoomGeneral) {
   // non-occluded corners only (v4 at 464.3 is hidden), as in the training target
   const std::vector<double> z = corner_logits({208.680402, 388.870846, 399.222781, 634.562885,
                                                878.700310});
+  // HorizonNet's axis-aligned voting (the room is turned to its walls): the estimated yaw of the
+  // default options is 0.2° off here, which moves the vertices by millimetres.
+  LayoutDecodeOptions horizonnet;
+  horizonnet.align_yaw = false;
   const LayoutDecodeResult arm =
-      decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H);
+      decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H, horizonnet);
   ASSERT_TRUE(arm.valid) << arm.note;
   EXPECT_EQ(arm.peaks.size(), 4u);
   EXPECT_LT(max_vertex_error(arm.metric_plan(l.h_c), {{-4.4, -1.3}, {-4.4, 1.7}, {1.6, 1.7}, {1.6, -1.3}}),
             1e-3);
 
-  LayoutDecodeOptions opt;
+  LayoutDecodeOptions opt = horizonnet;
   opt.peak_window_fraction = 0.01;  // r = 5 columns
   const LayoutDecodeResult r =
       decode_manhattan_layout(z.data(), b.phi_ceil.data(), b.phi_floor.data(), W, H, opt);

@@ -100,6 +100,8 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
     put(g, "shape", s.layout_shape);
     put(g, "corner_threshold", s.layout_corner_threshold);
     put(g, "corner_threshold_source", s.layout_corner_threshold_source);
+    put(g, "corner_window", s.layout_corner_window);
+    put(g, "yaw", s.layout_yaw);
     put_group(j, "layout", g);
   }
   {

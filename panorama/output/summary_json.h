@@ -73,6 +73,8 @@ struct InferenceSummary {
   std::string layout_shape;           // the decoding's polygon: "general" or "cuboid"
   std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
   std::string layout_corner_threshold_source;     // "option" or "default"
+  std::optional<double> layout_corner_window;     // the corner peaks' window, a fraction of the width
+  std::string layout_yaw;                         // "estimate" (the room's own axes) or "none"
   std::optional<geometry::RoomMeasurements> room;  // left out without a valid polygon
   // Fusion (docs/spec/GEOMETRY.md §5.1): the weight's cap w_max and where it came from ("option", "model":
   // the file's pagc.calibration, or "default"); left out without fusion.

@@ -39,6 +39,14 @@ void add_corner_threshold_option(CLI::App& sub, double& threshold) {
       ->check(CLI::Range(0.0, 0.999));
 }
 
+void add_corner_window_option(CLI::App& sub, double& fraction) {
+  sub.add_option("--corner-window", fraction,
+                 "layout decoding: a corner peak is the maximum of a window of round(F*W/2) columns around it, "
+                 "F in (0, 0.5] (HorizonNet's --r)")
+      ->check(CLI::Range(1e-6, 0.5))
+      ->capture_default_str();
+}
+
 void add_layout_shape_option(CLI::App& sub, std::string& shape) {
   sub.add_option("--layout-shape", shape,
                  "layout decoding: 'general' (any Manhattan polygon, HorizonNet's default) or 'cuboid' (the four "
@@ -53,9 +61,9 @@ geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape) {
 
 void add_layout_yaw_option(CLI::App& sub, std::string& yaw) {
   sub.add_option("--layout-yaw", yaw,
-                 "layout decoding: 'none' (walls voted along the panorama's axes: a photo turned to its walls, as "
-                 "HorizonNet expects) or 'estimate' (in the room's own axes, its yaw estimated from the ceiling "
-                 "boundary; layout.json decode.yaw_deg)")
+                 "layout decoding: 'estimate' (walls voted in the room's own axes, its yaw estimated from the "
+                 "ceiling boundary; layout.json decode.yaw_deg) or 'none' (along the panorama's axes: a photo "
+                 "turned to its walls, as HorizonNet expects)")
       ->check(CLI::IsMember({"none", "estimate"}))
       ->capture_default_str();
 }

@@ -40,6 +40,9 @@ void add_device_option(CLI::App& sub, DeviceFlags& flags);
 // `--corner-threshold P`: the layout decoder's corner-peak threshold (HorizonNet's --min_v). NaN
 // (the default) keeps HorizonNet's 0.05 (ModelLoadOptions::corner_threshold).
 void add_corner_threshold_option(CLI::App& sub, double& threshold);
+// `--corner-window F`: the corner peaks' non-maximum window as a fraction of the width
+// (LayoutDecodeOptions::peak_window_fraction, HorizonNet's r).
+void add_corner_window_option(CLI::App& sub, double& fraction);
 // --layout-shape general|cuboid: the Manhattan decoding's polygon (docs/spec/GEOMETRY.md §2.4);
 // cuboid keeps the four strongest corners, general any even number.
 void add_layout_shape_option(CLI::App& sub, std::string& shape);

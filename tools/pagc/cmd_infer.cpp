@@ -25,7 +25,8 @@ struct InferOptions {
   std::string mode = "raw";
   double corner_threshold = std::numeric_limits<double>::quiet_NaN();
   std::string layout_shape = "general";
-  std::string layout_yaw = "none";
+  double corner_window = geometry::LayoutDecodeOptions{}.peak_window_fraction;
+  std::string layout_yaw = "estimate";
   double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
   DeviceFlags devices;
   bool progress = false;
@@ -81,6 +82,7 @@ int run_infer(InferOptions o) {
   mo.mode = parse_mode(o.mode);
   mo.corner_threshold = given_option(o.corner_threshold);
   mo.decode.mode = parse_layout_shape(o.layout_shape);
+  mo.decode.peak_window_fraction = o.corner_window;
   mo.decode.align_yaw = o.layout_yaw == "estimate";
   mo.fusion_weight_max = given_option(o.fusion_weight_max);
   mo.image.force_resize = o.photo.force_resize;
@@ -132,6 +134,7 @@ Command add_infer_command(CLI::App& app) {
   sub->add_option("-o,--output", o->plan.directory, "output directory (created if missing)")->capture_default_str();
   add_mode_option(*sub, o->mode);
   add_corner_threshold_option(*sub, o->corner_threshold);
+  add_corner_window_option(*sub, o->corner_window);
   add_layout_shape_option(*sub, o->layout_shape);
   add_layout_yaw_option(*sub, o->layout_yaw);
   add_fusion_weight_max_option(*sub, o->fusion_weight_max);
