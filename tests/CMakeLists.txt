@@ -6,6 +6,12 @@ file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 add_library(pagc_test_support STATIC ${SUPPORT_SOURCES})
 target_link_libraries(pagc_test_support PUBLIC pagc pagc_network pagc_synthetic pagc_metrics GTest::gtest)
 target_include_directories(pagc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The headers nearly every test file includes, parsed once (about 2.5 s of each file's compile
+# here) and reused by every test executable (REUSE_FROM: same flags, one .gch).
+target_precompile_headers(pagc_test_support PRIVATE
+  <gtest/gtest.h> <nlohmann/json.hpp> <opencv2/core.hpp>
+  <cmath> <cstdint> <filesystem> <fstream> <functional> <string> <vector>
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.h)
 
 # One executable per tests/test_*.cpp (one test file per op or component), one CTest entry each.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -26,6 +32,7 @@ foreach(SRC ${TEST_SOURCES})
   get_filename_component(NAME ${SRC} NAME_WE)
   add_executable(${NAME} ${SRC})
   target_link_libraries(${NAME} PRIVATE pagc_test_support)
+  target_precompile_headers(${NAME} REUSE_FROM pagc_test_support)
   file(STRINGS ${SRC} HEAVY REGEX "^// pagc-heavy-filter: ")
   if(HEAVY)
     string(REGEX REPLACE "^// pagc-heavy-filter: " "" HEAVY "${HEAVY}")

@@ -37,7 +37,9 @@ timed() {  # timed <label> <command...>
 release() {
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DPAGC_BUILD_TESTS=ON >/dev/null
   timed "release build" cmake --build "$build" -j"$jobs"
-  timed "release ctest" bash -c "cd '$build' && ctest --output-on-failure --timeout 1800"
+  # One test per core: much of a lavapipe test is single-threaded (LLVM compiling its pipelines,
+  # the CPU references). On this 2-core VM the suite took 580 s serially, 376 s with -j2.
+  timed "release ctest" bash -c "cd '$build' && ctest -j$jobs --output-on-failure --timeout 1800"
 }
 
 asan() {
@@ -51,7 +53,7 @@ asan() {
   export ASAN_OPTIONS="detect_leaks=1:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=1"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="suppressions=$root/tests/sanitize/lsan.supp:print_suppressions=0"
-  timed "asan ctest" bash -c "cd '$asan_build' && ctest -L sanitize --output-on-failure --timeout 1800"
+  timed "asan ctest" bash -c "cd '$asan_build' && ctest -j$jobs -L sanitize --output-on-failure --timeout 1800"
 }
 
 fuzz() {
