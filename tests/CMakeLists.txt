@@ -6,6 +6,10 @@ file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 add_library(pagc_test_support STATIC ${SUPPORT_SOURCES})
 target_link_libraries(pagc_test_support PUBLIC pagc pagc_network pagc_synthetic pagc_metrics GTest::gtest)
 target_include_directories(pagc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# Test code is compiled without optimisation: the code under test (the layers) keeps the build
+# type's flags, and a test file's own work (comparisons, small references) does not need -O3,
+# which doubles its compile time (test_cli 17 s at -O3, 9 s at -O0 here).
+target_compile_options(pagc_test_support PUBLIC -O0)
 # The headers nearly every test file includes, parsed once (about 2.5 s of each file's compile
 # here) and reused by every test executable (REUSE_FROM: same flags, one .gch).
 target_precompile_headers(pagc_test_support PRIVATE
