@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "base/error.h"
+#include "network/node_io.h"
 #include "panorama/geometry/room_polygon.h"
 
 namespace pagc {
@@ -11,17 +12,11 @@ namespace {
 
 // Check mode (network/node_check.h) for the raw-mode node: compute_background_depth() in double
 // on host copies of the network outputs it reads. The scalars buffer is not compared (its
-// per-column parts are what the per-pixel outputs are made of).
-NodeCheck pa_bdr_check(const PagcnetGraph& g, const geometry::BackgroundDepthOptions& options,
-                       const std::vector<Graph::TensorId>& outputs) {
-  NodeCheck c;
-  c.op = "pa_bdr";
-  c.inputs = {g.layout, g.depth};
-  for (Graph::TensorId t : {g.seg_bg, g.seg_ir, g.pose})
-    if (t >= 0) c.inputs.push_back(t);
-  for (Graph::TensorId t : outputs) c.outputs.push_back({t});
-  c.expected = [options, H = g.H, W = g.W, bg = g.seg_bg >= 0, ir = g.seg_ir >= 0, pose = g.pose >= 0](
-                   const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
+// per-column parts are what the per-pixel outputs are made of). Inputs in NodeIo order (layout,
+// depth, then z_bg, z_ir and the pose where the model has them), outputs D_b, w, D_f, valid.
+NodeCheck::Expected pa_bdr_reference(const PagcnetGraph& g, const geometry::BackgroundDepthOptions& options) {
+  return [options, H = g.H, W = g.W, bg = g.seg_bg >= 0, ir = g.seg_ir >= 0, pose = g.pose >= 0](
+             const NodeCheck::Buffers& in, NodeCheck::Buffers& out) {
     std::vector<float> corner(W), ceil(W), floor(W);  // the layout tensor is {W, 3}
     for (int x = 0; x < W; ++x) {
       corner[x] = in[0][3 * x];
@@ -49,7 +44,6 @@ NodeCheck pa_bdr_check(const PagcnetGraph& g, const geometry::BackgroundDepthOpt
     put(out[2], r.fused_depth);
     put(out[3], r.background_valid);
   };
-  return c;
 }
 
 }  // namespace
@@ -73,11 +67,14 @@ RoomFusion::RoomFusion(Context& ctx, PagcnetGraph& g, const RoomFusionOptions& o
     graph.mark_input(host_wall_);
     graph.keep(host_wall_);
   }
-  std::vector<Graph::TensorId> uses = {g.layout, g.depth, db_, w_, df_, valid_, scalars_};
+  NodeIo io;
+  io.inputs = {g.layout, g.depth};
   for (Graph::TensorId t : {g.seg_bg, g.seg_ir, g.pose})
-    if (t >= 0) uses.push_back(t);
-  graph.add_node("pa_bdr", uses, [this](Recording& rec) { geo_->record(rec, inputs(false), outputs(), "pa_bdr"); },
-                 pa_bdr_check(g, options.background, {db_, w_, df_, valid_}));
+    if (t >= 0) io.inputs.push_back(t);
+  io.outputs = {{db_}, {w_}, {df_}, {valid_}};
+  io.scratch = {scalars_};  // written for the host (h_c and its parts), not compared by the check
+  graph.add_node("pa_bdr", node_uses(io), [this](Recording& rec) { geo_->record(rec, inputs(false), outputs(), "pa_bdr"); },
+                 node_check("pa_bdr", io, pa_bdr_reference(g, options.background)));
 }
 
 geometry::GeometryInputs RoomFusion::inputs(bool with_host_wall) const {
