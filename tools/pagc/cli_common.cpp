@@ -32,14 +32,14 @@ void add_device_option(CLI::App& sub, DeviceFlags& flags) {
       ->check(CLI::IsMember({"fast-run", "fast-start"}));
 }
 
-void add_corner_threshold_option(CLI::App& sub, double& threshold) {
+static void add_corner_threshold_option(CLI::App& sub, double& threshold) {
   sub.add_option("--corner-threshold", threshold,
                  "layout decoding: a corner-probability peak must exceed this, in [0, 1) (HorizonNet's --min_v; "
                  "default 0.05)")
       ->check(CLI::Range(0.0, 0.999));
 }
 
-void add_corner_window_option(CLI::App& sub, double& fraction) {
+static void add_corner_window_option(CLI::App& sub, double& fraction) {
   sub.add_option("--corner-window", fraction,
                  "layout decoding: a corner peak is the maximum of a window of round(F*W/2) columns around it, "
                  "F in (0, 0.5] (HorizonNet's --r)")
@@ -47,7 +47,7 @@ void add_corner_window_option(CLI::App& sub, double& fraction) {
       ->capture_default_str();
 }
 
-void add_layout_shape_option(CLI::App& sub, std::string& shape) {
+static void add_layout_shape_option(CLI::App& sub, std::string& shape) {
   sub.add_option("--layout-shape", shape,
                  "layout decoding: 'general' (any Manhattan polygon, HorizonNet's default) or 'cuboid' (the four "
                  "strongest corners)")
@@ -55,11 +55,11 @@ void add_layout_shape_option(CLI::App& sub, std::string& shape) {
       ->capture_default_str();
 }
 
-geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape) {
+static geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape) {
   return shape == "cuboid" ? geometry::LayoutDecodeMode::Cuboid : geometry::LayoutDecodeMode::General;
 }
 
-void add_layout_yaw_option(CLI::App& sub, std::string& yaw) {
+static void add_layout_yaw_option(CLI::App& sub, std::string& yaw) {
   sub.add_option("--layout-yaw", yaw,
                  "layout decoding: 'estimate' (walls voted in the room's own axes, its yaw estimated from the "
                  "ceiling boundary; layout.json decode.yaw_deg) or 'none' (along the panorama's axes: a photo "
@@ -102,7 +102,7 @@ CLI::Validator number_check(bool allow_zero) {
 }
 }  // namespace
 
-void add_fusion_weight_max_option(CLI::App& sub, double& w_max) {
+static void add_fusion_weight_max_option(CLI::App& sub, double& w_max) {
   sub.add_option("--fusion-weight-max", w_max,
                  "fusion: cap w_max of the weight w = w_max*sigma(z_bg)*[not irregular]*valid, in (0, 1] "
                  "(default: the model's pagc.calibration, else 1 as in the paper)")
@@ -113,6 +113,24 @@ void add_fusion_weight_max_option(CLI::App& sub, double& w_max) {
             return std::string();
           },
           "(0, 1]"));
+}
+
+void add_fusion_options(CLI::App& sub, FusionFlags& flags) {
+  add_mode_option(sub, flags.mode);
+  add_corner_threshold_option(sub, flags.corner_threshold);
+  add_corner_window_option(sub, flags.corner_window);
+  add_layout_shape_option(sub, flags.layout_shape);
+  add_layout_yaw_option(sub, flags.layout_yaw);
+  add_fusion_weight_max_option(sub, flags.fusion_weight_max);
+}
+
+void apply_fusion_options(const FusionFlags& flags, ModelLoadOptions& options) {
+  options.mode = parse_mode(flags.mode);
+  options.corner_threshold = given_option(flags.corner_threshold);
+  options.decode.mode = parse_layout_shape(flags.layout_shape);
+  options.decode.peak_window_fraction = flags.corner_window;
+  options.decode.align_yaw = flags.layout_yaw == "estimate";
+  options.fusion_weight_max = given_option(flags.fusion_weight_max);
 }
 
 CLI::Validator positive_number() { return number_check(false); }

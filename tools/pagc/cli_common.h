@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,22 +38,24 @@ struct DeviceFlags {
   std::string kernels;  // "fast-run", "fast-start", or empty: the engine's default
 };
 void add_device_option(CLI::App& sub, DeviceFlags& flags);
-// `--corner-threshold P`: the layout decoder's corner-peak threshold (HorizonNet's --min_v). NaN
-// (the default) keeps HorizonNet's 0.05 (ModelLoadOptions::corner_threshold).
-void add_corner_threshold_option(CLI::App& sub, double& threshold);
-// `--corner-window F`: the corner peaks' non-maximum window as a fraction of the width
-// (LayoutDecodeOptions::peak_window_fraction, HorizonNet's r).
-void add_corner_window_option(CLI::App& sub, double& fraction);
-// --layout-shape general|cuboid: the Manhattan decoding's polygon (docs/spec/GEOMETRY.md §2.4);
-// cuboid keeps the four strongest corners, general any even number.
-void add_layout_shape_option(CLI::App& sub, std::string& shape);
-geometry::LayoutDecodeMode parse_layout_shape(const std::string& shape);
-// --layout-yaw none|estimate: vote the walls in the panorama's axes (HorizonNet) or in the room's
-// own, estimated from the network's ceiling boundary (LayoutDecodeOptions::align_yaw).
-void add_layout_yaw_option(CLI::App& sub, std::string& yaw);
-// --fusion-weight-max W in (0, 1]; NaN (the default) keeps the model's calibration, else 1
-// (ModelLoadOptions::fusion_weight_max).
-void add_fusion_weight_max_option(CLI::App& sub, double& w_max);
+// The fusion and layout-decoding options `infer` and `eval` share, as given on the command line:
+//   --mode raw|manhattan
+//   --corner-threshold P   corner-peak threshold (HorizonNet's --min_v); NaN keeps 0.05
+//   --corner-window F      corner peaks' window, a fraction of the width (HorizonNet's r)
+//   --layout-shape general|cuboid  the Manhattan polygon (docs/spec/GEOMETRY.md §2.4)
+//   --layout-yaw estimate|none     walls voted in the room's own axes or the panorama's
+//   --fusion-weight-max W  in (0, 1]; NaN keeps the model's calibration, else 1
+struct FusionFlags {
+  std::string mode = "raw";
+  double corner_threshold = std::numeric_limits<double>::quiet_NaN();
+  double corner_window = geometry::LayoutDecodeOptions{}.peak_window_fraction;
+  std::string layout_shape = "general";
+  std::string layout_yaw = "estimate";
+  double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
+};
+void add_fusion_options(CLI::App& sub, FusionFlags& flags);
+// The flags into the model's load options (mode, corner threshold, decode, w_max).
+void apply_fusion_options(const FusionFlags& flags, ModelLoadOptions& options);
 // An optional number option left at its NaN default → nullopt (the corner threshold, w_max).
 std::optional<double> given_option(double value);
 FusionMode parse_mode(const std::string& mode);

@@ -26,12 +26,7 @@ struct EvalOptions {
   std::string model, list;
   std::string csv = "eval.csv";
   std::string root;
-  std::string mode = "raw";
-  double corner_threshold = std::numeric_limits<double>::quiet_NaN();
-  std::string layout_shape = "general";
-  double corner_window = geometry::LayoutDecodeOptions{}.peak_window_fraction;
-  std::string layout_yaw = "estimate";
-  double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
+  FusionFlags fusion;
   DeviceFlags devices;
   double depth_scale = 1000.0;
   double min_depth = 0.0, max_depth = 10.0;
@@ -182,7 +177,7 @@ void print_table(const std::vector<Row>& rows, const EvalOptions& o, const Model
     if (r.h_gt) cam.add(r.h_c, *r.h_gt);
   }
   std::printf("pagc eval: %zu of %zu entries evaluated, model %dx%d, %s mode; GT mask %g < gt <= %g m\n", ok,
-              rows.size(), model.input_width(), model.input_height(), o.mode.c_str(), o.min_depth, o.max_depth);
+              rows.size(), model.input_width(), model.input_height(), o.fusion.mode.c_str(), o.min_depth, o.max_depth);
   if (dp_c.samples() == 0) {
     std::printf("\nno entry has GT depth pixels within the mask: depth metrics skipped\n");
   } else {
@@ -226,12 +221,7 @@ int run_eval(const EvalOptions& o) {
   prepare_output_dir(csv_dir.empty() ? std::string(".") : csv_dir.string());
   auto engine = open_engine(o.devices);
   ModelLoadOptions mo;
-  mo.mode = parse_mode(o.mode);
-  mo.corner_threshold = given_option(o.corner_threshold);
-  mo.decode.mode = parse_layout_shape(o.layout_shape);
-  mo.decode.peak_window_fraction = o.corner_window;
-  mo.decode.align_yaw = o.layout_yaw == "estimate";
-  mo.fusion_weight_max = given_option(o.fusion_weight_max);
+  apply_fusion_options(o.fusion, mo);
   auto model = open_model(*engine, o.model, mo);
 
   ProgressBar bar(entries.size(), o.progress, "eval");
@@ -284,12 +274,7 @@ Command add_eval_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--min-depth", o->min_depth, "GT must be greater than this (metres)")->capture_default_str();
   sub->add_option("--max-depth", o->max_depth, "GT must be at most this (metres)")->capture_default_str();
-  add_mode_option(*sub, o->mode);
-  add_corner_threshold_option(*sub, o->corner_threshold);
-  add_corner_window_option(*sub, o->corner_window);
-  add_layout_shape_option(*sub, o->layout_shape);
-  add_layout_yaw_option(*sub, o->layout_yaw);
-  add_fusion_weight_max_option(*sub, o->fusion_weight_max);
+  add_fusion_options(*sub, o->fusion);
   add_device_option(*sub, o->devices);
   sub->add_flag("--force-resize", o->force_resize, "accept images that are not 2:1");
   sub->add_flag("--progress", o->progress, "show the progress bar also when stderr is not a terminal");

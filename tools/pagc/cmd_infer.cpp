@@ -22,12 +22,7 @@ namespace {
 struct InferOptions {
   std::string model;
   std::vector<std::string> images;
-  std::string mode = "raw";
-  double corner_threshold = std::numeric_limits<double>::quiet_NaN();
-  std::string layout_shape = "general";
-  double corner_window = geometry::LayoutDecodeOptions{}.peak_window_fraction;
-  std::string layout_yaw = "estimate";
-  double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
+  FusionFlags fusion;
   DeviceFlags devices;
   bool progress = false;
   std::string output_size = "original";  // "original" | "model": photo.original_size
@@ -79,12 +74,7 @@ int run_infer(InferOptions o) {
   prepare_output_dir(o.plan.directory);
   auto engine = open_engine(o.devices);
   ModelLoadOptions mo;
-  mo.mode = parse_mode(o.mode);
-  mo.corner_threshold = given_option(o.corner_threshold);
-  mo.decode.mode = parse_layout_shape(o.layout_shape);
-  mo.decode.peak_window_fraction = o.corner_window;
-  mo.decode.align_yaw = o.layout_yaw == "estimate";
-  mo.fusion_weight_max = given_option(o.fusion_weight_max);
+  apply_fusion_options(o.fusion, mo);
   mo.image.force_resize = o.photo.force_resize;
   auto model = open_model(*engine, o.model, mo);
 
@@ -132,12 +122,7 @@ Command add_infer_command(CLI::App& app) {
                   "JPEG/PNG panoramas (8/16-bit, grey/RGB/RGBA), any 2:1 size (a partial one with --vfov)")
       ->required();
   sub->add_option("-o,--output", o->plan.directory, "output directory (created if missing)")->capture_default_str();
-  add_mode_option(*sub, o->mode);
-  add_corner_threshold_option(*sub, o->corner_threshold);
-  add_corner_window_option(*sub, o->corner_window);
-  add_layout_shape_option(*sub, o->layout_shape);
-  add_layout_yaw_option(*sub, o->layout_yaw);
-  add_fusion_weight_max_option(*sub, o->fusion_weight_max);
+  add_fusion_options(*sub, o->fusion);
   add_device_option(*sub, o->devices);
   sub->add_flag("--force-resize", o->photo.force_resize, "accept images that are not 2:1 (stretched to the input)");
   sub->add_option("--output-size", o->output_size,
