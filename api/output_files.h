@@ -6,7 +6,7 @@
 // directory: the fused and network depth (PNG, npy), a preview, point cloud, meshes, the layout's
 // room, layout JSON and overlay, masks, fusion weight, with save_raw every per-pixel fusion input,
 // and summary.json.
-// Every file is written atomically (panorama/output/atomic_file.h). Per-pixel files are on the
+// Every file is written atomically (base/atomic_file.h). Per-pixel files are on the
 // result's grid; the 3D files need the whole sphere, so a band result goes back onto its canvas
 // with NaN padding.
 #include <string>

@@ -6,7 +6,7 @@
 #include "panorama/align/pano_rotation.h"
 #include "panorama/align/panorama_alignment.h"
 #include "panorama/align/photo_layout.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "panorama/output/layout_json.h"
 #include "panorama/output/png_file.h"
 
@@ -38,7 +38,7 @@ void write_aligned_layout_files(const std::string& json_path, const std::string&
   } catch (const nlohmann::json::exception& e) {
     throw Error(ErrorKind::InvalidArgument, "layout JSON '" + json_path + "': cannot encode: " + e.what());
   }
-  output::write_file_atomic(json_path, text);
+  write_file_atomic(json_path, text);
   const align::PhotoLayout on_photo = align::map_layout_to_photo(cols, corners, a.rotation, photo.width, photo.height);
   output::write_png(png_path, output::bgr_mat_from_rgb(align::draw_photo_layout_overlay(photo, on_photo), "overlay",
                                                        png_path));
@@ -58,7 +58,7 @@ void write_summary_with_alignment(const std::string& path, const output::Inferen
   } catch (const nlohmann::json::exception& e) {
     throw Error(ErrorKind::InvalidArgument, "summary JSON '" + path + "': cannot encode: " + e.what());
   }
-  output::write_file_atomic(path, text);
+  write_file_atomic(path, text);
 }
 
 }  // namespace pagc

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/log.h"
 #include "engine/context.h"
@@ -58,14 +59,11 @@ DevicePeaks load_or_measure_device_peaks(Context& ctx, bool remeasure) {
   if (!path.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::trunc);
-      f << device_peaks_to_json(p).dump(1) << "\n";
-      if (!f) ec = std::make_error_code(std::errc::io_error);
+    try {
+      write_file_atomic(path, device_peaks_to_json(p).dump(1) + "\n");
+    } catch (const Error& e) {
+      log_warning(std::string("could not save device peaks: ") + e.what());
     }
-    if (!ec) std::filesystem::rename(tmp, path, ec);
-    if (ec) log_warning("could not save device peaks to " + path + ": " + ec.message());
   }
   return p;
 }

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "engine/shader_registry.h"
 
 namespace pagc {
@@ -131,25 +133,15 @@ bool PipelineCacheFile::save(const std::string& path, const DeviceCaps& caps, ui
   Header h = make_header(caps, build_hash);
   h.payload_size = payload.size();
   h.payload_hash = fnv1a64(payload.data(), payload.size());
-  const std::string tmp = path + ".tmp" + std::to_string(reinterpret_cast<uintptr_t>(&h) & 0xffff);
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) {
-      *why = "cannot write " + tmp;
-      return false;
-    }
-    f.write(reinterpret_cast<const char*>(&h), sizeof h);
-    f.write(reinterpret_cast<const char*>(payload.data()), static_cast<std::streamsize>(payload.size()));
-    if (!f) {
-      *why = "write to " + tmp + " failed";
-      fs::remove(tmp, ec);
-      return false;
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    *why = "rename to " + path + " failed: " + ec.message();
-    fs::remove(tmp, ec);
+  // A unique temporary beside the file, renamed over it: processes sharing the cache (tests run
+  // side by side) never write into one another's half-written file.
+  std::vector<uint8_t> bytes(sizeof h + payload.size());
+  std::memcpy(bytes.data(), &h, sizeof h);
+  if (!payload.empty()) std::memcpy(bytes.data() + sizeof h, payload.data(), payload.size());
+  try {
+    write_file_atomic(path, bytes);
+  } catch (const Error& e) {
+    *why = e.what();
     return false;
   }
   return true;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/json_integer.h"
 #include "engine/device_peaks_json.h"
@@ -141,16 +142,7 @@ ProfileDocument profile_from_json(const nlohmann::json& j) {
 }
 
 void write_profile_json(const std::string& path, const ProfileDocument& doc) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw Error(ErrorKind::BadFile, "cannot write profile '" + path + "'");
-    f << profile_to_json(doc).dump(1) << "\n";
-    if (!f) throw Error(ErrorKind::BadFile, "writing profile '" + path + "' failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(ErrorKind::BadFile, "cannot rename profile to '" + path + "': " + ec.message());
+  write_file_atomic(path, profile_to_json(doc).dump(1) + "\n");
 }
 
 ProfileDocument read_profile_json(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "base/atomic_file.h"
 #include "base/error.h"
 
 namespace pagc {
@@ -83,16 +84,7 @@ std::string chrome_trace_json(const std::vector<DispatchRecord>& records, const 
 
 void write_chrome_trace(const std::string& path, const std::vector<DispatchRecord>& records,
                         const std::string& device, const nlohmann::json& profile) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw Error(ErrorKind::BadFile, "cannot write trace file '" + path + "'");
-    f << chrome_trace_json(records, device, profile);
-    if (!f) throw Error(ErrorKind::BadFile, "writing trace file '" + path + "' failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(ErrorKind::BadFile, "cannot rename trace to '" + path + "': " + ec.message());
+  write_file_atomic(path, chrome_trace_json(records, device, profile));
 }
 
 }  // namespace pagc

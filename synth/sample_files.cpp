@@ -8,7 +8,7 @@
 
 #include "base/error.h"
 #include "panorama/geometry/height_ratio.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "panorama/output/corner_text.h"
 #include "panorama/output/depth_png.h"
 #include "panorama/output/layout_json.h"
@@ -41,7 +41,7 @@ void write_mask(const std::string& path, const std::vector<uint8_t>& v, int w, i
   output::write_png(path, m);
 }
 
-void write_json(const std::string& path, const ojson& j) { output::write_file_atomic(path, j.dump(1) + "\n"); }
+void write_json(const std::string& path, const ojson& j) { write_file_atomic(path, j.dump(1) + "\n"); }
 
 }  // namespace
 

@@ -35,9 +35,18 @@ bool have_torch() {
   GTEST_SKIP() << "needs /usr/bin/python3 with PyTorch (apt-get install python3-torch); "                \
                   "tools/scripts/install_deps.sh --test installs it"
 
+// One folder per CTest entry of this file: its @swiftshader and @vulkan-min runs go side by side
+// under ctest -j, and each removes its folder first.
+std::string entry_folder() {
+  std::string name = "converter_roundtrip";
+  for (const char* var : {"PAGC_EXPECT_DEVICE", "PAGC_DEVICE_LIMITS", "PAGC_KERNELS"})
+    if (const char* v = std::getenv(var); v && *v) name += std::string("@") + v;
+  return name;
+}
+
 fs::path scratch(const std::string& name) {
   const char* b = std::getenv("PAGC_BINARY_DIR");
-  fs::path d = fs::path(b && *b ? b : fs::temp_directory_path().string()) / "converter_roundtrip" / name;
+  fs::path d = fs::path(b && *b ? b : fs::temp_directory_path().string()) / entry_folder() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -27,7 +27,7 @@
 #include "panorama/geometry/layout_corners.h"
 #include "panorama/geometry/layout_decode.h"
 #include "panorama/geometry/room_measurements.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "panorama/output/depth_png.h"
 #include "panorama/output/depth_preview.h"
 #include "panorama/output/layout_json.h"

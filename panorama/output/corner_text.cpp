@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "base/error.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace pagc::output {
 

@@ -7,7 +7,7 @@
 
 #include "base/error.h"
 #include "panorama/geometry/conventions.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace pagc::output {
 

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "base/error.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "panorama/output/grid_check.h"
 
 namespace pagc::output {

@@ -5,7 +5,7 @@
 
 #include "base/error.h"
 #include "panorama/geometry/conventions.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "panorama/output/axis_convention.h"
 #include "panorama/output/grid_check.h"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "base/error.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace pagc::output {
 

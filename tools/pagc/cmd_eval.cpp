@@ -12,7 +12,7 @@
 #include "metrics/camera_height_error.h"
 #include "metrics/depth_metrics.h"
 #include "metrics/layout_metrics.h"
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "tools/pagc/cli_common.h"
 #include "tools/pagc/eval_list.h"
 #include "tools/pagc/progress_bar.h"
@@ -246,7 +246,7 @@ int run_eval(const EvalOptions& o) {
   bar.finish();
   std::string csv = csv_header();
   for (const auto& r : rows) csv += csv_row(r);
-  write_output([&] { output::write_file_atomic(o.csv, csv); });
+  write_output([&] { write_file_atomic(o.csv, csv); });
   print_table(rows, o, *model);
   std::printf("\nper-image CSV: %s\n", o.csv.c_str());
   if (failed) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/atomic_file.h"
 #include "engine/device_peaks_cache.h"
 #include "engine/pipeline_executable_stats.h"
 #include "engine/profile_compare.h"
@@ -48,15 +49,11 @@ std::string parent_or_dot(const std::string& path) {
 }
 
 void write_text(const std::string& path, const std::string& text, const char* what) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    if (!f) throw Error(ErrorKind::BadFile, std::string("cannot write ") + what + " '" + path + "'");
+  try {
+    write_file_atomic(path, text);
+  } catch (const Error& e) {
+    throw Error(ErrorKind::BadFile, std::string(what) + ": " + e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(ErrorKind::BadFile, std::string("cannot rename ") + what + " to '" + path + "': " + ec.message());
 }
 
 // `--compare A.json B.json`: no device needed.

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 #include "tools/pagc/cli_common.h"
 #include "tools/pagc/view_assets.h"
 #include "tools/pagc/view_page.h"
@@ -35,7 +35,7 @@ int run_view(const ViewOptions& o) {
   const std::string out = o.output.empty() ? (fs::path(o.dir) / (stem + ".view.html")).string() : o.output;
   const fs::path parent = fs::path(out).parent_path();
   if (!parent.empty()) prepare_output_dir(parent.string());
-  write_output([&] { output::write_file_atomic(out, page); });
+  write_output([&] { write_file_atomic(out, page); });
   const std::string room = scene.room_walls ? "room mesh with " + std::to_string(scene.room_walls) + " walls"
                                             : "no room mesh: " + scene.room_missing;
   std::printf("%s: %lld points (stride %d), %s, %.1f MB\n", out.c_str(), static_cast<long long>(scene.points),

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-namespace pagc::output {
+namespace pagc {
 
 void write_file_atomic(const std::string& path, const void* data, std::size_t size);
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 void write_file_atomic(const std::string& path, const std::string& text);
 
-}  // namespace pagc::output
+}  // namespace pagc

@@ -1,4 +1,4 @@
-#include "panorama/output/atomic_file.h"
+#include "base/atomic_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -11,7 +11,7 @@
 
 #include "base/error.h"
 
-namespace pagc::output {
+namespace pagc {
 
 namespace {
 
@@ -75,4 +75,4 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   write_file_atomic(path, text.data(), text.size());
 }
 
-}  // namespace pagc::output
+}  // namespace pagc
