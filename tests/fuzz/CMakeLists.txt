@@ -31,6 +31,7 @@ set(PAGC_FUZZ_HOST_SOURCES
   panorama/geometry/layout_corners.cpp
   panorama/geometry/dataset_layouts.cpp
   panorama/align/xmp_gpano.cpp
+  base/atomic_file.cpp
   engine/profile_document.cpp
   engine/profile_report.cpp
   engine/profile_compare.cpp
