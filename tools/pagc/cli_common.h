@@ -50,7 +50,7 @@ struct FusionFlags {
   double corner_threshold = std::numeric_limits<double>::quiet_NaN();
   double corner_window = geometry::LayoutDecodeOptions{}.peak_window_fraction;
   std::string layout_shape = "general";
-  std::string layout_yaw = "estimate";
+  std::string layout_yaw = geometry::LayoutDecodeOptions{}.align_yaw ? "estimate" : "none";
   double fusion_weight_max = std::numeric_limits<double>::quiet_NaN();
 };
 void add_fusion_options(CLI::App& sub, FusionFlags& flags);
