@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "api/internal/layout_conversion.h"
+#include "panorama/result_layout.h"
 #include "api/internal/pagc_internal.h"
 #include "base/elapsed.h"
 #include "network/room_fusion.h"
@@ -183,7 +183,7 @@ bool room_obj(OutputContext& c, const std::string& path) {
 // With --align: the upright layout plus its "photo_frame"; the overlay maps it onto the photo.
 bool layout_json(OutputContext& c, const std::string& path) {
   const output::LayoutColumns cols = c.layout_columns();
-  const geometry::LayoutDecodeResult dec = internal::to_geometry(c.r.layout->decoded);
+  const geometry::LayoutDecodeResult dec = to_geometry(c.r.layout->decoded);
   std::optional<double> h;
   if (std::isfinite(c.r.camera_height)) h = c.r.camera_height;
   const std::string png = c.path(".layout.png");

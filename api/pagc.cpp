@@ -5,7 +5,6 @@
 
 #include <mutex>
 
-#include "api/internal/layout_conversion.h"
 #include "api/internal/pagc_internal.h"
 #include "api/model_input.h"
 #include "base/elapsed.h"
@@ -163,13 +162,15 @@ Result Model::Impl::run(const RgbImage& image) {
                                                 std::to_string(image.rgb.size()) + " bytes is not 8-bit RGB");
   const RgbImage& sized = (image.width == W && image.height == H) ? image : resize_rgb(image, W, H);
   const std::vector<float> input = normalise_rgb(sized, runtime->config().input_norm);
-  Result r;
-  r.timings.preprocess_ms = ms_since(t0);
+  const double preprocess_ms = ms_since(t0);
   const auto t1 = Clock::now();
   NetworkOutputs out = runtime->run(input);
   const double run_ms = ms_since(t1);
+  // The GPU stage filled the fusion part of the Result (network/room_fusion.h); the network's
+  // own outputs and the timings complete it.
+  Result r = out.fusion ? std::move(*out.fusion) : Result{};
+  r.timings.preprocess_ms = preprocess_ms;
   r.timings.gpu_ms = out.gpu_ms;
-  if (out.fusion) r.timings.geometry_ms = out.fusion->second_pass_ms;
   r.timings.download_ms = std::max(0.0, run_ms - out.gpu_ms - r.timings.geometry_ms);
   r.height = H;
   r.width = W;
@@ -182,30 +183,13 @@ Result Model::Impl::run(const RgbImage& image) {
     r.pose_camera_height = out.pose[0];
     r.pose_ceiling_distance = out.pose[1];
   }
-  if (!out.layout.empty()) {
-    LayoutResult l;
-    l.corner_logit.assign(out.layout.begin(), out.layout.begin() + W);
-    l.phi_ceil.assign(out.layout.begin() + W, out.layout.begin() + 2 * W);
-    l.phi_floor.assign(out.layout.begin() + 2 * W, out.layout.end());
-    if (out.fusion) l.decoded = internal::to_public(out.fusion->decoded);
-    r.layout = std::move(l);
-  }
-  if (out.fusion) {
-    RoomFusionResult& f = *out.fusion;
-    r.fused_depth = std::move(f.fused_depth);
-    r.background_depth = std::move(f.background_depth);
-    r.background_valid = std::move(f.valid);
-    r.fusion_weight = std::move(f.weight);
-    r.camera_height = f.room.h_c;
-    r.ceiling_distance = f.room.h_u;
-    r.geometric_camera_height = f.room.h_geo;
-    r.geometric_ceiling_distance = f.room.h_u_geo;
-    r.kappa = f.room.kappa;
-    r.columns_used = f.room.valid_columns;
-    r.height_source = f.room.height_source;
-    r.ceiling_source = f.room.ceiling_source;
-    r.used_polygon = f.used_polygon;
-  } else {
+  if (!out.fusion) {  // no PA-BDR: D_f is D_p, the heights are the pose decoder's
+    if (!out.layout.empty()) {
+      LayoutResult& l = r.layout.emplace();
+      l.corner_logit.assign(out.layout.begin(), out.layout.begin() + W);
+      l.phi_ceil.assign(out.layout.begin() + W, out.layout.begin() + 2 * W);
+      l.phi_floor.assign(out.layout.begin() + 2 * W, out.layout.end());
+    }
     r.fused_depth = r.predicted_depth;
     r.fusion_weight.assign(r.predicted_depth.size(), 0.0f);
     if (r.pose_camera_height) {

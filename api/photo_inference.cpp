@@ -1,6 +1,6 @@
 #include "api/photo_inference.h"
 
-#include "api/internal/layout_conversion.h"
+#include "panorama/result_layout.h"
 #include "api/metric_scale.h"
 #include "api/result_resample.h"
 #include "api/result_to_photo.h"
@@ -86,7 +86,7 @@ PhotoInference infer_photo(Model& model, const std::string& image_path, const Ph
   // Room numbers in output units (after the metric scale), from the decoded polygon.
   if (r.layout && r.layout->decoded.valid && std::isfinite(r.camera_height) && r.camera_height > 0 &&
       std::isfinite(r.ceiling_distance) && r.ceiling_distance > 0) {
-    p.room_plan = internal::to_geometry(r.layout->decoded).metric_plan(r.camera_height);
+    p.room_plan = to_geometry(r.layout->decoded).metric_plan(r.camera_height);
     p.room = geometry::measure_room(*p.room_plan, r.camera_height, r.ceiling_distance);
   }
   return p;

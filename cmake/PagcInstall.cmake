@@ -18,7 +18,8 @@ set(PAGC_PUBLIC_HEADERS
     panorama/image_input.h
     panorama/geometry/background_depth_options.h
     panorama/geometry/fusion_mode.h
-    panorama/geometry/layout_decode_options.h)
+    panorama/geometry/layout_decode_options.h
+    panorama/result.h)
 foreach(HDR ${PAGC_PUBLIC_HEADERS})
   get_filename_component(DIR ${HDR} DIRECTORY)
   install(FILES ${CMAKE_SOURCE_DIR}/${HDR} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pagc/${DIR})

@@ -108,7 +108,7 @@ NetworkOutputs PagcnetRuntime::run(const std::vector<float>& input) {
     out.has_pose = true;
     out.pose = {p[0], p[1]};
   }
-  if (fusion_) out.fusion = fusion_->finish(out.layout);
+  if (fusion_) out.room = fusion_->finish(out.layout, out.fusion.emplace());
   return out;
 }
 

@@ -30,9 +30,12 @@ struct NetworkOutputs {
   bool has_pose = false;
   std::array<float, 2> pose = {0, 0};  // ĥ_c, ĥ_u
   double gpu_ms = 0;                   // submit-to-fence wall time of the command buffer
-  // PA-BDR + FMG + fusion (D_b, w, D_f, h_c and its parts, h_u, decoded corners); absent
-  // without the layout decoder or with ModelOptions::fusion off, where D_f is D_p.
-  std::optional<RoomFusionResult> fusion;
+  // PA-BDR + FMG + fusion, read back by the GPU stage straight into the Result that Model::run
+  // completes and returns (RoomFusion::finish lists the fields it fills); absent without the
+  // layout decoder or with ModelOptions::fusion off, where D_f is D_p.
+  std::optional<Result> fusion;
+  // The same stage's scalars buffer as read, per-column parts included (tests, pagc-bench).
+  std::optional<geometry::BackgroundDepthScalars> room;
   const std::vector<float>& fused_depth() const { return fusion ? fusion->fused_depth : depth; }
 };
 

@@ -5,6 +5,7 @@
 #include "base/error.h"
 #include "network/node_io.h"
 #include "panorama/geometry/room_polygon.h"
+#include "panorama/result_layout.h"
 
 namespace pagc {
 
@@ -104,35 +105,45 @@ void RoomFusion::record_second_pass(bool profile) {
   second_->finish();
 }
 
-RoomFusionResult RoomFusion::finish(const std::vector<float>& layout) {
-  RoomFusionResult r;
+geometry::BackgroundDepthScalars RoomFusion::finish(const std::vector<float>& layout, Result& r) {
   const int W = g_.W, H = g_.H;
-  std::vector<double> corner(W), ceil(W), floor(W);
-  for (int x = 0; x < W; ++x) {
-    corner[x] = layout[x];
-    ceil[x] = layout[W + x];
-    floor[x] = layout[2 * W + x];
-  }
-  r.decoded = geometry::decode_manhattan_layout(corner.data(), ceil.data(), floor.data(), W, H, options_.decode);
+  LayoutResult& l = r.layout.emplace();
+  l.corner_logit.assign(layout.begin(), layout.begin() + W);
+  l.phi_ceil.assign(layout.begin() + W, layout.begin() + 2 * W);
+  l.phi_floor.assign(layout.begin() + 2 * W, layout.begin() + 3 * W);
+  const std::vector<double> corner(l.corner_logit.begin(), l.corner_logit.end());
+  const std::vector<double> ceil(l.phi_ceil.begin(), l.phi_ceil.end());
+  const std::vector<double> floor(l.phi_floor.begin(), l.phi_floor.end());
+  const geometry::LayoutDecodeResult decoded =
+      geometry::decode_manhattan_layout(corner.data(), ceil.data(), floor.data(), W, H, options_.decode);
+  l.decoded = to_public(decoded);
   if (options_.mode == FusionMode::Manhattan) {
     geometry::HostWallRange wall;  // Raw unless the polygon is valid: the reference's fallback
-    if (r.decoded.valid)
-      wall = {geometry::HostWallMode::UnitRange, geometry::wall_range_per_column(r.decoded.plan_unit, W),
-              r.decoded.ratio.kappa};
-    r.used_polygon = r.decoded.valid;
+    if (decoded.valid)
+      wall = {geometry::HostWallMode::UnitRange, geometry::wall_range_per_column(decoded.plan_unit, W),
+              decoded.ratio.kappa};
+    r.used_polygon = decoded.valid;
     geo_->upload_host_wall(ctx_, g_.graph.tensor(host_wall_), wall);
     const auto t0 = std::chrono::steady_clock::now();
     second_->submit();
-    r.second_pass_ms =
+    r.timings.geometry_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   const Graph& graph = g_.graph;
   r.background_depth = download(ctx_, graph.tensor(db_));
-  r.weight = download(ctx_, graph.tensor(w_));
+  r.fusion_weight = download(ctx_, graph.tensor(w_));
   r.fused_depth = download(ctx_, graph.tensor(df_));
-  r.valid = download(ctx_, graph.tensor(valid_));
-  r.room = geo_->read_scalars(ctx_, graph.tensor(scalars_));
-  return r;
+  r.background_valid = download(ctx_, graph.tensor(valid_));
+  geometry::BackgroundDepthScalars room = geo_->read_scalars(ctx_, graph.tensor(scalars_));
+  r.camera_height = room.h_c;
+  r.ceiling_distance = room.h_u;
+  r.geometric_camera_height = room.h_geo;
+  r.geometric_ceiling_distance = room.h_u_geo;
+  r.kappa = room.kappa;
+  r.columns_used = room.valid_columns;
+  r.height_source = room.height_source;
+  r.ceiling_source = room.ceiling_source;
+  return room;
 }
 
 }  // namespace pagc

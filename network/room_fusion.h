@@ -18,6 +18,7 @@
 #include "panorama/geometry/layout_decode.h"
 #include "network/pagcnet_graph.h"
 #include "panorama/geometry/fusion_mode.h"
+#include "panorama/result.h"
 
 namespace pagc {
 
@@ -27,18 +28,6 @@ struct RoomFusionOptions {
   FusionMode mode = FusionMode::Raw;
   geometry::BackgroundDepthOptions background;  // docs/spec/GEOMETRY.md defaults
   geometry::LayoutDecodeOptions decode;         // manhattan mode and the reported corners
-};
-
-// What the stage produced for one image (read back after the submission(s)).
-struct RoomFusionResult {
-  std::vector<float> background_depth;  // D_b, H×W (D_p where invalid)
-  std::vector<float> weight;            // w, H×W
-  std::vector<float> fused_depth;       // D_f, H×W
-  std::vector<float> valid;             // valid_b as 0/1, H×W
-  geometry::BackgroundDepthScalars room;  // h_c and its parts, h_u, κ, per-column data
-  geometry::LayoutDecodeResult decoded;   // Manhattan decoding of the layout (both modes)
-  bool used_polygon = false;              // manhattan mode and the polygon was valid
-  double second_pass_ms = 0;              // manhattan: wall time of the second submission
 };
 
 class RoomFusion {
@@ -51,8 +40,12 @@ class RoomFusion {
 
   // After g.graph.allocate(): records the manhattan pass (manhattan mode only).
   void record_second_pass(bool profile);
-  // After the inference submission: reads everything back (and runs the manhattan pass).
-  RoomFusionResult finish(const std::vector<float>& layout_3xw);
+  // After the inference submission: runs the manhattan pass, then reads the stage's buffers back
+  // into `r`, the type Model::run returns (panorama/result.h): D_f, D_b, background_valid, w,
+  // h_c and its parts, h_u, κ, the sources, |V|, used_polygon, r.layout (the three per-column
+  // channels and their decoding) and timings.geometry_ms. Returns the scalars buffer as read,
+  // per-column parts included (tests and pagc-bench look at them).
+  geometry::BackgroundDepthScalars finish(const std::vector<float>& layout_3xw, Result& r);
 
   const RoomFusionOptions& options() const { return options_; }
   const Recording* second_pass() const { return second_.get(); }

@@ -29,6 +29,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "api/internal/pagc_internal.h"
+#include "panorama/result_layout.h"
 #include "panorama/geometry/layout_corners.h"
 #include "metrics/depth_metrics.h"
 #include "metrics/layout_metrics.h"
@@ -994,7 +995,7 @@ TEST_F(Cli, EvalOnRealFilesMatchesTheApiAndMetrics) {
   dt.width = kW;
   dt.height = kH;
   ASSERT_TRUE(res.layout.has_value());
-  if (res.layout->decoded.valid) dt = internal::to_geometry(res.layout->decoded.corners);
+  if (res.layout->decoded.valid) dt = to_geometry(res.layout->decoded.corners);
   const auto lm = metrics::evaluate_layout(dt, gl);
   ASSERT_TRUE(lm.gt_valid);
   EXPECT_NEAR(std::stod(row.at("layout_iou2d")), lm.iou2d, 1e-9);

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "api/internal/pagc_internal.h"
+#include "panorama/result_layout.h"
 #include "metrics/depth_metrics.h"
 #include "metrics/layout_metrics.h"
 #include "synth/synth_sample.h"
@@ -62,7 +63,7 @@ TEST(DefaultModel, HeldOutSyntheticRoomsMeetTheirBounds) {
     geometry::CornerLayout dt;
     dt.width = ro.width;
     dt.height = ro.height;
-    if (r.layout->decoded.valid) dt = internal::to_geometry(r.layout->decoded.corners);
+    if (r.layout->decoded.valid) dt = to_geometry(r.layout->decoded.corners);
     lay.add(metrics::evaluate_layout(dt, s.gt.corners));
     ASSERT_TRUE(std::isfinite(r.camera_height));
     ASSERT_TRUE(r.pose_camera_height.has_value());

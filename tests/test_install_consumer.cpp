@@ -72,6 +72,7 @@ const std::set<std::string> kPublicHeaders = {
     "base/dispatch_record.h",
     "base/error.h",
     "panorama/image_input.h",
+    "panorama/result.h",
     "panorama/geometry/background_depth_options.h",
     "panorama/geometry/fusion_mode.h",
     "panorama/geometry/layout_decode_options.h",

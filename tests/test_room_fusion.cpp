@@ -50,18 +50,18 @@ BackgroundDepthInputs<float> reference_inputs(const NetworkOutputs& o) {
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-30); }
 
 // Every pixel: D_b relative, w absolute, D_f within what w's and D_b's errors allow.
-void expect_pixels(const RoomFusionResult& g, const BackgroundDepthResult& r, const std::vector<float>& dp) {
+void expect_pixels(const Result& g, const BackgroundDepthResult& r, const std::vector<float>& dp) {
   size_t bad = 0, valid = 0;
   double worst_db = 0, worst_w = 0;
   for (size_t i = 0; i < dp.size(); ++i) {
     const bool rv = r.background_valid[i] != 0;
     valid += rv;
-    if ((g.valid[i] != 0) != rv) {
+    if ((g.background_valid[i] != 0) != rv) {
       ++bad;
       continue;
     }
     const double e_db = rel(g.background_depth[i], r.background_depth[i]);
-    const double e_w = std::abs(g.weight[i] - r.weight[i]);
+    const double e_w = std::abs(g.fusion_weight[i] - r.weight[i]);
     const double df_tol = kWeightAbs * std::abs(r.background_depth[i] - dp[i]) +
                           kDepthRel * std::abs(r.fused_depth[i]) + 1e-6 * std::abs(dp[i]) + 1e-12;
     worst_db = std::max(worst_db, e_db);
@@ -93,11 +93,18 @@ void expect_scalars(const BackgroundDepthScalars& s, const BackgroundDepthResult
 TEST(RoomFusion, RawModeMatchesCpuReferenceOnTheNetworksOwnOutputs) {
   const NetworkOutputs o = run_tiny(FusionMode::Raw);
   ASSERT_TRUE(o.fusion.has_value());
-  const RoomFusionResult& g = *o.fusion;
+  ASSERT_TRUE(o.room.has_value());
+  const Result& g = *o.fusion;
   ASSERT_EQ(g.fused_depth.size(), o.depth.size());
-  EXPECT_FALSE(g.room.polygon_mode);
+  EXPECT_FALSE(o.room->polygon_mode);
   const BackgroundDepthResult r = compute_background_depth(reference_inputs(o));
-  expect_scalars(g.room, r);
+  expect_scalars(*o.room, r);
+  // The Result the stage filled carries the scalars it read.
+  EXPECT_EQ(g.camera_height, o.room->h_c);
+  EXPECT_EQ(g.ceiling_distance, o.room->h_u);
+  EXPECT_EQ(g.columns_used, o.room->valid_columns);
+  ASSERT_TRUE(g.layout.has_value());
+  EXPECT_EQ(g.layout->phi_floor, std::vector<float>(o.layout.begin() + 2 * o.W, o.layout.end()));
   expect_pixels(g, r, o.depth);
   // The fused depth is what the outputs hand out.
   EXPECT_EQ(&o.fused_depth(), &g.fused_depth);
@@ -111,9 +118,9 @@ TEST(RoomFusion, OptionsReachTheKernels) {
   const NetworkOutputs o = run_tiny(FusionMode::Raw, bo);
   ASSERT_TRUE(o.fusion.has_value());
   const BackgroundDepthResult r = compute_background_depth(reference_inputs(o), bo);
-  expect_scalars(o.fusion->room, r);
+  expect_scalars(*o.room, r);
   expect_pixels(*o.fusion, r, o.depth);
-  for (float w : o.fusion->weight) ASSERT_LE(w, 0.5f);
+  for (float w : o.fusion->fusion_weight) ASSERT_LE(w, 0.5f);
 }
 
 TEST(RoomFusion, ManhattanModeMatchesCpuReference) {
@@ -121,13 +128,14 @@ TEST(RoomFusion, ManhattanModeMatchesCpuReference) {
   ASSERT_TRUE(o.fusion.has_value());
   const ManhattanBackgroundDepth m = compute_background_depth_manhattan(reference_inputs(o));
   EXPECT_EQ(o.fusion->used_polygon, m.used_polygon);
-  EXPECT_EQ(o.fusion->room.polygon_mode, m.used_polygon);
-  EXPECT_EQ(o.fusion->decoded.peaks, m.layout.peaks);
-  EXPECT_EQ(o.fusion->decoded.valid, m.layout.valid);
+  EXPECT_EQ(o.room->polygon_mode, m.used_polygon);
+  ASSERT_TRUE(o.fusion->layout.has_value());
+  EXPECT_EQ(o.fusion->layout->decoded.peaks, m.layout.peaks);
+  EXPECT_EQ(o.fusion->layout->decoded.valid, m.layout.valid);
   std::printf("  polygon %s, %zu corners, %zu peaks%s%s\n", m.used_polygon ? "valid" : "invalid (raw fallback)",
               m.layout.corners.corners.size(), m.layout.peaks.size(), m.layout.note.empty() ? "" : ": ",
               m.layout.note.c_str());
-  expect_scalars(o.fusion->room, m.result);
+  expect_scalars(*o.room, m.result);
   expect_pixels(*o.fusion, m.result, o.depth);
 }
 
@@ -139,6 +147,7 @@ TEST(RoomFusion, FusionOffLeavesThePredictedDepth) {
   model->prepare(0, opt);
   const NetworkOutputs o = model->run(normalise_rgb(load_panorama(dir + "/image.png"), model->config().input_norm));
   EXPECT_FALSE(o.fusion.has_value());
+  EXPECT_FALSE(o.room.has_value());
   EXPECT_EQ(&o.fused_depth(), &o.depth);
 }
 
@@ -169,6 +178,6 @@ TEST(RoomFusion, LayoutOnlyModelFallsBackWithoutRegionAndPose) {
   const BackgroundDepthResult r = compute_background_depth(in, bo);
   EXPECT_NE(r.height_source, HeightSource::Fused);
   EXPECT_NE(r.height_source, HeightSource::PoseOnly);
-  expect_scalars(out.fusion->room, r);
+  expect_scalars(*out.room, r);
   expect_pixels(*out.fusion, r, out.depth);
 }

@@ -18,6 +18,7 @@
 
 #include "engine/validation.h"
 #include "api/internal/pagc_internal.h"
+#include "panorama/result_layout.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -57,7 +58,7 @@ std::string first_difference(const Result& a, const Result& b) {
     if (!same_bits(a.layout->corner_logit, b.layout->corner_logit)) return "layout.corner_logit";
     if (!same_bits(a.layout->phi_ceil, b.layout->phi_ceil)) return "layout.phi_ceil";
     if (!same_bits(a.layout->phi_floor, b.layout->phi_floor)) return "layout.phi_floor";
-    if (internal::to_geometry(a.layout->decoded).uv_json().dump() != internal::to_geometry(b.layout->decoded).uv_json().dump()) return "layout.decoded corners";
+    if (to_geometry(a.layout->decoded).uv_json().dump() != to_geometry(b.layout->decoded).uv_json().dump()) return "layout.decoded corners";
   }
   if (!same_bits(a.camera_height, b.camera_height)) return "camera_height";
   if (!same_bits(a.ceiling_distance, b.ceiling_distance)) return "ceiling_distance";

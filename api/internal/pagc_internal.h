@@ -1,9 +1,7 @@
 #pragma once
 // The library's side of api/pagc.h, for pagc's own code (api/, tools/, tests): what an Engine and
 // a Model hold (a Context, a PagcnetRuntime) and the engine/network types the public header keeps
-// out, and the layout conversions (layout_conversion.h). Not installed: it includes the engine's
-// Vulkan headers, the network and Eigen.
-#include "api/internal/layout_conversion.h"
+// out. Not installed: it includes the engine's Vulkan headers and the network.
 #include "api/pagc.h"
 #include "engine/context.h"
 #include "network/model_calibration.h"

@@ -279,7 +279,7 @@ int cmd_network(const NetworkBenchOptions& o) {
   double dsum = 0;
   for (float d : out.depth) dsum += d;
   std::printf("D_p mean %.4f m over %d×%d", dsum / out.depth.size(), H, W);
-  if (out.fusion) std::printf("; h_c %.4f m, h_u %.4f m", out.fusion->room.h_c, out.fusion->room.h_u);
+  if (out.fusion) std::printf("; h_c %.4f m, h_u %.4f m", out.fusion->camera_height, out.fusion->ceiling_distance);
   std::printf("\n");
   if (o.reference) {
     std::printf("reference runs (s):");

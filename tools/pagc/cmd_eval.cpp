@@ -12,6 +12,7 @@
 #include "metrics/camera_height_error.h"
 #include "metrics/depth_metrics.h"
 #include "metrics/layout_metrics.h"
+#include "panorama/result_layout.h"
 #include "base/atomic_file.h"
 #include "tools/pagc/cli_common.h"
 #include "tools/pagc/eval_list.h"
@@ -147,7 +148,7 @@ Row evaluate_one(Model& model, const EvalEntry& e, const EvalOptions& o) {
     if (!e.layout_prediction.empty())
       dt = prediction;
     else if (r.layout && r.layout->decoded.valid)
-      dt = internal::to_geometry(r.layout->decoded.corners);  // invalid dt scores 0
+      dt = to_geometry(r.layout->decoded.corners);  // invalid dt scores 0
     row.layout = metrics::evaluate_layout(dt, gt_layout);
     row.corners_dt = dt.corners.size();
     row.corners_gt = gt_layout.corners.size();

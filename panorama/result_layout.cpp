@@ -1,6 +1,6 @@
-#include "api/internal/layout_conversion.h"
+#include "panorama/result_layout.h"
 
-namespace pagc::internal {
+namespace pagc {
 namespace {
 
 RoomCorners to_public(const geometry::CornerLayout& c) {
@@ -71,4 +71,4 @@ geometry::LayoutDecodeResult to_geometry(const DecodedLayout& d) {
   return out;
 }
 
-}  // namespace pagc::internal
+}  // namespace pagc

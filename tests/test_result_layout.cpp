@@ -1,9 +1,9 @@
-// api/internal/layout_conversion.h: Result's plain DecodedLayout and the geometry library's
+// panorama/result_layout.h: Result's plain DecodedLayout and the geometry library's
 // LayoutDecodeResult carry the same values, so a round trip through the public form is exact
 // (what output_files, eval and the soak test rely on when they score or write a Result's layout).
 #include <gtest/gtest.h>
 
-#include "api/internal/layout_conversion.h"
+#include "panorama/result_layout.h"
 
 namespace pagc {
 namespace {
@@ -29,12 +29,12 @@ geometry::LayoutDecodeResult example() {
 
 TEST(LayoutConversion, RoundTripThroughThePublicFormIsExact) {
   const geometry::LayoutDecodeResult d = example();
-  const DecodedLayout pub = internal::to_public(d);
+  const DecodedLayout pub = to_public(d);
   EXPECT_EQ(pub.corners.corners.size(), 3u);
   EXPECT_EQ(pub.plan_unit[2][1], -0.6);
   EXPECT_EQ(pub.walls[1].group, -1);
 
-  const geometry::LayoutDecodeResult back = internal::to_geometry(pub);
+  const geometry::LayoutDecodeResult back = to_geometry(pub);
   EXPECT_EQ(back.valid, d.valid);
   EXPECT_EQ(back.cuboid, d.cuboid);
   EXPECT_EQ(back.note, d.note);
