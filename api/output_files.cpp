@@ -250,60 +250,12 @@ nlohmann::json band_json(const resample::PanoramaBand& b, int grid_height, bool 
   return j;
 }
 
-// The camera height's source as summary.json names it: "fused", "pose", "geometry" or "none".
-const char* height_source_name(geometry::HeightSource s, bool has_layout, bool has_pose) {
-  if (!has_layout) return has_pose ? "pose" : "none";
-  switch (s) {
-    case geometry::HeightSource::Fused: return "fused";
-    case geometry::HeightSource::PoseOnly: return "pose";
-    case geometry::HeightSource::GeometryOnly: return "geometry";
-    case geometry::HeightSource::None: break;
-  }
-  return "none";
-}
-
-// The h_u chain's source as summary.json names it: "kappa", "depth", "pose" or "none".
-const char* ceiling_source_name(geometry::CeilingSource s) {
-  switch (s) {
-    case geometry::CeilingSource::Kappa: return "kappa";
-    case geometry::CeilingSource::Depth: return "depth";
-    case geometry::CeilingSource::Pose: return "pose";
-    case geometry::CeilingSource::None: break;
-  }
-  return "none";
-}
-
-void fill_estimates(output::InferenceSummary& s, const PhotoInference& p) {
-  const Result& r = p.result;
-  const PhotoInference::Estimates& e = p.estimates;
-  const bool has_layout = r.layout.has_value(), has_pose = e.pose_camera_height.has_value();
-  s.camera_height_m = e.camera_height;  // NaN is written as null
-  if (e.pose_camera_height) s.camera_height_pose_m = *e.pose_camera_height;
-  if (e.geometric_camera_height) s.camera_height_geo_m = *e.geometric_camera_height;
-  s.camera_height_source = height_source_name(r.height_source, has_layout, has_pose);
-  if (has_layout) s.valid_columns = r.columns_used;
-  s.ceiling_distance_m = e.ceiling_distance;
-  if (e.pose_ceiling_distance) s.ceiling_distance_pose_m = *e.pose_ceiling_distance;
-  if (e.geometric_ceiling_distance) s.ceiling_distance_geo_m = *e.geometric_ceiling_distance;
-  if (r.kappa) s.kappa = *r.kappa;
-  s.ceiling_source = ceiling_source_name(r.ceiling_source);
-  s.scale_factor = p.scale_factor;
-  if (p.options.camera_height > 0.0) {
-    s.scale_camera_height_given_m = p.options.camera_height;
-    s.scale_camera_height_estimated_m = e.camera_height;
-  }
-}
-
 void fill_layout(output::InferenceSummary& s, const PhotoInference& p, const Model& model) {
   const Result& r = p.result;
   if (!r.layout) {
     s.warnings.push_back("the model has no layout decoder: D_f = D_p, no background depth");
     return;
   }
-  const auto& dec = r.layout->decoded;
-  s.layout_valid = dec.valid;
-  s.layout_corners = static_cast<int>(dec.corners.corners.size());
-  s.layout_note = dec.note;
   s.layout_shape = model.options().decode.mode == geometry::LayoutDecodeMode::Cuboid ? "cuboid" : "general";
   s.layout_corner_threshold = model.corner_threshold();
   s.layout_corner_threshold_source = model.corner_threshold_source();
@@ -345,7 +297,11 @@ OutputFiles write_outputs(const PhotoInference& p, const OutputPlan& plan, std::
 output::InferenceSummary make_inference_summary(const PhotoInference& p, const Model& model) {
   const Result& r = p.result;
   output::InferenceSummary s;
-  fill_estimates(s, p);
+  s.scale_factor = p.scale_factor;
+  if (p.options.camera_height > 0.0) {  // p.result is rescaled; the summary reports the estimates
+    s.scale_camera_height_given_m = p.options.camera_height;
+    s.network_heights = p.estimates;
+  }
   s.room = p.room;
   s.image_path = p.image_path;
   s.image_width = p.image_width;
@@ -380,9 +336,6 @@ output::InferenceSummary make_inference_summary(const PhotoInference& p, const M
                   {"geometry", r.timings.geometry_ms},
                   {"upsample", p.upsample_ms}};
   if (p.aligned) s.timings_ms.insert(s.timings_ms.begin() + 1, {"align", p.align_ms});
-  nlohmann::json extra;
-  extra["used_polygon"] = r.used_polygon;
-  s.extra = extra;
   return s;
 }
 
@@ -397,8 +350,8 @@ output::InferenceSummary write_inference_files(const PhotoInference& p, const Mo
   s.timings_ms.emplace_back("write", write_ms);
   s.total_ms = ms_since(p.started);
   const std::string summary_path = (fs::path(plan.directory) / (plan.stem + ".summary.json")).string();
-  if (p.aligned) write_summary_with_alignment(summary_path, s, p.aligned->alignment);
-  else output::write_summary_json(summary_path, s);
+  if (p.aligned) write_summary_with_alignment(summary_path, s, p.result, p.aligned->alignment);
+  else output::write_summary_json(summary_path, s, &p.result);
   return s;
 }
 

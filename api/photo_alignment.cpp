@@ -44,9 +44,9 @@ void write_aligned_layout_files(const std::string& json_path, const std::string&
                                                        png_path));
 }
 
-void write_summary_with_alignment(const std::string& path, const output::InferenceSummary& s,
+void write_summary_with_alignment(const std::string& path, const output::InferenceSummary& s, const Result& r,
                                   const align::Alignment& a) {
-  nlohmann::ordered_json j = output::make_summary_json(s);
+  nlohmann::ordered_json j = output::make_summary_json(s, &r);
   nlohmann::ordered_json g = align::alignment_json(a);
   g["frames"] =
       "depth maps, masks, weight, .npy, point cloud, depth mesh and layout.png in the photo's frame; layout.json's "

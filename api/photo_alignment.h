@@ -37,7 +37,7 @@ void write_aligned_layout_files(const std::string& json_path, const std::string&
                                 const align::Alignment& alignment);
 
 // summary.json with the "alignment" group and the frame note; atomic.
-void write_summary_with_alignment(const std::string& path, const output::InferenceSummary& s,
+void write_summary_with_alignment(const std::string& path, const output::InferenceSummary& s, const Result& result,
                                   const align::Alignment& alignment);
 
 }  // namespace pagc

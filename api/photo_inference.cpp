@@ -11,17 +11,6 @@ namespace {
 
 using Clock = SteadyClock;
 
-PhotoInference::Estimates estimates_of(const Result& r) {
-  PhotoInference::Estimates e;
-  e.camera_height = r.camera_height;
-  e.ceiling_distance = r.ceiling_distance;
-  e.pose_camera_height = r.pose_camera_height;
-  e.pose_ceiling_distance = r.pose_ceiling_distance;
-  e.geometric_camera_height = r.geometric_camera_height;
-  e.geometric_ceiling_distance = r.geometric_ceiling_distance;
-  return e;
-}
-
 // The model-size maps onto the photo's own pixels, or a partial panorama's padding marked invalid
 // at the model's size (at the photo's size there is none).
 // `image`: the decoded photo (a --vfov band without its canvas).
@@ -78,7 +67,7 @@ PhotoInference infer_photo(Model& model, const std::string& image_path, const Ph
   p.upsample_ms = ms_since(tu);
 
   Result& r = p.result;
-  p.estimates = estimates_of(r);
+  p.estimates = height_estimates(r);
   if (options.camera_height > 0.0) {
     p.scale_factor = metric_scale_factor(r.camera_height, options.camera_height);  // refuses an undefined h_c
     apply_metric_scale(r, p.scale_factor);

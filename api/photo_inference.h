@@ -44,12 +44,7 @@ struct PhotoInference {
   std::optional<resample::PanoramaBand> band;  // --vfov
   std::optional<InferAlignment> aligned;       // --align
   bool upsampled = false;  // the maps were brought from the model's grid to the photo's
-  // The network's own estimates, before any --camera-height rescaling.
-  struct Estimates {
-    double camera_height = NAN, ceiling_distance = NAN;
-    std::optional<double> pose_camera_height, pose_ceiling_distance;
-    std::optional<double> geometric_camera_height, geometric_ceiling_distance;
-  } estimates;
+  HeightEstimates estimates;  // the network's own, before any --camera-height rescaling
   double scale_factor = 1.0;  // known / estimated camera height; 1 without --camera-height
   std::optional<geometry::FloorPlan> room_plan;  // metric, from the decoded polygon
   std::optional<geometry::RoomMeasurements> room;

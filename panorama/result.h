@@ -87,4 +87,16 @@ struct Result {
   std::vector<DispatchRecord> dispatches;  // with ModelLoadOptions::profile
 };
 
+// A Result's height estimates on their own: what summary.json reports as the network's estimate
+// after --camera-height has rescaled the Result itself (api/metric_scale.h).
+struct HeightEstimates {
+  double camera_height = NAN, ceiling_distance = NAN;
+  std::optional<double> pose_camera_height, pose_ceiling_distance;
+  std::optional<double> geometric_camera_height, geometric_ceiling_distance;
+};
+inline HeightEstimates height_estimates(const Result& r) {
+  return {r.camera_height,           r.ceiling_distance,          r.pose_camera_height,
+          r.pose_ceiling_distance,   r.geometric_camera_height,   r.geometric_ceiling_distance};
+}
+
 }  // namespace pagc

@@ -894,25 +894,27 @@ TEST(SummaryJson, FieldsOrderAndOmissions) {
   s.input_height = 512;
   s.model_path = "pagcnet.safetensors";
   s.device = "llvmpipe (CPU)";
-  s.camera_height_m = 1.55;
-  s.camera_height_pose_m = 1.5;
-  s.camera_height_geo_m = 1.6;
-  s.camera_height_source = "fused";
-  s.valid_columns = 812;
-  s.ceiling_distance_m = 1.3;
-  s.kappa = 0.8387;
-  s.ceiling_distance_geo_m = std::numeric_limits<double>::quiet_NaN();
-  s.ceiling_source = "kappa";
+  Result r;  // what the inference produced: the heights, their sources, the layout
+  r.camera_height = 1.55;
+  r.pose_camera_height = 1.5;
+  r.geometric_camera_height = 1.6;
+  r.height_source = geometry::HeightSource::Fused;
+  r.columns_used = 812;
+  r.ceiling_distance = 1.3;
+  r.kappa = 0.8387;
+  r.geometric_ceiling_distance = std::numeric_limits<double>::quiet_NaN();
+  r.ceiling_source = geometry::CeilingSource::Kappa;
+  r.layout.emplace().decoded.valid = true;
+  r.layout->decoded.corners.corners.resize(4);
+  r.used_polygon = true;
   s.layout_mode = "manhattan";
-  s.layout_valid = true;
-  s.layout_corners = 4;
   s.timings_ms = {{"decode", 12.5}, {"network", 830.0}, {"geometry", 3.25}};
   s.total_ms = 846.0;
   s.outputs = {{"depth_png", "out/room_depth.png"}, {"layout_json", "out/room_layout.json"}};
   s.warnings = {"image resized from 2048x1024"};
   s.extra = {{"seed", 7}};
   const std::string p = dir.file("summary.json");
-  write_summary_json(p, s);
+  write_summary_json(p, s, &r);
   std::ifstream in(p);
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
   EXPECT_EQ(j["format"], "pagc-summary/1");
@@ -931,6 +933,8 @@ TEST(SummaryJson, FieldsOrderAndOmissions) {
   EXPECT_TRUE(j["ceiling_distance_m"]["geometry"].is_null());  // set but NaN
   EXPECT_FALSE(j["ceiling_distance_m"].contains("pose"));      // unset
   EXPECT_EQ(j["layout"]["corners"], 4);
+  EXPECT_EQ(j["layout"]["valid"], true);
+  EXPECT_FALSE(j["layout"].contains("note"));  // empty
   std::vector<std::string> stages;
   for (const auto& [k, v] : j["timings_ms"].items()) stages.push_back(k);
   EXPECT_EQ(stages, (std::vector<std::string>{"decode", "network", "geometry", "total"}));
@@ -938,11 +942,26 @@ TEST(SummaryJson, FieldsOrderAndOmissions) {
   EXPECT_EQ(j["outputs"]["layout_json"], "out/room_layout.json");
   EXPECT_EQ(j["warnings"][0], "image resized from 2048x1024");
   EXPECT_EQ(j["extra"]["seed"], 7);
+  EXPECT_EQ(j["extra"]["used_polygon"], true);
+  EXPECT_FALSE(j.contains("metric_scale"));
+
+  // Rescaled to a known camera height: the groups report the network's estimates, not the
+  // rescaled result's.
+  InferenceSummary scaled = s;
+  scaled.scale_factor = 1.2;
+  scaled.scale_camera_height_given_m = 1.86;
+  scaled.network_heights = height_estimates(r);
+  Result rescaled = r;
+  rescaled.camera_height = 1.86;
+  const nlohmann::ordered_json k = make_summary_json(scaled, &rescaled);
+  EXPECT_EQ(k["camera_height_m"]["value"], 1.55);
+  EXPECT_EQ(k["metric_scale"]["camera_height_estimated_m"], 1.55);
+  EXPECT_EQ(k["metric_scale"]["camera_height_given_m"], 1.86);
 
   const nlohmann::ordered_json empty = make_summary_json(InferenceSummary{});
   EXPECT_EQ(empty.dump(), "{\"format\":\"pagc-summary/1\"}");
   const std::string q = dir.file("nope/summary.json");
-  expect_error([&] { write_summary_json(q, s); }, ErrorKind::BadFile, {q});
+  expect_error([&] { write_summary_json(q, s, &r); }, ErrorKind::BadFile, {q});
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"summary.json"});
 }
 
@@ -951,9 +970,11 @@ TEST(SummaryJson, RoomGroupWithAxesAndCorners) {
   InferenceSummary s;
   s.scale_factor = 1.25;
   s.scale_camera_height_given_m = 1.5;
-  s.scale_camera_height_estimated_m = 1.2;
+  s.network_heights.emplace().camera_height = 1.2;
+  Result rescaled;
+  rescaled.camera_height = 1.5;
   s.room = geometry::measure_room(box.plan, box.h_c, box.h_u);
-  const nlohmann::ordered_json j = make_summary_json(s);
+  const nlohmann::ordered_json j = make_summary_json(s, &rescaled);
   EXPECT_EQ(j["metric_scale"]["factor"], 1.25);
   EXPECT_EQ(j["metric_scale"]["camera_height_given_m"], 1.5);
   EXPECT_EQ(j["metric_scale"]["camera_height_estimated_m"], 1.2);

@@ -31,9 +31,32 @@ void put_group(ojson& j, const char* key, ojson group) {
   if (!group.empty()) j[key] = std::move(group);
 }
 
+// The camera height's source as summary.json names it: "fused", "pose", "geometry" or "none".
+const char* height_source_name(geometry::HeightSource s, bool has_layout, bool has_pose) {
+  if (!has_layout) return has_pose ? "pose" : "none";
+  switch (s) {
+    case geometry::HeightSource::Fused: return "fused";
+    case geometry::HeightSource::PoseOnly: return "pose";
+    case geometry::HeightSource::GeometryOnly: return "geometry";
+    case geometry::HeightSource::None: break;
+  }
+  return "none";
+}
+
+// The h_u chain's source as summary.json names it: "kappa", "depth", "pose" or "none".
+const char* ceiling_source_name(geometry::CeilingSource s) {
+  switch (s) {
+    case geometry::CeilingSource::Kappa: return "kappa";
+    case geometry::CeilingSource::Depth: return "depth";
+    case geometry::CeilingSource::Pose: return "pose";
+    case geometry::CeilingSource::None: break;
+  }
+  return "none";
+}
+
 }  // namespace
 
-nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
+nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result* result) {
   ojson j;
   j["format"] = "pagc-summary/1";
   {
@@ -63,29 +86,32 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
   }
   put(j, "device", s.device);
   put(j, "precision", s.precision);
-  {
+  if (result) {
+    const Result& r = *result;
+    const HeightEstimates e = s.network_heights.value_or(height_estimates(r));
+    const bool has_layout = r.layout.has_value();
     ojson g = ojson::object();
-    put(g, "value", s.camera_height_m);
-    put(g, "pose", s.camera_height_pose_m);
-    put(g, "geometry", s.camera_height_geo_m);
-    put(g, "source", s.camera_height_source);
-    put(g, "valid_columns", s.valid_columns);
+    put(g, "value", std::optional<double>(e.camera_height));  // NaN is written as null
+    put(g, "pose", e.pose_camera_height);
+    put(g, "geometry", e.geometric_camera_height);
+    put(g, "source", std::string(height_source_name(r.height_source, has_layout, e.pose_camera_height.has_value())));
+    if (has_layout) put(g, "valid_columns", std::optional<int>(r.columns_used));
     put_group(j, "camera_height_m", g);
-  }
-  {
-    ojson g = ojson::object();
-    put(g, "value", s.ceiling_distance_m);
-    put(g, "pose", s.ceiling_distance_pose_m);
-    put(g, "geometry", s.ceiling_distance_geo_m);
-    put(g, "kappa", s.kappa);
-    put(g, "source", s.ceiling_source);
-    put_group(j, "ceiling_distance_m", g);
+    ojson c = ojson::object();
+    put(c, "value", std::optional<double>(e.ceiling_distance));
+    put(c, "pose", e.pose_ceiling_distance);
+    put(c, "geometry", e.geometric_ceiling_distance);
+    put(c, "kappa", r.kappa);
+    put(c, "source", std::string(ceiling_source_name(r.ceiling_source)));
+    put_group(j, "ceiling_distance_m", c);
   }
   {
     ojson g = ojson::object();
     put(g, "factor", s.scale_factor);
     put(g, "camera_height_given_m", s.scale_camera_height_given_m);
-    put(g, "camera_height_estimated_m", s.scale_camera_height_estimated_m);
+    if (s.scale_camera_height_given_m && result)
+      put(g, "camera_height_estimated_m",
+          std::optional<double>(s.network_heights.value_or(height_estimates(*result)).camera_height));
     if (s.scale_factor)
       g["note"] = s.scale_camera_height_given_m
                       ? "metric outputs and 'room' are rescaled by factor = given / estimated camera height"
@@ -95,9 +121,12 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
   {
     ojson g = ojson::object();
     put(g, "mode", s.layout_mode);
-    put(g, "valid", s.layout_valid);
-    put(g, "corners", s.layout_corners);
-    put(g, "note", s.layout_note);
+    if (result && result->layout) {
+      const DecodedLayout& d = result->layout->decoded;
+      put(g, "valid", std::optional<bool>(d.valid));
+      put(g, "corners", std::optional<int>(static_cast<int>(d.corners.corners.size())));
+      put(g, "note", d.note);
+    }
     put(g, "shape", s.layout_shape);
     put(g, "corner_threshold", s.layout_corner_threshold);
     put(g, "corner_threshold_source", s.layout_corner_threshold_source);
@@ -145,14 +174,16 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s) {
     put_group(j, "outputs", g);
   }
   if (!s.warnings.empty()) j["warnings"] = s.warnings;
-  if (!s.extra.is_null()) j["extra"] = ojson::parse(s.extra.dump());
+  ojson extra = s.extra.is_null() ? ojson() : ojson::parse(s.extra.dump());
+  if (result) extra["used_polygon"] = result->used_polygon;
+  if (!extra.is_null()) j["extra"] = std::move(extra);
   return j;
 }
 
-void write_summary_json(const std::string& path, const InferenceSummary& s) {
+void write_summary_json(const std::string& path, const InferenceSummary& s, const Result* result) {
   std::string text;
   try {
-    text = make_summary_json(s).dump(2) + "\n";
+    text = make_summary_json(s, result).dump(2) + "\n";
   } catch (const nlohmann::json::exception& e) {  // invalid UTF-8 in a string field
     throw Error(ErrorKind::InvalidArgument, "summary JSON '" + path + "': cannot encode: " + e.what());
   }

@@ -1,7 +1,8 @@
 #pragma once
-// The per-image summary of `pagc infer` as JSON. The CLI fills a plain struct; every optional
-// field that is unset is left out of the file, one that is set but not finite is written as null
-// (computed but undefined, e.g. no valid column for h_geo).
+// The per-image summary of `pagc infer` as JSON, written from the inference's Result
+// (panorama/result.h) and a plain struct with the rest (image, model, device, options, files).
+// Every optional field that is unset is left out of the file, one that is set but not finite is
+// written as null (computed but undefined, e.g. no valid column for h_geo).
 //
 // {
 //   "format": "pagc-summary/1",
@@ -35,6 +36,7 @@
 #include <nlohmann/json.hpp>
 
 #include "panorama/geometry/room_measurements.h"
+#include "panorama/result.h"
 
 namespace pagc::output {
 
@@ -49,29 +51,16 @@ struct InferenceSummary {
   std::string device;  // e.g. the device banner
   std::string precision;
 
-  // Camera height (docs/spec/GEOMETRY.md §3.1): h_c = ½(h_pose + h_geo) or whichever is defined.
-  std::optional<double> camera_height_m;       // h_c used
-  std::optional<double> camera_height_pose_m;  // ĥ_c of the pose decoder
-  std::optional<double> camera_height_geo_m;   // h_geo from D_p at the floor boundary
-  std::string camera_height_source;            // "fused", "pose", "geometry", "none"
-  std::optional<int> valid_columns;            // |V|
-  // Ceiling distance h_u above the camera (§3.2).
-  std::optional<double> ceiling_distance_m;
-  std::optional<double> ceiling_distance_pose_m;
-  std::optional<double> ceiling_distance_geo_m;
-  std::optional<double> kappa;  // h_u / h_c from the layout
-  std::string ceiling_source;   // "kappa", "depth", "pose", "none"
-  // The two groups above are the network's estimates. With a known camera height M
-  // (--camera-height) every metric output file and the "room" group are rescaled by
-  // factor = M / h_c; without one the factor is 1 (the network's own scale).
+  // The camera height and ceiling distance groups (docs/spec/GEOMETRY.md §3.1, §3.2) are the
+  // result's own (its sources, |V|, κ). With a known camera height M (--camera-height) every
+  // metric output file and the "room" group are rescaled by factor = M / h_c; the result was
+  // rescaled too, so the network's estimates before it are given here, and they are what the two
+  // groups report (unset: the result's own). Without one the factor is 1 (the network's scale).
+  std::optional<HeightEstimates> network_heights;
   std::optional<double> scale_factor;
-  std::optional<double> scale_camera_height_given_m;      // M
-  std::optional<double> scale_camera_height_estimated_m;  // h_c it replaced
+  std::optional<double> scale_camera_height_given_m;  // M (camera_height_estimated_m: the h_c it replaced)
 
   std::string layout_mode;            // "raw", "manhattan", ...
-  std::optional<bool> layout_valid;
-  std::optional<int> layout_corners;
-  std::string layout_note;
   std::string layout_shape;           // the decoding's polygon: "general" or "cuboid"
   std::optional<double> layout_corner_threshold;  // the decoding's corner-peak threshold
   std::string layout_corner_threshold_source;     // "option" or "default"
@@ -93,8 +82,11 @@ struct InferenceSummary {
 // The frame sentence written as "room"."axes".
 extern const char* const kRoomAxes;
 
-nlohmann::ordered_json make_summary_json(const InferenceSummary& s);
+// `result`: the inference the summary describes, read directly: the heights and their sources,
+// |V|, κ, the decoded layout's validity, corners and note, used_polygon ("extra"). Null: those
+// groups are left out.
+nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result* result = nullptr);
 // Atomic (atomic_file.h), indented by 2.
-void write_summary_json(const std::string& path, const InferenceSummary& s);
+void write_summary_json(const std::string& path, const InferenceSummary& s, const Result* result = nullptr);
 
 }  // namespace pagc::output
