@@ -210,6 +210,7 @@ Context::Context(const ContextOptions& options) {
       if (const char* e = std::getenv("PAGC_DEVICE")) selector = e;
     pick_device(selector, requested_limits_profile(options.limits_profile));
     fill_caps();
+    if (options.adjust_caps) options.adjust_caps(caps_);
     kernels_ = requested_kernel_preference(options.kernels, caps_.is_cpu_driver());
     storage_ = requested_precision(options.precision, caps_);
     create_device();

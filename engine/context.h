@@ -4,6 +4,7 @@
 // requested and work submitted from several threads.
 #include <volk.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -36,6 +37,10 @@ struct ContextOptions {
   // Storage type of tensors (engine/storage_precision.h): "fp32" or "fp16"; empty =
   // $PAGC_PRECISION, else fp16 where the device has 16-bit storage and is no CPU driver.
   std::string precision;
+  // Applied to the capabilities after the limits profile, before anything is chosen from them:
+  // tests turn off a feature the device has (e.g. fp16_texel_buffers) to run the fallback a
+  // device without it would. Like a profile it should only lower what the driver reported.
+  std::function<void(DeviceCaps&)> adjust_caps;
 };
 
 // "device 'X' lacks Vulkan 1.1 (it has 1.0.0), a compute queue (it has none)": the message a
