@@ -18,7 +18,8 @@ if(PAGC_SANITIZE)
 endif()
 
 # gold links an executable ~4x faster than the default bfd (0.19 s against 0.87 s for test_api),
-# and every test and tool links every layer below it; binutils ships it with the compiler.
+# and every test and tool links every layer below it. Debian 12's binutils ships it; where the
+# toolchain has none (binutils 2.44 deprecates it) the check fails and the default linker is used.
 option(PAGC_GOLD_LINKER "Link with gold where the toolchain has it" ON)
 if(PAGC_GOLD_LINKER)
   include(CheckLinkerFlag)
@@ -91,7 +92,6 @@ pagc_layer(pagc_engine ${PAGC_ENGINE_SOURCES} ${PAGC_SHADER_SOURCES})
 target_include_directories(pagc_engine SYSTEM PUBLIC $<BUILD_INTERFACE:${VOLK_INCLUDE_DIR}>)
 target_link_libraries(pagc_engine PUBLIC pagc_base $<BUILD_INTERFACE:Vulkan::Headers> ${CMAKE_DL_LIBS})
 target_compile_definitions(pagc_engine PUBLIC VK_NO_PROTOTYPES)
-
 
 pagc_layer(pagc_ops ${PAGC_OPS_SOURCES})
 target_link_libraries(pagc_ops PUBLIC pagc_engine $<BUILD_INTERFACE:Eigen3::Eigen>)

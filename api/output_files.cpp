@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <optional>
 
-#include "panorama/result_layout.h"
 #include "api/internal/pagc_internal.h"
 #include "base/elapsed.h"
 #include "network/room_fusion.h"
@@ -23,6 +22,7 @@
 #include "panorama/output/png_file.h"
 #include "panorama/output/point_cloud_ply.h"
 #include "panorama/output/room_mesh_obj.h"
+#include "panorama/result_layout.h"
 
 namespace fs = std::filesystem;
 

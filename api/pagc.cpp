@@ -168,7 +168,8 @@ Result Model::Impl::run(const RgbImage& image) {
   const double run_ms = ms_since(t1);
   // The GPU stage filled the fusion part of the Result (network/room_fusion.h); the network's
   // own outputs and the timings complete it.
-  Result r = out.fusion ? std::move(*out.fusion) : Result{};
+  const bool fused = out.fusion.has_value();
+  Result r = fused ? std::move(*out.fusion) : Result{};
   r.timings.preprocess_ms = preprocess_ms;
   r.timings.gpu_ms = out.gpu_ms;
   r.timings.download_ms = std::max(0.0, run_ms - out.gpu_ms - r.timings.geometry_ms);
@@ -183,7 +184,7 @@ Result Model::Impl::run(const RgbImage& image) {
     r.pose_camera_height = out.pose[0];
     r.pose_ceiling_distance = out.pose[1];
   }
-  if (!out.fusion) {  // no PA-BDR: D_f is D_p, the heights are the pose decoder's
+  if (!fused) {  // no PA-BDR: D_f is D_p, the heights are the pose decoder's
     if (!out.layout.empty()) {
       LayoutResult& l = r.layout.emplace();
       l.corner_logit.assign(out.layout.begin(), out.layout.begin() + W);

@@ -14,6 +14,7 @@
 #include "panorama/image_input.h"
 #include "panorama/output/layout_columns.h"
 #include "panorama/output/summary_json.h"
+#include "panorama/result.h"
 
 namespace pagc {
 

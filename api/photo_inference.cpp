@@ -1,10 +1,10 @@
 #include "api/photo_inference.h"
 
-#include "panorama/result_layout.h"
 #include "api/metric_scale.h"
 #include "api/result_resample.h"
 #include "api/result_to_photo.h"
 #include "base/elapsed.h"
+#include "panorama/result_layout.h"
 
 namespace pagc {
 namespace {

@@ -37,9 +37,11 @@ struct ContextOptions {
   // Storage type of tensors (engine/storage_precision.h): "fp32" or "fp16"; empty =
   // $PAGC_PRECISION, else fp16 where the device has 16-bit storage and is no CPU driver.
   std::string precision;
-  // Applied to the capabilities after the limits profile, before anything is chosen from them:
-  // tests turn off a feature the device has (e.g. fp16_texel_buffers) to run the fallback a
-  // device without it would. Like a profile it should only lower what the driver reported.
+  // Applied to the chosen device's capabilities after the limits profile, before the kernel
+  // family, the precision and every kernel are chosen from them (the device itself was picked
+  // and its requirements checked before): tests turn off a feature the device has (e.g.
+  // fp16_texel_buffers) to run the fallback a device without it would. Like a profile it
+  // should only lower what the driver reported.
   std::function<void(DeviceCaps&)> adjust_caps;
 };
 

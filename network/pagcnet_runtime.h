@@ -19,6 +19,7 @@
 #include "network/pagcnet_graph.h"
 #include "network/room_fusion.h"
 #include "network/weights/weight_store.h"
+#include "panorama/result.h"
 
 namespace pagc {
 
@@ -34,7 +35,7 @@ struct NetworkOutputs {
   // completes and returns (RoomFusion::finish lists the fields it fills); absent without the
   // layout decoder or with ModelOptions::fusion off, where D_f is D_p.
   std::optional<Result> fusion;
-  // The same stage's scalars buffer as read, per-column parts included (tests, pagc-bench).
+  // The same stage's scalars buffer as read, per-column parts included (the tests compare it).
   std::optional<geometry::BackgroundDepthScalars> room;
   const std::vector<float>& fused_depth() const { return fusion ? fusion->fused_depth : depth; }
 };

@@ -44,7 +44,7 @@ class RoomFusion {
   // into `r`, the type Model::run returns (panorama/result.h): D_f, D_b, background_valid, w,
   // h_c and its parts, h_u, κ, the sources, |V|, used_polygon, r.layout (the three per-column
   // channels and their decoding) and timings.geometry_ms. Returns the scalars buffer as read,
-  // per-column parts included (tests and pagc-bench look at them).
+  // per-column parts included (the tests compare them with the CPU reference).
   geometry::BackgroundDepthScalars finish(const std::vector<float>& layout_3xw, Result& r);
 
   const RoomFusionOptions& options() const { return options_; }

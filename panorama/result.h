@@ -4,7 +4,7 @@
 // reads its buffers back into a Result, Model::run (api/pagc.h) adds the network's own outputs
 // and the timings, infer_photo (api/photo_inference.h) moves it into the photo's frame and
 // units, and the writers (api/output_files.h) write every file and summary.json from it.
-// Standard library only: it is installed with the public API.
+// Needs the standard library and two installed headers only: it is part of the public API.
 #include <array>
 #include <cmath>
 #include <optional>

@@ -82,6 +82,7 @@ TEST(Api, RunReturnsEveryOutputOfTheFullModel) {
   const NetworkOutputs o = low->run(normalise_rgb(load_panorama(tiny_dir() + "/image.png"), InputNorm::ImageNet));
   EXPECT_TRUE(same_bits(r.predicted_depth, o.depth));
   EXPECT_TRUE(same_bits(r.fused_depth, o.fused_depth()));
+  ASSERT_TRUE(o.room.has_value());
   EXPECT_EQ(r.camera_height, o.room->h_c);
 }
 

@@ -29,8 +29,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "api/internal/pagc_internal.h"
-#include "panorama/result_layout.h"
 #include "panorama/geometry/layout_corners.h"
+#include "panorama/result_layout.h"
 #include "metrics/depth_metrics.h"
 #include "metrics/layout_metrics.h"
 #include "panorama/output/npy_writer.h"

@@ -6,13 +6,18 @@
 //   - every node of the tiny golden model still matches its CPU reference in check mode (the
 //     fp16 tolerance of network/node_check.h), so every op the network uses runs that fallback,
 //   - the outputs equal those of the texel-read fp16 builds (the same half values reach the same
-//     fp32 arithmetic: rel L2 ≤ 1e-6 per output).
+//     fp32 arithmetic: rel L2 ≤ 1e-6 per output; 0 on lavapipe, where the two builds compile to
+//     the same arithmetic, but another compiler may contract them differently).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "api/model_input.h"
+#include "engine/context.h"
 #include "engine/pipeline.h"
 #include "engine/shader_registry.h"
 #include "network/check_run.h"
@@ -54,13 +59,12 @@ NetworkOutputs run_tiny(Context& ctx, CheckReport* report) {
 }
 
 void expect_same(const char* what, const std::vector<float>& storage, const std::vector<float>& texel) {
+  ASSERT_FALSE(texel.empty()) << what;
   ASSERT_EQ(storage.size(), texel.size()) << what;
   const double e = test::rel_l2(storage, texel);
   std::printf("  %-16s rel L2 %.3g against the texel-read build\n", what, e);
   EXPECT_LE(e, kSameBuildRel) << what;
 }
-
-}  // namespace
 
 // LayerNorm's row-per-lane kernel as ops/layer_norm.cpp describes it: input as a texel buffer.
 PipelineDesc layer_norm_desc() {
@@ -71,6 +75,8 @@ PipelineDesc layer_norm_desc() {
   desc.bindings = {BindKind::UniformTexel, BindKind::Storage, BindKind::Storage, BindKind::Storage};
   return desc;
 }
+
+}  // namespace
 
 TEST(Fp16StorageReads, PipelinesAreTheStorageBuilds) {
   if (!has_fp16_storage()) GTEST_SKIP() << "the device has no storageBuffer16BitAccess: no fp16 storage to test";
@@ -92,13 +98,26 @@ TEST(Fp16StorageReads, PipelinesAreTheStorageBuilds) {
 TEST(Fp16StorageReads, TinyModelEveryNodeMatchesItsReferenceAndTheTexelBuild) {
   if (!has_fp16_storage()) GTEST_SKIP() << "the device has no storageBuffer16BitAccess: no fp16 storage to test";
   auto storage_ctx = fp16_context(false);
+  ASSERT_EQ(storage_ctx->storage_type(), StorageType::F16);
+  ASSERT_FALSE(storage_ctx->caps().fp16_texel_buffers);
   CheckReport report;
   const NetworkOutputs s = run_tiny(*storage_ctx, &report);
   std::printf("%s\n", report.summary().c_str());
+  ASSERT_GT(report.graph_nodes, 0u);
   EXPECT_TRUE(report.unchecked.empty());
   EXPECT_EQ(report.failed, 0u) << report.failure_message();
   EXPECT_EQ(report.passed, report.graph_nodes);
   for (const NodeCheckResult& n : report.nodes) EXPECT_LE(n.rel_l2, n.tolerance) << n.name;
+  // What ran: fp16 builds only, no texel binding, and storage builds among them (on lavapipe
+  // LayerNorm, PanoSA and the GEMMs read their inputs as texels otherwise).
+  size_t storage_builds = 0;
+  for (const Pipeline* p : storage_ctx->pipelines()) {
+    const std::string name = p->desc.shader_name();
+    for (BindKind b : p->desc.bindings) EXPECT_NE(b, BindKind::UniformTexel) << name;
+    if (name.find(".storage.fp16") != std::string::npos) ++storage_builds;
+  }
+  std::printf("  %zu pipelines, %zu of them .storage.fp16 builds\n", storage_ctx->pipelines().size(), storage_builds);
+  EXPECT_GT(storage_builds, 0u);
 
   auto texel_ctx = fp16_context(true);
   if (!texel_ctx->caps().fp16_texel_buffers)
@@ -109,5 +128,6 @@ TEST(Fp16StorageReads, TinyModelEveryNodeMatchesItsReferenceAndTheTexelBuild) {
   expect_same("layout", s.layout, t.layout);
   ASSERT_TRUE(s.fusion && t.fusion);
   expect_same("fused_depth", s.fusion->fused_depth, t.fusion->fused_depth);
+  ASSERT_TRUE(s.has_pose && t.has_pose);
   EXPECT_NEAR(s.pose[0], t.pose[0], 1e-6 * std::abs(t.pose[0]));
 }

@@ -958,7 +958,7 @@ TEST(SummaryJson, FieldsOrderAndOmissions) {
   EXPECT_EQ(k["metric_scale"]["camera_height_estimated_m"], 1.55);
   EXPECT_EQ(k["metric_scale"]["camera_height_given_m"], 1.86);
 
-  const nlohmann::ordered_json empty = make_summary_json(InferenceSummary{});
+  const nlohmann::ordered_json empty = make_summary_json(InferenceSummary{}, nullptr);
   EXPECT_EQ(empty.dump(), "{\"format\":\"pagc-summary/1\"}");
   const std::string q = dir.file("nope/summary.json");
   expect_error([&] { write_summary_json(q, s, &r); }, ErrorKind::BadFile, {q});

@@ -118,6 +118,7 @@ TEST(RoomFusion, OptionsReachTheKernels) {
   const NetworkOutputs o = run_tiny(FusionMode::Raw, bo);
   ASSERT_TRUE(o.fusion.has_value());
   const BackgroundDepthResult r = compute_background_depth(reference_inputs(o), bo);
+  ASSERT_TRUE(o.room.has_value());
   expect_scalars(*o.room, r);
   expect_pixels(*o.fusion, r, o.depth);
   for (float w : o.fusion->fusion_weight) ASSERT_LE(w, 0.5f);
@@ -127,6 +128,7 @@ TEST(RoomFusion, ManhattanModeMatchesCpuReference) {
   const NetworkOutputs o = run_tiny(FusionMode::Manhattan);
   ASSERT_TRUE(o.fusion.has_value());
   const ManhattanBackgroundDepth m = compute_background_depth_manhattan(reference_inputs(o));
+  ASSERT_TRUE(o.room.has_value());
   EXPECT_EQ(o.fusion->used_polygon, m.used_polygon);
   EXPECT_EQ(o.room->polygon_mode, m.used_polygon);
   ASSERT_TRUE(o.fusion->layout.has_value());
@@ -166,6 +168,7 @@ TEST(RoomFusion, LayoutOnlyModelFallsBackWithoutRegionAndPose) {
   model->prepare(0, o);
   const NetworkOutputs out = model->run(normalise_rgb(load_panorama(dir + "/image.png"), cfg.input_norm));
   ASSERT_TRUE(out.fusion.has_value());
+  ASSERT_TRUE(out.room.has_value());
   ASSERT_FALSE(out.has_pose);
   ASSERT_TRUE(out.seg_bg.empty());
   BackgroundDepthInputs<float> in;

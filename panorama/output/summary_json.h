@@ -24,7 +24,7 @@
 //   "timings_ms": {"<stage>": ms, ..., "total": ms},   in the order given
 //   "outputs": {"<kind>": "<path>", ...},              in the order given
 //   "warnings": ["...", ...],
-//   "extra": {...}                                     anything else, as given
+//   "extra": {"used_polygon", ...}                     the Result's used_polygon, then anything else given
 // }
 // Empty strings, empty lists and empty groups are left out too.
 #include <cstdint>
@@ -85,8 +85,8 @@ extern const char* const kRoomAxes;
 // `result`: the inference the summary describes, read directly: the heights and their sources,
 // |V|, κ, the decoded layout's validity, corners and note, used_polygon ("extra"). Null: those
 // groups are left out.
-nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result* result = nullptr);
+nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result* result);
 // Atomic (atomic_file.h), indented by 2.
-void write_summary_json(const std::string& path, const InferenceSummary& s, const Result* result = nullptr);
+void write_summary_json(const std::string& path, const InferenceSummary& s, const Result* result);
 
 }  // namespace pagc::output
