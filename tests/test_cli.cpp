@@ -920,6 +920,11 @@ TEST_F(Cli, EvalScoresLayoutPredictionsAgainstAZindPano) {
     EXPECT_EQ(row.at("valid_pixels"), "0");  // '-': no GT depth
     EXPECT_EQ(row.at("layout_corners_gt"), "4");
   }
+  // Line 1 scores a given layout and nothing else: no inference, so no camera height either.
+  EXPECT_EQ(rows[0].at("camera_height"), "nan");
+  EXPECT_NE(rows[1].at("camera_height"), "nan");
+  EXPECT_NE(r.out.find("(1 entries only score a given layout, no GT depth or camera height: no inference for them)"),
+            std::string::npos) << r.out;
   EXPECT_NEAR(std::stod(rows[0].at("layout_iou2d")), 1.0, 1e-6);
   EXPECT_NEAR(std::stod(rows[0].at("layout_iou3d")), 1.0, 1e-6);
   EXPECT_EQ(rows[0].at("layout_corners"), "4");

@@ -74,7 +74,15 @@ struct Row {
   size_t corners_dt = 0, corners_gt = 0;  // corners of the scored layout (0: invalid) and of the GT
   double h_c = NAN;
   std::optional<double> h_gt;
+  bool inferred = false;  // the network ran (not for a line that only scores a given layout)
 };
+
+// A line with no GT depth, no camera height and a layout_prediction scores that prediction alone:
+// nothing of the network's output is compared, so the inference is skipped (the box baseline of
+// tools/results/real_panoramas.py). Its camera_height column is then nan.
+bool needs_inference(const EvalEntry& e) {
+  return !e.depth.empty() || e.layout_prediction.empty() || e.camera_height.has_value();
+}
 
 std::string csv_row(const Row& r) {
   std::ostringstream s;
@@ -128,7 +136,14 @@ Row evaluate_one(Model& model, const EvalEntry& e, const EvalOptions& o) {
   geometry::CornerLayout prediction;
   if (!e.layout_prediction.empty())
     prediction = read_gt_layout(e.layout_prediction, image.width, image.height, W, H);
-  const Result r = model.run(image);
+  Result r;
+  row.inferred = needs_inference(e);
+  if (row.inferred) {
+    r = model.run(image);
+  } else {  // no GT depth: every depth metric is over an empty mask, whatever the prediction
+    r.predicted_depth.assign(gt.size(), NAN);
+    r.fused_depth = r.predicted_depth;
+  }
 
   metrics::DepthMetricOptions dm;
   dm.min_depth = o.min_depth;
@@ -164,10 +179,11 @@ void print_table(const std::vector<Row>& rows, const EvalOptions& o, const Model
   metrics::PanoFormerCompatAccumulator dp_c, df_c;
   metrics::LayoutMetricsAccumulator lay;
   metrics::CameraHeightErrorAccumulator cam;
-  size_t ok = 0;
+  size_t ok = 0, inferred = 0;
   for (const auto& r : rows) {
     if (!r.ok) continue;
     ++ok;
+    inferred += r.inferred;
     dp.add(r.dp);
     df.add(r.df);
     if (r.valid > 0) {  // the compat formula scores an empty mask as perfect: leave such entries out
@@ -180,6 +196,9 @@ void print_table(const std::vector<Row>& rows, const EvalOptions& o, const Model
   std::printf("pagc eval: %zu of %zu entries evaluated, model %dx%d, %s mode, %s storage; GT mask %g < gt <= %g m\n",
               ok, rows.size(), model.input_width(), model.input_height(), o.fusion.mode.c_str(),
               internal::engine(model).precision().c_str(), o.min_depth, o.max_depth);
+  if (inferred < ok)
+    std::printf("(%zu entries only score a given layout, no GT depth or camera height: no inference for them)\n",
+                ok - inferred);
   if (dp_c.samples() == 0) {
     std::printf("\nno entry has GT depth pixels within the mask: depth metrics skipped\n");
   } else {
