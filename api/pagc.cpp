@@ -10,6 +10,7 @@
 #include "base/elapsed.h"
 #include "engine/validation.h"
 #include "network/pagcnet_runtime.h"
+#include "panorama/result_layout.h"
 
 namespace pagc {
 namespace {
@@ -185,12 +186,7 @@ Result Model::Impl::run(const RgbImage& image) {
     r.pose_ceiling_distance = out.pose[1];
   }
   if (!fused) {  // no PA-BDR: D_f is D_p, the heights are the pose decoder's
-    if (!out.layout.empty()) {
-      LayoutResult& l = r.layout.emplace();
-      l.corner_logit.assign(out.layout.begin(), out.layout.begin() + W);
-      l.phi_ceil.assign(out.layout.begin() + W, out.layout.begin() + 2 * W);
-      l.phi_floor.assign(out.layout.begin() + 2 * W, out.layout.end());
-    }
+    if (!out.layout.empty()) r.layout = layout_channels(out.layout, W);
     r.fused_depth = r.predicted_depth;
     r.fusion_weight.assign(r.predicted_depth.size(), 0.0f);
     if (r.pose_camera_height) {

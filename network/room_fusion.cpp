@@ -107,10 +107,7 @@ void RoomFusion::record_second_pass(bool profile) {
 
 geometry::BackgroundDepthScalars RoomFusion::finish(const std::vector<float>& layout, Result& r) {
   const int W = g_.W, H = g_.H;
-  LayoutResult& l = r.layout.emplace();
-  l.corner_logit.assign(layout.begin(), layout.begin() + W);
-  l.phi_ceil.assign(layout.begin() + W, layout.begin() + 2 * W);
-  l.phi_floor.assign(layout.begin() + 2 * W, layout.begin() + 3 * W);
+  LayoutResult& l = r.layout.emplace(layout_channels(layout, W));
   const std::vector<double> corner(l.corner_logit.begin(), l.corner_logit.end());
   const std::vector<double> ceil(l.phi_ceil.begin(), l.phi_ceil.end());
   const std::vector<double> floor(l.phi_floor.begin(), l.phi_floor.end());

@@ -53,6 +53,14 @@ geometry::FloorPlan to_geometry(const std::vector<FloorPlanPoint>& plan) {
   return out;
 }
 
+LayoutResult layout_channels(const std::vector<float>& layout, int W) {
+  LayoutResult l;
+  l.corner_logit.assign(layout.begin(), layout.begin() + W);
+  l.phi_ceil.assign(layout.begin() + W, layout.begin() + 2 * W);
+  l.phi_floor.assign(layout.begin() + 2 * W, layout.begin() + 3 * W);
+  return l;
+}
+
 geometry::LayoutDecodeResult to_geometry(const DecodedLayout& d) {
   geometry::LayoutDecodeResult out;
   out.valid = d.valid;

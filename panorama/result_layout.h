@@ -10,6 +10,9 @@ namespace pagc {
 
 DecodedLayout to_public(const geometry::LayoutDecodeResult& decoded);
 geometry::LayoutDecodeResult to_geometry(const DecodedLayout& decoded);
+// The network's layout output, 3·W floats (corner logit, φ_c, φ_f, each W long), as the Result's
+// three per-column channels; `decoded` is left empty.
+LayoutResult layout_channels(const std::vector<float>& layout_3xw, int width);
 geometry::CornerLayout to_geometry(const RoomCorners& corners);
 geometry::FloorPlan to_geometry(const std::vector<FloorPlanPoint>& plan);
 

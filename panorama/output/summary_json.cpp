@@ -57,6 +57,9 @@ const char* ceiling_source_name(geometry::CeilingSource s) {
 }  // namespace
 
 nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result* result) {
+  // The heights both height groups and "metric_scale" report: the network's own.
+  std::optional<HeightEstimates> estimates = s.network_heights;
+  if (!estimates && result) estimates = height_estimates(*result);
   ojson j;
   j["format"] = "pagc-summary/1";
   {
@@ -88,7 +91,7 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result
   put(j, "precision", s.precision);
   if (result) {
     const Result& r = *result;
-    const HeightEstimates e = s.network_heights.value_or(height_estimates(r));
+    const HeightEstimates& e = *estimates;
     const bool has_layout = r.layout.has_value();
     ojson g = ojson::object();
     put(g, "value", std::optional<double>(e.camera_height));  // NaN is written as null
@@ -109,9 +112,8 @@ nlohmann::ordered_json make_summary_json(const InferenceSummary& s, const Result
     ojson g = ojson::object();
     put(g, "factor", s.scale_factor);
     put(g, "camera_height_given_m", s.scale_camera_height_given_m);
-    if (s.scale_camera_height_given_m && result)
-      put(g, "camera_height_estimated_m",
-          std::optional<double>(s.network_heights.value_or(height_estimates(*result)).camera_height));
+    if (s.scale_camera_height_given_m && estimates)
+      put(g, "camera_height_estimated_m", std::optional<double>(estimates->camera_height));
     if (s.scale_factor)
       g["note"] = s.scale_camera_height_given_m
                       ? "metric outputs and 'room' are rescaled by factor = given / estimated camera height"

@@ -24,7 +24,7 @@
 //   "timings_ms": {"<stage>": ms, ..., "total": ms},   in the order given
 //   "outputs": {"<kind>": "<path>", ...},              in the order given
 //   "warnings": ["...", ...],
-//   "extra": {"used_polygon", ...}                     the Result's used_polygon, then anything else given
+//   "extra": {..., "used_polygon"}                     anything given, then the Result's used_polygon
 // }
 // Empty strings, empty lists and empty groups are left out too.
 #include <cstdint>
