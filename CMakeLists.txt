@@ -15,6 +15,8 @@ if(PAGC_SANITIZE)
   # Any UBSan finding stops the process (a test fails), as ASan's do.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # For code that must know (GCC defines __SANITIZE_ADDRESS__, clang 14 does not).
+  add_compile_definitions(PAGC_ASAN=1)
 endif()
 
 # gold links an executable ~4x faster than the default bfd (0.19 s against 0.87 s for test_api),

@@ -66,7 +66,9 @@ CameraModel draw_camera_model(uint64_t seed) {
   }
   const bool misaligned = r.chance(0.4);
   const int shifted = r.uniform_int(0, m.lenses - 1);
-  const double sx = r.uniform(0.15, 0.9) * (r.chance(0.5) ? 1.0 : -1.0), sy = r.uniform(-0.5, 0.5);
+  double sx = r.uniform(0.15, 0.9);  // magnitude, then sign: see draw order in synth_rng.h
+  if (!r.chance(0.5)) sx = -sx;
+  const double sy = r.uniform(-0.5, 0.5);
   if (misaligned) {
     m.shifted_lens = shifted;
     m.shift_x_deg = sx;

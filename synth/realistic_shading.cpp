@@ -127,7 +127,9 @@ Vec3 mirrored_lights(const SynthScene& s, const Vec3& p, const Vec3& n, const Ve
   tangents(n, &t, &b);
   const double rough = 0.015 + 0.1 * (1.0 - gloss);
   const Vec3 m = dir - 2.0 * dir.dot(n) * n;
-  const Vec3 ray = (m + rough * ((2.0 * r.uniform() - 1.0) * t + (2.0 * r.uniform() - 1.0) * b)).normalized();
+  const double jb = 2.0 * r.uniform() - 1.0;  // b's, then t's: see draw order in synth_rng.h
+  const double jt = 2.0 * r.uniform() - 1.0;
+  const Vec3 ray = (m + rough * (jt * t + jb * b)).normalized();
   if (ray.dot(n) <= 0.0) return Vec3::Zero();
   const AreaLight* seen = nullptr;
   double best = std::numeric_limits<double>::infinity();

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "synth/manhattan_plan.h"
+#include "synth/random_vectors.h"
 #include "synth/synth_rng.h"
 
 namespace pagc::synth {
@@ -39,11 +40,10 @@ bool boxes_overlap(const AxisBox& a, const AxisBox& b) {
 
 Vec3 grey(SplitMix64& r, double lo, double hi) {
   const double v = r.uniform(lo, hi);
-  return Vec3(v, v * r.uniform(0.97, 1.02), v * r.uniform(0.93, 1.02)).cwiseMin(0.95);
+  const double b = r.uniform(0.93, 1.02);  // drawn before g: see draw order in synth_rng.h
+  return Vec3(v, v * r.uniform(0.97, 1.02), v * b).cwiseMin(0.95);
 }
-Vec3 colour(SplitMix64& r, double lo, double hi) {
-  return Vec3(r.uniform(lo, hi), r.uniform(lo, hi), r.uniform(lo, hi));
-}
+Vec3 colour(SplitMix64& r, double lo, double hi) { return uniform_vec3(r, Vec3::Constant(lo), Vec3::Constant(hi)); }
 Vec3 wood(SplitMix64& r) {
   const double t = r.uniform();
   const Vec3 light(0.62, 0.45, 0.28), dark(0.25, 0.15, 0.08);
@@ -147,8 +147,7 @@ class Dresser {
     SplitMix64 r = stage_stream(seed_, kLook);
     RealisticLook& l = s_.look;
     l.wall_finish = static_cast<WallFinish>(r.pick({0.6, 0.2, 0.1, 0.1}));
-    l.wallpaper_accent = s_.materials.wall_albedo.cwiseProduct(Vec3(r.uniform(0.7, 1.1), r.uniform(0.7, 1.1),
-                                                                   r.uniform(0.7, 1.1))).cwiseMin(0.95);
+    l.wallpaper_accent = s_.materials.wall_albedo.cwiseProduct(uniform_vec3(r, Vec3::Constant(0.7), Vec3::Constant(1.1))).cwiseMin(0.95);
     l.wallpaper_scale = r.uniform(0.08, 0.3);
     l.dirt = r.chance(0.6) ? r.uniform(0.05, 0.25) : 0.0;
     switch (s_.materials.floor_style) {
@@ -298,7 +297,7 @@ class Dresser {
       for (int attempt = 0; attempt <= attempts; ++attempt) {
         const bool last = i == 0 && attempt == attempts;
         if (attempt == attempts && !last) break;
-        const Vec2 c = last ? Vec2(0.0, 0.0) : Vec2(r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y()));
+        const Vec2 c = last ? Vec2(0.0, 0.0) : uniform_vec2(r, lo, hi);
         const Vec2 ext = last ? Vec2(0.1, 0.1) : along_x ? Vec2(size_u, size_v) : Vec2(size_v, size_u);
         const double margin = last ? 0.0 : attempt < 40 ? 0.4 : 0.1;
         if (!rect_inside_plan(s_.plan, c - ext - Vec2(margin, margin), c + ext + Vec2(margin, margin))) continue;
@@ -421,7 +420,8 @@ class Dresser {
     const double sr = r.uniform(0.1, 0.17), sh = r.uniform(0.16, 0.24), stem = r.uniform(0.22, 0.35);
     const Vec2 lo(f.box.lo.x() + sr + 0.03, f.box.lo.z() + sr + 0.03), hi(f.box.hi.x() - sr - 0.03, f.box.hi.z() - sr - 0.03);
     if (!(lo.x() < hi.x() && lo.y() < hi.y())) return;
-    const Vec2 c(r.chance(0.5) ? lo.x() : hi.x(), r.chance(0.5) ? lo.y() : hi.y());
+    const double cy = r.chance(0.5) ? lo.y() : hi.y();  // before x: see draw order in synth_rng.h
+    const Vec2 c(r.chance(0.5) ? lo.x() : hi.x(), cy);
     const double top = h_c_ - f.box.lo.y();  // the furniture's top, height above the floor
     if (top + stem + sh > rh_ - 0.1) return;
     const AxisBox all = floor_box(c - Vec2(sr, sr), c + Vec2(sr, sr), top, top + stem + sh);
@@ -530,7 +530,7 @@ class Dresser {
       hi = hi.cwiseMax(v);
     }
     for (int i = 0; i < 30; ++i) {
-      const Vec2 q(r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y()));
+      const Vec2 q = uniform_vec2(r, lo, hi);
       const Vec2 m(margin, margin);
       if (rect_inside_plan(s_.plan, q - half - m, q + half + m)) {
         *c = q;
@@ -551,7 +551,7 @@ class Dresser {
       if (ph - 0.05 + fh > rh_ - 0.1 || !free_box(pot) || !free_box(leaves)) continue;
       const Vec3 clay = r.chance(0.5) ? Vec3(0.55, 0.3, 0.18) : grey(r, 0.1, 0.9);
       s_.props.push_back(prop(PropKind::PlantPot, PropShape::Cylinder, pot, clay, r));
-      const Vec3 green(r.uniform(0.05, 0.15), r.uniform(0.18, 0.35), r.uniform(0.04, 0.12));
+      const Vec3 green = uniform_vec3(r, Vec3(0.05, 0.18, 0.04), Vec3(0.15, 0.35, 0.12));
       s_.props.push_back(prop(PropKind::Foliage, PropShape::Ellipsoid, leaves, green, r));
       return;
     }
@@ -589,7 +589,7 @@ class Dresser {
   }
 
   void add_rug(SplitMix64& r) {
-    const Vec2 half(r.uniform(0.6, 1.5), r.uniform(0.4, 1.0));
+    const Vec2 half = uniform_vec2(r, Vec2(0.6, 0.4), Vec2(1.5, 1.0));
     Vec2 c;
     if (!floor_spot(r, half, 0.25, &c)) return;
     Rug g;

@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "synth/manhattan_plan.h"
 #include "synth/room_dressing.h"
+#include "synth/random_vectors.h"
 #include "synth/synth_rng.h"
 
 namespace pagc::synth {
@@ -56,7 +57,7 @@ bool boxes_overlap(const AxisBox& a, const AxisBox& b) {
 }
 
 Vec3 jitter(SplitMix64& r, const Vec3& c, double lo, double hi) {
-  return Vec3(c.x() * r.uniform(lo, hi), c.y() * r.uniform(lo, hi), c.z() * r.uniform(lo, hi)).cwiseMin(0.95);
+  return c.cwiseProduct(uniform_vec3(r, Vec3::Constant(lo), Vec3::Constant(hi))).cwiseMin(0.95);
 }
 
 Vec3 wood_tone(SplitMix64& r) {
@@ -70,7 +71,7 @@ Vec3 paint(SplitMix64& r) {
   return jitter(r, Vec3(v, v, v), 0.88, 1.05);
 }
 
-Vec3 muted(SplitMix64& r) { return Vec3(r.uniform(0.15, 0.65), r.uniform(0.15, 0.65), r.uniform(0.15, 0.65)); }
+Vec3 muted(SplitMix64& r) { return uniform_vec3(r, Vec3::Constant(0.15), Vec3::Constant(0.65)); }
 
 class Generator {
  public:
@@ -162,7 +163,7 @@ class Generator {
   void draw_camera() {
     SplitMix64 r = stream(seed_, kCamera);
     for (int i = 0; i < 100000; ++i) {
-      const Vec2 p(r.uniform(0.0, extent_.x()), r.uniform(0.0, extent_.y()));
+      const Vec2 p = uniform_vec2(r, Vec2::Zero(), extent_);
       if (geometry::contains_point(s_.plan_world, p) &&
           distance_to_boundary(s_.plan_world, p) >= o_.camera_wall_clearance) {
         s_.camera = p;
@@ -245,7 +246,7 @@ class Generator {
   // A point inside the plan at least `margin` from the walls.
   bool interior_point(SplitMix64& r, double margin, Vec2* p) const {
     for (int i = 0; i < 1000; ++i) {
-      const Vec2 q(r.uniform(0.0, extent_.x()), r.uniform(0.0, extent_.y()));
+      const Vec2 q = uniform_vec2(r, Vec2::Zero(), extent_);
       if (geometry::contains_point(s_.plan_world, q) && distance_to_boundary(s_.plan_world, q) >= margin) {
         *p = q;
         return true;
@@ -340,7 +341,7 @@ class Generator {
           edge_rect(e, s0, s0 + w, e.inward, d, &lo, &hi);
         } else {
           if (r.chance(0.5)) std::swap(w, d);
-          const Vec2 c(r.uniform(0.0, extent_.x()), r.uniform(0.0, extent_.y()));
+          const Vec2 c = uniform_vec2(r, Vec2::Zero(), extent_);
           lo = c - 0.5 * Vec2(w, d);
           hi = c + 0.5 * Vec2(w, d);
         }
@@ -390,7 +391,8 @@ class Generator {
     m.stripe_albedo = jitter(r, m.wall_albedo, 0.8, 0.95);
     m.stripe_width = r.uniform(0.05, 0.3);
     const double c = r.uniform(0.82, 0.95);
-    m.ceiling_albedo = Vec3(c, c * r.uniform(0.98, 1.0), c * r.uniform(0.95, 1.0));
+    const double b = r.uniform(0.95, 1.0);  // drawn before g: see draw order in synth_rng.h
+    m.ceiling_albedo = Vec3(c, c * r.uniform(0.98, 1.0), c * b);
     if (r.chance(0.7)) {
       m.baseboard_height = r.uniform(0.06, 0.14);
       const double v = r.uniform(0.8, 0.92);

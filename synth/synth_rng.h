@@ -5,6 +5,14 @@
 // std::mt19937_64 would be portable too, but the standard library's distributions
 // (uniform_real_distribution, ...) are not, so every conversion to a real number is written here:
 // uniform() = (next() >> 11)·2⁻⁵³, exact in double, in [0, 1).
+//
+// Draw order: never draw twice in one unsequenced expression. C++ leaves the order of a call's
+// arguments and of an operator's operands unspecified, and GCC and clang differ:
+// Vec3(r.uniform(), r.uniform(), r.uniform()) gave other rooms when built with clang (found by the
+// clang ASan build). Each draw is its own statement, or inside &&, ||, ?: or a braced list, which
+// are sequenced. The sites that had two draws in one expression now draw in the order GCC gave
+// them (a vector's last component first: random_vectors.h), so the rooms are still the ones the
+// shipped model was trained and tested on, checked bit for bit on 600 rooms of both styles.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

@@ -96,7 +96,7 @@ TEST(Soak, TwoHundredInferencesAreIdenticalWithFlatMemoryAndNoLeakedObjects) {
   std::printf("[soak] %d runs, %.1f ms per run; VmRSS after run 10: %ld KiB, after run %d: %ld KiB (%+.3f %%)\n",
               kRuns, ms_total / (kRuns - 1), rss10, kRuns, rss200, 100.0 * (rss200 - rss10) / std::max(rss10, 1L));
   if (rss10 == 0) GTEST_SKIP() << "no VmRSS in /proc/self/status";
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(PAGC_ASAN)  // the PAGC_SANITIZE build (CMakeLists.txt)
   // ASan keeps freed memory in its quarantine (and lavapipe frees a lot per submission): RSS then
   // grows by gigabytes without any leak (flat with ASAN_OPTIONS=quarantine_size_mb=0). The
   // Release run checks the growth; LeakSanitizer checks leaks here.

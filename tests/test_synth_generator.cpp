@@ -6,6 +6,8 @@
 // on the floor and clear of the camera, opening volumes outside the plan and disjoint, openings
 // within their wall, structures inside. Type frequencies within 4.5σ of the weights. The plan
 // helpers' rectangle tests are checked on hand-made cases (touching a wall is inside/outside).
+// pagc-sanitize: room generator; built with clang there, so the pinned seeds also check that
+// the draws do not depend on the compiler (synth/synth_rng.h, "Draw order")
 #include <gtest/gtest.h>
 
 #include <chrono>

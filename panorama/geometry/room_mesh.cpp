@@ -226,7 +226,9 @@ TriangleMesh build_room_mesh(const FloorPlan& plan, double h_c, double h_u, cons
     return pts[ia] + (pts[ib] - pts[ia]) * (static_cast<double>(i) / n);
   };
   MeshBuilder mb;
-  for (const auto& [ia, ib, ic] : tris) {
+  for (const auto& t : tris) {
+    // Plain variables, not a structured binding: C++17 lambdas cannot capture bindings (clang).
+    const int ia = t[0], ib = t[1], ic = t[2];
     // Barycentric grid q(i, j) = A + i/n (B − A) + j/n (C − A), edges through edge_point.
     const auto q = [&](int i, int j) -> Vec2 {
       if (j == 0) return edge_point(ia, ib, i);
@@ -235,7 +237,9 @@ TriangleMesh build_room_mesh(const FloorPlan& plan, double h_c, double h_u, cons
       return pts[ia] + (pts[ib] - pts[ia]) * (static_cast<double>(i) / n) +
              (pts[ic] - pts[ia]) * (static_cast<double>(j) / n);
     };
-    for (const auto& [y, inward] : {std::pair<double, Vec3>{h_c, Vec3(0, -1, 0)}, {-h_u, Vec3(0, 1, 0)}}) {
+    for (const auto& side : {std::pair<double, Vec3>{h_c, Vec3(0, -1, 0)}, {-h_u, Vec3(0, 1, 0)}}) {
+      const double y = side.first;
+      const Vec3& inward = side.second;
       const auto P = [&](const Vec2& p) { return Vec3(p.x(), y, p.y()); };
       for (int i = 0; i < n; ++i)
         for (int j = 0; i + j < n; ++j) {

@@ -88,7 +88,7 @@ class ValidationListener : public testing::EmptyTestEventListener {
 // and tests/sanitize/lsan.supp can suppress what they leak by library name. Without this their
 // frames print as "<unknown module>".
 void pin_vulkan_libraries() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(PAGC_ASAN)  // the PAGC_SANITIZE build (CMakeLists.txt)
   for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"})
     (void)dlopen(lib, RTLD_LAZY | RTLD_NODELETE);
 #endif

@@ -2,7 +2,7 @@
 # The whole test suite: install what is missing, then three parts, each of which must pass:
 #   release  Release build in build/ and every test under CTest on lavapipe with the Khronos
 #            validation layer (a validation message fails the test that caused it)
-#   asan     ASan+UBSan build of the host code in build-asan/ (-O1 -g1) and the tests labelled
+#   asan     ASan+UBSan build (clang-14, Ninja) of the host code in build-asan/ (-O1 -g1) and the tests labelled
 #            `sanitize` (a `// pagc-sanitize:` line in the test file); any sanitizer report, leak
 #            outside the Vulkan driver libraries (tests/sanitize/lsan.supp) or failure fails it
 #   fuzz     tests/fuzz/run_fuzzers.sh: every libFuzzer target for PAGC_FUZZ_SECONDS (60) seconds
@@ -44,7 +44,17 @@ release() {
 
 asan() {
   # -O1 -g1: a third of the -O2 -g compile time, still line numbers in reports; asserts stay on.
-  cmake -S . -B "$asan_build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  # clang-14 and Ninja: 204 s here against GCC and make's 419 s for the same 35 tests (clang
+  # compiles the json-heavy files with the sanitizers in 40 % less CPU; Ninja starts a target's
+  # objects before the libraries below it are linked, so both cores stay busy). A second
+  # compiler also checks that the code is portable C++17 (docs/PERFORMANCE.md, "The test command").
+  local cache="$asan_build/CMakeCache.txt"
+  if [[ -f $cache ]] && ! { grep -qx 'CMAKE_GENERATOR:INTERNAL=Ninja' "$cache" && grep -q '^CMAKE_CXX_COMPILER:.*clang++-14$' "$cache"; }; then
+    echo "asan: $asan_build was configured with another generator or compiler: starting it afresh"
+    rm -rf "$asan_build"
+  fi
+  cmake -S . -B "$asan_build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DPAGC_SANITIZE=ON -DPAGC_BUILD_TESTS=ON >/dev/null
   local tests
   mapfile -t tests < <(cd "$asan_build" && ctest -N -L sanitize | sed -nE 's/^ *Test +#[0-9]+: +([A-Za-z0-9_]+)$/\1/p')
