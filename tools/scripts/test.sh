@@ -53,7 +53,10 @@ asan() {
     echo "asan: $asan_build was configured with another generator or compiler: starting it afresh"
     rm -rf "$asan_build"
   fi
+  # lld, not gold: gold prints ~130 "Cannot export local symbol '__asan_…'" warnings per clang ASan
+  # link (4716 lines in one run); lld links the 36 tests in 6 s without them.
   cmake -S . -B "$asan_build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DPAGC_GOLD_LINKER=OFF -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DPAGC_SANITIZE=ON -DPAGC_BUILD_TESTS=ON >/dev/null
   local tests
