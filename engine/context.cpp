@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "base/error.h"
+#include "engine/caps_adjustment.h"
 #include "engine/limits_profile.h"
 #include "base/log.h"
 #include "engine/pipeline_cache_file.h"
@@ -210,7 +211,14 @@ Context::Context(const ContextOptions& options) {
       if (const char* e = std::getenv("PAGC_DEVICE")) selector = e;
     pick_device(selector, requested_limits_profile(options.limits_profile));
     fill_caps();
-    if (options.adjust_caps) options.adjust_caps(caps_);
+    if (options.adjust_caps) {
+      const DeviceCaps reported = caps_;
+      options.adjust_caps(caps_);
+      const std::string problems = caps_adjustment_problems(reported, caps_);
+      if (!problems.empty())
+        throw Error(ErrorKind::InvalidArgument, "ContextOptions::adjust_caps may only lower what device '" +
+                                                    reported.name + "' reported, but it " + problems);
+    }
     kernels_ = requested_kernel_preference(options.kernels, caps_.is_cpu_driver());
     storage_ = requested_precision(options.precision, caps_);
     create_device();

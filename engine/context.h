@@ -40,8 +40,9 @@ struct ContextOptions {
   // Applied to the chosen device's capabilities after the limits profile, before the kernel
   // family, the precision and every kernel are chosen from them (the device itself was picked
   // and its requirements checked before): tests turn off a feature the device has (e.g.
-  // fp16_texel_buffers) to run the fallback a device without it would. Like a profile it
-  // should only lower what the driver reported.
+  // fp16_texel_buffers) to run the fallback a device without it would. Like a profile it may
+  // only lower what the driver reported: anything raised is an InvalidArgument error naming it
+  // (engine/caps_adjustment.h).
   std::function<void(DeviceCaps&)> adjust_caps;
 };
 

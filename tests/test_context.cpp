@@ -2,6 +2,7 @@
 // pagc-sanitize: engine host code
 #include <gtest/gtest.h>
 
+#include "engine/caps_adjustment.h"
 #include "test_support.h"
 
 using namespace pagc;
@@ -44,4 +45,68 @@ TEST(Context, UnknownDeviceIsAClearError) {
   }
   o.device = "99";
   EXPECT_THROW({ Context c(o); }, Error);
+}
+
+// ContextOptions::adjust_caps may only lower what the driver reported (engine/caps_adjustment.h).
+TEST(CapsAdjustment, OnlyLoweringIsAccepted) {
+  DeviceCaps r;
+  r.name = "dev";
+  r.max_texel_buffer_elements = 65536;
+  r.max_workgroup_count[1] = 65535;
+  r.min_storage_buffer_offset_alignment = 16;
+  r.subgroup_shuffle = true;
+  r.push_descriptors = false;
+  r.subgroup_size = 8;
+  DeviceCaps a = r;
+  a.max_texel_buffer_elements = 1024;
+  a.max_workgroup_count[1] = 1;
+  a.min_storage_buffer_offset_alignment = 256;
+  a.subgroup_shuffle = false;
+  a.quirks.loop_iteration_cap = 7;  // workarounds may change either way
+  EXPECT_EQ(caps_adjustment_problems(r, a), "");
+
+  a = r;
+  a.max_texel_buffer_elements = 65537;
+  EXPECT_EQ(caps_adjustment_problems(r, a), "raised max_texel_buffer_elements from 65536 to 65537");
+  a = r;
+  a.max_workgroup_count[1] = 70000;
+  a.push_descriptors = true;
+  EXPECT_EQ(caps_adjustment_problems(r, a),
+            "raised max_workgroup_count[1] from 65535 to 70000, turned push_descriptors on");
+  a = r;
+  a.min_storage_buffer_offset_alignment = 24;  // larger, but not a multiple of 16
+  EXPECT_EQ(caps_adjustment_problems(r, a),
+            "set min_storage_buffer_offset_alignment to 24, not a multiple of the reported 16");
+  a = r;
+  a.min_storage_buffer_offset_alignment = 8;
+  EXPECT_EQ(caps_adjustment_problems(r, a),
+            "set min_storage_buffer_offset_alignment to 8, not a multiple of the reported 16");
+  a = r;
+  a.type = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;  // would change the kernel family chosen
+  a.subgroup_size = 32;
+  EXPECT_EQ(caps_adjustment_problems(r, a), "changed the device type, changed the subgroup size");
+}
+
+TEST(CapsAdjustment, TheContextRefusesARaiseAndAppliesALowering) {
+  const DeviceCaps reported = test::context().caps();
+  ContextOptions o;
+  o.quiet = true;
+  o.cache_dir = "-";
+  o.adjust_caps = [](DeviceCaps& c) { c.max_texel_buffer_elements /= 2; };
+  {
+    Context c(o);
+    EXPECT_EQ(c.caps().max_texel_buffer_elements, reported.max_texel_buffer_elements / 2);
+  }
+  o.adjust_caps = [](DeviceCaps& c) { c.max_texel_buffer_elements += 1; };
+  try {
+    Context c(o);
+    FAIL() << "a raised limit was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_EQ(std::string(e.what()),
+              "ContextOptions::adjust_caps may only lower what device '" + reported.name +
+                  "' reported, but it raised max_texel_buffer_elements from " +
+                  std::to_string(reported.max_texel_buffer_elements) + " to " +
+                  std::to_string(reported.max_texel_buffer_elements + 1));
+  }
 }
