@@ -10,10 +10,12 @@ std::string caps_adjustment_problems(const DeviceCaps& r, const DeviceCaps& a) {
   const auto limit = [&](const char* name, uint64_t was, uint64_t now) {
     if (now > was) out.push_back("raised " + std::string(name) + " from " + std::to_string(was) + " to " + std::to_string(now));
   };
+  // Vulkan's offset alignments are powers of two, and read_binding_alignment() relies on it.
   const auto alignment = [&](const char* name, uint64_t was, uint64_t now) {
-    if (now < was || (was > 0 && now % was != 0))
-      out.push_back("set " + std::string(name) + " to " + std::to_string(now) + ", not a multiple of the reported " +
-                    std::to_string(was));
+    if (now < was)
+      out.push_back("lowered " + std::string(name) + " from " + std::to_string(was) + " to " + std::to_string(now));
+    else if (now == 0 || (now & (now - 1)) != 0)
+      out.push_back("set " + std::string(name) + " to " + std::to_string(now) + ", not a power of two");
   };
   const auto feature = [&](const char* name, bool was, bool now) {
     if (now && !was) out.push_back("turned " + std::string(name) + " on");
@@ -65,6 +67,11 @@ std::string caps_adjustment_problems(const DeviceCaps& r, const DeviceCaps& a) {
        r.timestamp_period_ns == a.timestamp_period_ns && r.timestamp_valid_bits == a.timestamp_valid_bits);
   same("the subgroup size", r.subgroup_size == a.subgroup_size);
   same("the limits profile name", r.limits_profile == a.limits_profile);
+  // A known loop cap may only get tighter: 0 ("none known") or a larger one would let ops run
+  // loops the driver silently cuts short.
+  if (r.quirks.loop_iteration_cap && (!a.quirks.loop_iteration_cap || a.quirks.loop_iteration_cap > r.quirks.loop_iteration_cap))
+    out.push_back("raised quirks.loop_iteration_cap from " + std::to_string(r.quirks.loop_iteration_cap) + " to " +
+                  (a.quirks.loop_iteration_cap ? std::to_string(a.quirks.loop_iteration_cap) : std::string("none")));
 
   std::string s;
   for (size_t i = 0; i < out.size(); ++i) s += (i ? ", " : "") + out[i];

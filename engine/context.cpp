@@ -218,6 +218,8 @@ Context::Context(const ContextOptions& options) {
       if (!problems.empty())
         throw Error(ErrorKind::InvalidArgument, "ContextOptions::adjust_caps may only lower what device '" +
                                                     reported.name + "' reported, but it " + problems);
+      if (!caps_.unmet_requirements().empty())
+        throw Error(ErrorKind::InvalidArgument, "after ContextOptions::adjust_caps, " + requirement_message(caps_));
     }
     kernels_ = requested_kernel_preference(options.kernels, caps_.is_cpu_driver());
     storage_ = requested_precision(options.precision, caps_);

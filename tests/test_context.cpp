@@ -74,13 +74,18 @@ TEST(CapsAdjustment, OnlyLoweringIsAccepted) {
   EXPECT_EQ(caps_adjustment_problems(r, a),
             "raised max_workgroup_count[1] from 65535 to 70000, turned push_descriptors on");
   a = r;
-  a.min_storage_buffer_offset_alignment = 24;  // larger, but not a multiple of 16
-  EXPECT_EQ(caps_adjustment_problems(r, a),
-            "set min_storage_buffer_offset_alignment to 24, not a multiple of the reported 16");
+  a.min_storage_buffer_offset_alignment = 48;  // a multiple of 16, but no power of two
+  EXPECT_EQ(caps_adjustment_problems(r, a), "set min_storage_buffer_offset_alignment to 48, not a power of two");
   a = r;
   a.min_storage_buffer_offset_alignment = 8;
-  EXPECT_EQ(caps_adjustment_problems(r, a),
-            "set min_storage_buffer_offset_alignment to 8, not a multiple of the reported 16");
+  EXPECT_EQ(caps_adjustment_problems(r, a), "lowered min_storage_buffer_offset_alignment from 16 to 8");
+  r.quirks.loop_iteration_cap = 65535;  // lavapipe's
+  a = r;
+  a.quirks.loop_iteration_cap = 1000;  // tighter: fine
+  EXPECT_EQ(caps_adjustment_problems(r, a), "");
+  a.quirks.loop_iteration_cap = 0;
+  EXPECT_EQ(caps_adjustment_problems(r, a), "raised quirks.loop_iteration_cap from 65535 to none");
+  r.quirks.loop_iteration_cap = 0;
   a = r;
   a.type = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;  // would change the kernel family chosen
   a.subgroup_size = 32;
@@ -96,6 +101,17 @@ TEST(CapsAdjustment, TheContextRefusesARaiseAndAppliesALowering) {
   {
     Context c(o);
     EXPECT_EQ(c.caps().max_texel_buffer_elements, reported.max_texel_buffer_elements / 2);
+  }
+  // Lowered below what pagc needs of every device: refused as the device itself would be.
+  o.adjust_caps = [](DeviceCaps& c) { c.compute_queue = false; };
+  try {
+    Context c(o);
+    FAIL() << "a context without a compute queue was made";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_EQ(std::string(e.what()).rfind("after ContextOptions::adjust_caps, device '" + reported.name + "' lacks ", 0), 0u)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("compute"), std::string::npos) << e.what();
   }
   o.adjust_caps = [](DeviceCaps& c) { c.max_texel_buffer_elements += 1; };
   try {

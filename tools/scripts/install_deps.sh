@@ -11,7 +11,7 @@ if [[ "${1:-}" == "--test" ]]; then
   # python3-torch + OpenBLAS: the converter round-trip test runs the Python converter/reference;
   # python3-pil (with numpy): test_calibrate_fusion_tool runs tools/results/calibrate_fusion.py.
   # chromium: test_view_page opens the `pagc view` page headless (SwiftShader WebGL).
-  # clang-14, lld-14 + ninja-build: the ASan build and the fuzzers (tools/scripts/test.sh).
+  # clang-14: the ASan build and the fuzzers; lld-14 and ninja-build: the ASan build (tools/scripts/test.sh).
   pkgs+=(libbenchmark-dev clang-14 lld-14 libfuzzer-14-dev libclang-rt-14-dev ninja-build python3-torch libopenblas0-pthread python3-pil chromium)
 fi
 missing=()

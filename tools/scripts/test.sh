@@ -44,17 +44,19 @@ release() {
 
 asan() {
   # -O1 -g1: a third of the -O2 -g compile time, still line numbers in reports; asserts stay on.
-  # clang-14 and Ninja: 204 s here against GCC and make's 419 s for the same 35 tests (clang
-  # compiles the json-heavy files with the sanitizers in 40 % less CPU; Ninja starts a target's
+  # clang-14 and Ninja: 204 s here against GCC and make's 419 s for the same 35 test targets (40 %
+  # less compiler CPU overall, most of it in the json-heavy files; Ninja starts a target's
   # objects before the libraries below it are linked, so both cores stay busy). A second
   # compiler also checks that the code is portable C++17 (docs/PERFORMANCE.md, "The test command").
   local cache="$asan_build/CMakeCache.txt"
   if [[ -f $cache ]] && ! { grep -qx 'CMAKE_GENERATOR:INTERNAL=Ninja' "$cache" && grep -q '^CMAKE_CXX_COMPILER:.*clang++-14$' "$cache"; }; then
-    echo "asan: $asan_build was configured with another generator or compiler: starting it afresh"
-    rm -rf "$asan_build"
+    # Only CMake's own state: enough to change generator and compiler, and harmless whatever
+    # folder PAGC_ASAN_BUILD_DIR names.
+    echo "asan: $asan_build was configured with another generator or compiler: configuring it afresh"
+    rm -rf "$cache" "$asan_build/CMakeFiles"
   fi
   # lld, not gold: gold prints ~130 "Cannot export local symbol '__asan_…'" warnings per clang ASan
-  # link (4716 lines in one run); lld links the 36 tests in 6 s without them.
+  # link (4716 lines in one run); lld links the 36 test executables in 6 s without them.
   cmake -S . -B "$asan_build" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 \
     -DPAGC_GOLD_LINKER=OFF -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
