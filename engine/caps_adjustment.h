@@ -1,8 +1,8 @@
 #pragma once
 // ContextOptions::adjust_caps may only lower what the driver reported: a limit down, an offset
-// alignment up (a power of two, so a multiple of the reported one), a feature off. Raising any of them would have
-// the kernels use what the device does not have (a validation error or a wrong result on the
-// device, not a test of a fallback), so the Context refuses it with this check.
+// alignment up (a power of two, so a multiple of the reported one), a feature off. Raising any
+// of them would have the kernels use what the device does not have (a validation error or a
+// wrong result on the device, not a test of a fallback), so the Context refuses it.
 #include <string>
 
 #include "engine/device_caps.h"
